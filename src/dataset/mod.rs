@@ -1,0 +1,24 @@
+//! SoccerNet-GSR data: the `Labels-GameState.json` ground truth, the official prediction files,
+//! dataset roots (`SoccerNetGS/<split>/SNGS-XXX`) and image ids (DESIGN.md section 4).
+//!
+//! Readers are strict and name the file and JSON path of anything malformed; writers are atomic
+//! (temp file + rename).
+
+mod error;
+mod image_id;
+mod json;
+mod labels;
+mod predictions;
+mod records;
+mod root;
+
+pub use error::DatasetError;
+pub use image_id::{ImageId, Split};
+pub use json::write_atomic;
+pub use labels::{
+    frame_order_key, read_labels, write_labels, CameraAnnotation, Category, ImageInfo, Labels,
+    PitchAnnotation, SequenceInfo,
+};
+pub use predictions::{read_predictions, write_predictions, Predictions};
+pub use records::{BboxImage, BboxPitch, NormalizedPoint, PersonRecord, RecordAttributes};
+pub use root::{prediction_path, sequence_dirs, SequenceDir, LABELS_FILE};

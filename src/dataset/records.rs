@@ -1,0 +1,162 @@
+//! The JSON records shared by ground truth annotations and predictions.
+
+use serde::{Deserialize, Serialize};
+
+use crate::geom::{ImageBox, PitchBox, PitchPoint};
+use crate::state::{AthleteState, Attributes, JerseyNumber, Role, Team};
+
+/// `bbox_image`: pixels, (x, y) the top-left corner.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct BboxImage {
+    pub x: f64,
+    pub y: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub x_center: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub y_center: Option<f64>,
+    pub w: f64,
+    pub h: f64,
+}
+
+impl BboxImage {
+    /// The record of a box, with its centre filled in.
+    pub fn from_box(b: &ImageBox) -> Self {
+        let c = b.center();
+        BboxImage {
+            x: b.x_px,
+            y: b.y_px,
+            x_center: Some(c.x_px),
+            y_center: Some(c.y_px),
+            w: b.w_px,
+            h: b.h_px,
+        }
+    }
+
+    pub fn to_box(&self) -> ImageBox {
+        ImageBox::new(self.x, self.y, self.w, self.h)
+    }
+}
+
+/// `bbox_pitch`: the bottom edge of the box on the pitch, metres.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct BboxPitch {
+    pub x_bottom_left: f64,
+    pub y_bottom_left: f64,
+    pub x_bottom_right: f64,
+    pub y_bottom_right: f64,
+    pub x_bottom_middle: f64,
+    pub y_bottom_middle: f64,
+}
+
+impl BboxPitch {
+    pub fn from_pitch_box(b: &PitchBox) -> Self {
+        BboxPitch {
+            x_bottom_left: b.bottom_left.x_m,
+            y_bottom_left: b.bottom_left.y_m,
+            x_bottom_right: b.bottom_right.x_m,
+            y_bottom_right: b.bottom_right.y_m,
+            x_bottom_middle: b.bottom_middle.x_m,
+            y_bottom_middle: b.bottom_middle.y_m,
+        }
+    }
+
+    pub fn to_pitch_box(&self) -> PitchBox {
+        PitchBox {
+            bottom_left: PitchPoint::new(self.x_bottom_left, self.y_bottom_left),
+            bottom_middle: PitchPoint::new(self.x_bottom_middle, self.y_bottom_middle),
+            bottom_right: PitchPoint::new(self.x_bottom_right, self.y_bottom_right),
+        }
+    }
+
+    pub fn is_finite(&self) -> bool {
+        [
+            self.x_bottom_left,
+            self.y_bottom_left,
+            self.x_bottom_right,
+            self.y_bottom_right,
+            self.x_bottom_middle,
+            self.y_bottom_middle,
+        ]
+        .iter()
+        .all(|v| v.is_finite())
+    }
+}
+
+/// `attributes`: all three keys must be present; team and jersey may be null.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct RecordAttributes {
+    pub role: Role,
+    pub team: Option<Team>,
+    pub jersey: Option<JerseyNumber>,
+}
+
+/// A normalised image point of a pitch-line annotation (x, y in [0, 1] of width, height).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct NormalizedPoint {
+    pub x: f64,
+    pub y: f64,
+}
+
+fn object() -> String {
+    "object".to_string()
+}
+
+/// One person (or ball) annotation or prediction: supercategory "object".
+///
+/// `attributes` keys are required with explicit nulls, as the official evaluator requires;
+/// `bbox_pitch` may be null (the evaluator needs it on scored frames in pitch space).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PersonRecord {
+    /// Annotation id (a string in the dataset; any JSON value is kept as read).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub id: Option<serde_json::Value>,
+    pub image_id: String,
+    pub track_id: u64,
+    #[serde(default = "object")]
+    pub supercategory: String,
+    /// Required by the evaluator, never read by it; kept as read.
+    pub category_id: serde_json::Value,
+    pub attributes: RecordAttributes,
+    #[serde(default)]
+    pub bbox_image: Option<BboxImage>,
+    #[serde(default)]
+    pub bbox_pitch: Option<BboxPitch>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub confidence: Option<f64>,
+}
+
+impl PersonRecord {
+    /// The record of an athlete seen in image `image_id`.
+    pub fn from_athlete(image_id: &str, a: &AthleteState) -> Self {
+        PersonRecord {
+            id: None,
+            image_id: image_id.to_string(),
+            track_id: a.track_id,
+            supercategory: object(),
+            category_id: serde_json::Value::from(a.attributes.role.category_id()),
+            attributes: RecordAttributes {
+                role: a.attributes.role,
+                team: a.attributes.team,
+                jersey: a.attributes.jersey,
+            },
+            bbox_image: a.image_box.as_ref().map(BboxImage::from_box),
+            bbox_pitch: a.pitch.as_ref().map(BboxPitch::from_pitch_box),
+            confidence: a.confidence,
+        }
+    }
+
+    /// The typed athlete state of this record.
+    pub fn to_athlete(&self) -> AthleteState {
+        AthleteState {
+            track_id: self.track_id,
+            attributes: Attributes::new(
+                self.attributes.role,
+                self.attributes.team,
+                self.attributes.jersey,
+            ),
+            pitch: self.bbox_pitch.map(|b| b.to_pitch_box()),
+            image_box: self.bbox_image.map(|b| b.to_box()),
+            confidence: self.confidence,
+        }
+    }
+}

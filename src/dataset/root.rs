@@ -1,0 +1,63 @@
+//! Dataset roots: `ROOT/<split>/SNGS-XXX/{img1/, Labels-GameState.json}` for ground truth and
+//! `ROOT/SoccerNetGS-<split>/<tracker>/SNGS-XXX.json` for predictions.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+
+use super::image_id::{sequence_number, Split};
+use super::DatasetError;
+
+/// Ground-truth file name inside a sequence folder.
+pub const LABELS_FILE: &str = "Labels-GameState.json";
+
+/// One sequence folder of a split.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SequenceDir {
+    /// Folder name, e.g. "SNGS-021".
+    pub name: String,
+    pub path: PathBuf,
+}
+
+impl SequenceDir {
+    pub fn labels_path(&self) -> PathBuf {
+        self.path.join(LABELS_FILE)
+    }
+
+    /// The number in the folder name (21 for "SNGS-021").
+    pub fn number(&self) -> Option<u32> {
+        sequence_number(&self.name)
+    }
+}
+
+/// The sequences of `root/<split>`: every sub-folder holding a `Labels-GameState.json`, sorted
+/// by name. An empty split, or a missing folder, is an error.
+pub fn sequence_dirs(root: &Path, split: Split) -> Result<Vec<SequenceDir>, DatasetError> {
+    let dir = root.join(split.as_str());
+    let entries = fs::read_dir(&dir).map_err(|e| DatasetError::io(&dir, e))?;
+    let mut seqs = Vec::new();
+    for entry in entries {
+        let entry = entry.map_err(|e| DatasetError::io(&dir, e))?;
+        let path = entry.path();
+        if path.is_dir() && path.join(LABELS_FILE).is_file() {
+            seqs.push(SequenceDir {
+                name: entry.file_name().to_string_lossy().into_owned(),
+                path,
+            });
+        }
+    }
+    seqs.sort_by(|a, b| a.name.cmp(&b.name));
+    if seqs.is_empty() {
+        return Err(DatasetError::Layout {
+            dir,
+            reason: format!("no sequence folder with a {LABELS_FILE}"),
+        });
+    }
+    Ok(seqs)
+}
+
+/// Where the predictions of `tracker` for sequence `seq` live.
+pub fn prediction_path(root: &Path, split: Split, tracker: &str, seq: &str) -> PathBuf {
+    root.join(format!("SoccerNetGS-{}", split.as_str()))
+        .join(tracker)
+        .join(format!("{seq}.json"))
+}

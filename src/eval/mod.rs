@@ -1,0 +1,14 @@
+//! Evaluation: generic HOTA over similarity matrices ([`hota`]), GS-HOTA with the official
+//! SoccerNet semantics on top of it ([`gs_hota`]), and the reports ([`report`]).
+//!
+//! This module reads the dataset formats and never imports the stages it measures.
+
+pub mod assignment;
+pub mod gs_hota;
+pub mod hota;
+pub mod report;
+
+pub use gs_hota::{
+    build_sequence, evaluate_dataset, EvalError, EvalParams, EvalReport, EvalSpace, SequenceScore,
+};
+pub use hota::{HotaResult, HotaSequence};

@@ -1,0 +1,255 @@
+//! The SoccerNet camera model (DESIGN.md section 3): pan, tilt, roll, focal lengths, principal
+//! point, position and lens distortion, with projection of world points to pixels.
+
+use nalgebra::{Matrix3, Vector3};
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+use super::{Homography, HomographyError, ImagePoint, WorldPoint};
+
+/// Why camera parameters cannot be used.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum CameraError {
+    #[error("camera parameter {field} is not finite")]
+    NonFinite { field: &'static str },
+    #[error("camera focal length must be positive, got {value}")]
+    BadFocal { value: f64 },
+    #[error("camera ground-plane homography: {0}")]
+    Homography(#[from] HomographyError),
+}
+
+/// SoccerNet camera parameters, exactly the fields of the dataset's `camera` annotations.
+///
+/// The rotation is rebuilt from the angles (as the SoccerNet reader does):
+/// R = (Rz(pan) Rx(tilt) Rz(roll))^T, world -> camera. `rotation_matrix` is carried as read and
+/// [`Camera::with_angles`] keeps it in agreement with the angles.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Camera {
+    pub pan_degrees: f64,
+    pub tilt_degrees: f64,
+    pub roll_degrees: f64,
+    pub x_focal_length: f64,
+    pub y_focal_length: f64,
+    /// Principal point in pixels, [x, y].
+    pub principal_point: [f64; 2],
+    /// Camera centre in metres, [x, y, z] (z negative above ground).
+    pub position_meters: [f64; 3],
+    /// World -> camera rotation, row-major.
+    pub rotation_matrix: [[f64; 3]; 3],
+    #[serde(default)]
+    pub radial_distortion: [f64; 6],
+    #[serde(default)]
+    pub tangential_distortion: [f64; 2],
+    #[serde(default)]
+    pub thin_prism_distortion: [f64; 4],
+}
+
+fn rz(a: f64) -> Matrix3<f64> {
+    let (s, c) = a.sin_cos();
+    Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
+}
+
+fn rx(t: f64) -> Matrix3<f64> {
+    let (s, c) = t.sin_cos();
+    Matrix3::new(1.0, 0.0, 0.0, 0.0, c, -s, 0.0, s, c)
+}
+
+/// World -> camera rotation from SoccerNet angles in degrees.
+pub fn rotation_from_angles(pan_deg: f64, tilt_deg: f64, roll_deg: f64) -> Matrix3<f64> {
+    (rz(pan_deg.to_radians()) * rx(tilt_deg.to_radians()) * rz(roll_deg.to_radians())).transpose()
+}
+
+impl Camera {
+    /// A distortion-free camera whose `rotation_matrix` agrees with its angles.
+    pub fn with_angles(
+        pan_degrees: f64,
+        tilt_degrees: f64,
+        roll_degrees: f64,
+        focal_px: f64,
+        principal_point: [f64; 2],
+        position_meters: [f64; 3],
+    ) -> Self {
+        let r = rotation_from_angles(pan_degrees, tilt_degrees, roll_degrees);
+        Camera {
+            pan_degrees,
+            tilt_degrees,
+            roll_degrees,
+            x_focal_length: focal_px,
+            y_focal_length: focal_px,
+            principal_point,
+            position_meters,
+            rotation_matrix: [
+                [r[(0, 0)], r[(0, 1)], r[(0, 2)]],
+                [r[(1, 0)], r[(1, 1)], r[(1, 2)]],
+                [r[(2, 0)], r[(2, 1)], r[(2, 2)]],
+            ],
+            radial_distortion: [0.0; 6],
+            tangential_distortion: [0.0; 2],
+            thin_prism_distortion: [0.0; 4],
+        }
+    }
+
+    /// Checks that every parameter is finite and the focal lengths positive.
+    pub fn validate(&self) -> Result<(), CameraError> {
+        let scalars = [
+            ("pan_degrees", self.pan_degrees),
+            ("tilt_degrees", self.tilt_degrees),
+            ("roll_degrees", self.roll_degrees),
+            ("x_focal_length", self.x_focal_length),
+            ("y_focal_length", self.y_focal_length),
+        ];
+        for (field, v) in scalars {
+            if !v.is_finite() {
+                return Err(CameraError::NonFinite { field });
+            }
+        }
+        let arrays: [(&'static str, &[f64]); 5] = [
+            ("principal_point", &self.principal_point),
+            ("position_meters", &self.position_meters),
+            ("radial_distortion", &self.radial_distortion),
+            ("tangential_distortion", &self.tangential_distortion),
+            ("thin_prism_distortion", &self.thin_prism_distortion),
+        ];
+        for (field, vs) in arrays {
+            if vs.iter().any(|v| !v.is_finite()) {
+                return Err(CameraError::NonFinite { field });
+            }
+        }
+        for f in [self.x_focal_length, self.y_focal_length] {
+            if f <= 0.0 {
+                return Err(CameraError::BadFocal { value: f });
+            }
+        }
+        Ok(())
+    }
+
+    /// World -> camera rotation rebuilt from the angles.
+    pub fn rotation(&self) -> Matrix3<f64> {
+        rotation_from_angles(self.pan_degrees, self.tilt_degrees, self.roll_degrees)
+    }
+
+    /// Intrinsic matrix K.
+    pub fn intrinsics(&self) -> Matrix3<f64> {
+        Matrix3::new(
+            self.x_focal_length,
+            0.0,
+            self.principal_point[0],
+            0.0,
+            self.y_focal_length,
+            self.principal_point[1],
+            0.0,
+            0.0,
+            1.0,
+        )
+    }
+
+    fn has_distortion(&self) -> bool {
+        self.radial_distortion.iter().any(|v| *v != 0.0)
+            || self.tangential_distortion.iter().any(|v| *v != 0.0)
+            || self.thin_prism_distortion.iter().any(|v| *v != 0.0)
+    }
+
+    /// Pixel position of a world point, with lens distortion; `None` when the point's camera
+    /// depth is <= 1e-3 (behind or at the camera), as in the SoccerNet projection.
+    pub fn project(&self, p: WorldPoint) -> Option<ImagePoint> {
+        let c = Vector3::from(self.position_meters);
+        let cam = self.rotation() * (Vector3::new(p.x_m, p.y_m, p.z_m) - c);
+        if cam.z <= 1e-3 {
+            return None;
+        }
+        let (mut x, mut y) = (cam.x / cam.z, cam.y / cam.z);
+        if self.has_distortion() {
+            let [k1, k2, k3, k4, k5, k6] = self.radial_distortion;
+            let [p1, p2] = self.tangential_distortion;
+            let [s1, s2, s3, s4] = self.thin_prism_distortion;
+            let r2 = x * x + y * y;
+            let r4 = r2 * r2;
+            let r6 = r4 * r2;
+            let radial = (1.0 + k1 * r2 + k2 * r4 + k3 * r6) / (1.0 + k4 * r2 + k5 * r4 + k6 * r6);
+            let xd = x * radial + 2.0 * p1 * x * y + p2 * (r2 + 2.0 * x * x) + s1 * r2 + s2 * r4;
+            let yd = y * radial + 2.0 * p2 * x * y + p1 * (r2 + 2.0 * y * y) + s3 * r2 + s4 * r4;
+            x = xd;
+            y = yd;
+        }
+        Some(ImagePoint::new(
+            self.x_focal_length * x + self.principal_point[0],
+            self.y_focal_length * y + self.principal_point[1],
+        ))
+    }
+
+    /// The ground-plane (z = 0) homography pitch -> image, ignoring lens distortion:
+    /// H = K R [e1 e2 -C].
+    pub fn ground_homography(&self) -> Result<Homography, CameraError> {
+        self.validate()?;
+        let r = self.rotation();
+        let c = Vector3::from(self.position_meters);
+        let t = -(r * c);
+        let mut rt = Matrix3::zeros();
+        rt.set_column(0, &r.column(0));
+        rt.set_column(1, &r.column(1));
+        rt.set_column(2, &t);
+        Ok(Homography::from_pitch_to_image(self.intrinsics() * rt)?)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geom::PitchPoint;
+
+    fn main_camera() -> Camera {
+        // Looking from the main stand towards the far side and down.
+        Camera::with_angles(0.0, 70.0, 0.0, 1500.0, [960.0, 540.0], [0.0, 58.0, -16.0])
+    }
+
+    #[test]
+    fn rotation_matches_stored_matrix_and_is_orthonormal() {
+        let cam = main_camera();
+        let r = cam.rotation();
+        let should_be_identity = r * r.transpose();
+        assert!((should_be_identity - Matrix3::identity()).norm() < 1e-12);
+        for i in 0..3 {
+            for j in 0..3 {
+                assert_eq!(r[(i, j)], cam.rotation_matrix[i][j]);
+            }
+        }
+    }
+
+    #[test]
+    fn centre_spot_projects_below_principal_point_and_matches_homography() {
+        let cam = main_camera();
+        let spot = cam.project(WorldPoint::new(0.0, 0.0, 0.0)).unwrap();
+        assert!((spot.x_px - 960.0).abs() < 1e-9);
+        let h = cam.ground_homography().unwrap();
+        for (x, y) in [(0.0, 0.0), (-30.0, 10.0), (40.0, -30.0), (52.5, 34.0)] {
+            let a = cam.project(WorldPoint::new(x, y, 0.0)).unwrap();
+            let b = h.pitch_to_image(PitchPoint::new(x, y)).unwrap();
+            assert!((a.x_px - b.x_px).abs() < 1e-6 && (a.y_px - b.y_px).abs() < 1e-6);
+        }
+        // A crossbar is above the ground: it projects higher (smaller y) than its goal line.
+        let bar = cam.project(WorldPoint::new(52.5, 0.0, -2.44)).unwrap();
+        let line = cam.project(WorldPoint::new(52.5, 0.0, 0.0)).unwrap();
+        assert!(bar.y_px < line.y_px);
+    }
+
+    #[test]
+    fn points_behind_the_camera_are_not_projected() {
+        let cam = main_camera();
+        assert!(cam.project(WorldPoint::new(0.0, 80.0, 0.0)).is_none());
+    }
+
+    #[test]
+    fn invalid_parameters_are_rejected() {
+        let mut cam = main_camera();
+        cam.x_focal_length = -1.0;
+        assert!(matches!(cam.validate(), Err(CameraError::BadFocal { .. })));
+        let mut cam = main_camera();
+        cam.position_meters[2] = f64::NAN;
+        assert_eq!(
+            cam.validate(),
+            Err(CameraError::NonFinite {
+                field: "position_meters"
+            })
+        );
+    }
+}

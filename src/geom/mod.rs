@@ -1,0 +1,12 @@
+//! Geometry shared by every stage: image boxes, pitch points, homographies and the SoccerNet
+//! camera model.
+
+mod boxes;
+mod camera;
+mod homography;
+mod points;
+
+pub use boxes::ImageBox;
+pub use camera::{Camera, CameraError};
+pub use homography::{Homography, HomographyError};
+pub use points::{ImagePoint, PitchBox, PitchPoint, WorldPoint};

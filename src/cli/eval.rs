@@ -1,0 +1,87 @@
+//! `gsr eval`: GS-HOTA of predictions in the official layout.
+
+use std::path::PathBuf;
+
+use clap::{Args, ValueEnum};
+
+use super::Failure;
+use gsr::dataset::{write_atomic, Split};
+use gsr::eval::{evaluate_dataset, report, EvalParams, EvalSpace};
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum SpaceArg {
+    /// GS-HOTA: pitch distance with the identity check.
+    Pitch,
+    /// Plain HOTA with box IoU on bbox_image, identity ignored.
+    Image,
+}
+
+#[derive(Args, Debug)]
+pub struct EvalArgs {
+    /// Ground-truth root holding <split>/SNGS-XXX/Labels-GameState.json.
+    #[arg(long)]
+    gt: PathBuf,
+    /// Prediction root holding SoccerNetGS-<split>/<tracker>/SNGS-XXX.json.
+    #[arg(long)]
+    pred: PathBuf,
+    /// Split: train, valid, test or challenge.
+    #[arg(long, default_value = "valid")]
+    split: String,
+    /// Tracker folder name (default: the only one there).
+    #[arg(long)]
+    tracker: Option<String>,
+    /// Comma-separated sequence names (default: every sequence of the split).
+    #[arg(long, value_delimiter = ',')]
+    seqs: Option<Vec<String>>,
+    /// Distance tolerance in metres: the similarity is 0.05 at this distance.
+    #[arg(long, default_value_t = 5.0)]
+    tau: f64,
+    /// Do not compare roles.
+    #[arg(long)]
+    no_roles: bool,
+    /// Do not compare teams.
+    #[arg(long)]
+    no_teams: bool,
+    /// Do not compare jersey numbers.
+    #[arg(long)]
+    no_jerseys: bool,
+    /// Similarity space.
+    #[arg(long, value_enum, default_value = "pitch")]
+    space: SpaceArg,
+    /// Also write every figure at full precision to this JSON file.
+    #[arg(long)]
+    json: Option<PathBuf>,
+}
+
+pub fn run(a: EvalArgs) -> Result<(), Failure> {
+    let split: Split = a
+        .split
+        .parse()
+        .map_err(|e: String| Failure::Input(anyhow::anyhow!(e)))?;
+    let params = EvalParams {
+        tau_m: a.tau,
+        use_roles: !a.no_roles,
+        use_teams: !a.no_teams,
+        use_jerseys: !a.no_jerseys,
+        space: match a.space {
+            SpaceArg::Pitch => EvalSpace::Pitch,
+            SpaceArg::Image => EvalSpace::Image,
+        },
+    };
+    let rep = evaluate_dataset(
+        &a.gt,
+        &a.pred,
+        split,
+        a.tracker.as_deref(),
+        a.seqs.as_deref(),
+        &params,
+    )
+    .map_err(|e| Failure::Input(e.into()))?;
+    print!("{}", report::table(&rep));
+    if let Some(path) = &a.json {
+        let text = serde_json::to_string_pretty(&report::report_json(&rep))
+            .map_err(|e| Failure::Internal(e.into()))?;
+        write_atomic(path, text.as_bytes()).map_err(|e| Failure::Internal(e.into()))?;
+    }
+    Ok(())
+}

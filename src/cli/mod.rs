@@ -1,0 +1,70 @@
+//! The `gsr` commands, one file each.
+
+mod eval;
+mod gen_eval_cases;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// Game State Reconstruction for broadcast football video, classical computer vision only.
+#[derive(Parser, Debug)]
+#[command(name = "gsr", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Score predictions against SoccerNet-GSR ground truth with GS-HOTA (official semantics).
+    Eval(eval::EvalArgs),
+    /// Write random ground-truth / prediction cases for cross-checking evaluators.
+    GenEvalCases(gen_eval_cases::GenArgs),
+}
+
+/// A failure, with the exit code it maps to.
+pub enum Failure {
+    /// Bad input (missing or malformed files, bad arguments): exit code 2.
+    Input(anyhow::Error),
+    /// Anything else: exit code 1.
+    Internal(anyhow::Error),
+}
+
+pub fn run() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            let code = if e.use_stderr() { 2 } else { 0 };
+            let _ = e.print();
+            return ExitCode::from(code);
+        }
+    };
+    let result = match cli.command {
+        Command::Eval(a) => eval::run(a),
+        Command::GenEvalCases(a) => gen_eval_cases::run(a),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(Failure::Input(e)) => {
+            eprintln!("gsr: error: {}", one_line(&e));
+            ExitCode::from(2)
+        }
+        Err(Failure::Internal(e)) => {
+            eprintln!("gsr: error: {}", one_line(&e));
+            ExitCode::from(1)
+        }
+    }
+}
+
+/// The error and its causes on one line.
+fn one_line(e: &anyhow::Error) -> String {
+    let mut parts: Vec<String> = Vec::new();
+    for cause in e.chain() {
+        let s = cause.to_string();
+        if !parts.iter().any(|p| p.contains(&s)) {
+            parts.push(s);
+        }
+    }
+    parts.join(": ").replace('\n', " ")
+}

@@ -2,6 +2,7 @@
 """Cross-check `gsr eval` against the official evaluator (sn-trackeval 0.4.0) on generated cases.
 
 Usage: xcheck_official.py GSR_BINARY CASES_DIR [--tolerance 1e-6]
+       xcheck_official.py --official-only CASE_DIR
 
 For every CASES_DIR/case-*/ (written by `gsr gen-eval-cases`), runs the official SoccerNetGS
 dataset + HOTA metric in this process and `gsr eval --json` as a subprocess with the same
@@ -98,7 +99,19 @@ def compare(label, ours, theirs, tol, problems):
     return worst
 
 
+def official_only(case_dir):
+    """Evaluate one case with the official evaluator alone (used for timing)."""
+    case_dir = pathlib.Path(case_dir)
+    cfg = json.loads((case_dir / "case.json").read_text())
+    with tempfile.TemporaryDirectory() as tmp:
+        res = official(case_dir, cfg, pathlib.Path(tmp))
+    print(f"official GS-HOTA {100.0 * float(np.mean(res['combined']['HOTA'])):.4f}")
+    return 0
+
+
 def main():
+    if len(sys.argv) == 3 and sys.argv[1] == "--official-only":
+        return official_only(sys.argv[2])
     ap = argparse.ArgumentParser()
     ap.add_argument("gsr")
     ap.add_argument("cases")

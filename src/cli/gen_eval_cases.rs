@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use clap::Args;
 
 use super::Failure;
-use gsr::synth::eval_cases::{generate_case, write_case, EvalCaseParams};
+use gsr::synth::eval_cases::{benchmark_case, generate_case, write_case, EvalCaseParams};
 
 #[derive(Args, Debug)]
 pub struct GenArgs {
@@ -28,6 +28,10 @@ pub struct GenArgs {
     /// Most sequences per case.
     #[arg(long, default_value_t = 3)]
     max_sequences: usize,
+    /// Write one benchmark-sized case instead (OUT/case-0000): SEQUENCES sequences of FRAMES
+    /// frames, all scored, ATHLETES athletes throughout, typical tracker errors.
+    #[arg(long, num_args = 3, value_names = ["FRAMES", "ATHLETES", "SEQUENCES"])]
+    benchmark: Option<Vec<u32>>,
 }
 
 pub fn run(a: GenArgs) -> Result<(), Failure> {
@@ -35,6 +39,18 @@ pub fn run(a: GenArgs) -> Result<(), Failure> {
         return Err(Failure::Input(anyhow::anyhow!(
             "--max-frames and --max-sequences must be at least 1"
         )));
+    }
+    if let Some(b) = &a.benchmark {
+        let case = benchmark_case(a.seed, b[0], b[1] as usize, b[2] as usize);
+        write_case(&a.out.join("case-0000"), &case).map_err(|e| Failure::Internal(e.into()))?;
+        println!(
+            "wrote {} sequence(s) of {} frames with {} athletes to {}",
+            b[2],
+            b[0],
+            b[1],
+            a.out.display()
+        );
+        return Ok(());
     }
     let params = EvalCaseParams {
         max_sequences: a.max_sequences,

@@ -4,8 +4,7 @@ use std::fs;
 use std::io::Write;
 use std::path::Path;
 
-use serde::de::DeserializeOwned;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::DatasetError;
 
@@ -14,52 +13,79 @@ pub(crate) fn read_bytes(file: &Path) -> Result<Vec<u8>, DatasetError> {
     fs::read(file).map_err(|e| DatasetError::io(file, e))
 }
 
-/// Deserialises a whole JSON document; errors carry the JSON path and line/column.
-pub(crate) fn parse_document<T: DeserializeOwned>(
+/// Deserialises a whole JSON document. The fast path parses without path tracking; only when
+/// it fails is the document parsed again with path tracking, to name the JSON path and
+/// line/column in the error.
+pub(crate) fn parse_document<'a, T: Deserialize<'a>>(
     file: &Path,
-    bytes: &[u8],
+    bytes: &'a [u8],
 ) -> Result<T, DatasetError> {
-    let mut de = serde_json::Deserializer::from_slice(bytes);
-    let value: T = serde_path_to_error::deserialize(&mut de).map_err(|e| {
-        let path = e.path().to_string();
-        DatasetError::Json {
-            file: file.to_path_buf(),
-            path: if path == "." {
-                "(document)".into()
-            } else {
-                path
-            },
-            message: e.into_inner().to_string(),
+    match serde_json::from_slice(bytes) {
+        Ok(v) => Ok(v),
+        Err(fast_err) => {
+            let mut de = serde_json::Deserializer::from_slice(bytes);
+            let err = match serde_path_to_error::deserialize::<_, T>(&mut de) {
+                Err(e) => {
+                    let path = e.path().to_string();
+                    DatasetError::Json {
+                        file: file.to_path_buf(),
+                        path: if path == "." {
+                            "(document)".into()
+                        } else {
+                            path
+                        },
+                        message: e.into_inner().to_string(),
+                    }
+                }
+                // Parsed with paths but not without: trailing characters after the document.
+                Ok(_) => DatasetError::Json {
+                    file: file.to_path_buf(),
+                    path: "(document)".into(),
+                    message: fast_err.to_string(),
+                },
+            };
+            Err(err)
         }
-    })?;
-    de.end().map_err(|e| DatasetError::Json {
-        file: file.to_path_buf(),
-        path: "(document)".into(),
-        message: e.to_string(),
-    })?;
-    Ok(value)
+    }
 }
 
-/// Deserialises one JSON fragment found at `prefix` inside `file`.
-pub(crate) fn parse_fragment<T: DeserializeOwned>(
+/// Deserialises one JSON fragment found at `prefix` inside `file`, with the same fast path.
+pub(crate) fn parse_fragment<'a, T: Deserialize<'a>>(
     file: &Path,
     prefix: &str,
-    text: &str,
+    text: &'a str,
 ) -> Result<T, DatasetError> {
+    match serde_json::from_str(text) {
+        Ok(v) => Ok(v),
+        Err(fast_err) => Err(fragment_error::<T>(file, prefix, text, fast_err)),
+    }
+}
+
+/// The error of a fragment that failed to parse, with its JSON path.
+pub(crate) fn fragment_error<'a, T: Deserialize<'a>>(
+    file: &Path,
+    prefix: &str,
+    text: &'a str,
+    fast_err: serde_json::Error,
+) -> DatasetError {
     let mut de = serde_json::Deserializer::from_str(text);
-    serde_path_to_error::deserialize(&mut de).map_err(|e| {
-        let inner_path = e.path().to_string();
-        let path = if inner_path == "." {
-            prefix.to_string()
-        } else {
-            format!("{prefix}.{inner_path}")
-        };
-        DatasetError::Json {
-            file: file.to_path_buf(),
-            path,
-            message: strip_position(&e.into_inner().to_string()),
+    let (path, message) = match serde_path_to_error::deserialize::<_, T>(&mut de) {
+        Err(e) => {
+            let inner_path = e.path().to_string();
+            let path = if inner_path == "." {
+                prefix.to_string()
+            } else {
+                format!("{prefix}.{inner_path}")
+            };
+            (path, e.into_inner().to_string())
         }
-    })
+        Ok(_) => (prefix.to_string(), fast_err.to_string()),
+    };
+    DatasetError::Json {
+        file: file.to_path_buf(),
+        path,
+        message: strip_position(&message),
+    }
 }
 
 /// serde_json appends " at line L column C"; inside a fragment those numbers would mislead.

@@ -1,16 +1,19 @@
 //! `Labels-GameState.json`: the ground truth of one sequence.
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, HashSet};
 use std::path::Path;
 
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use serde_json::value::RawValue;
 
 use super::json::{parse_document, parse_fragment, read_bytes, write_json};
-use super::records::{NormalizedPoint, PersonRecord};
+use super::records::{
+    BboxImage, BboxPitch, JsonScalar, NormalizedPoint, PersonRecord, RecordAttributes,
+};
 use super::DatasetError;
 use crate::geom::Camera;
-use crate::pitch::PitchClass;
+use crate::pitch::{PitchClass, UnknownPitchClass};
 use crate::state::Role;
 
 fn default_im_dir() -> String {
@@ -78,18 +81,18 @@ pub struct Category {
 /// polylines of normalised image points.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PitchAnnotation {
-    pub id: Option<serde_json::Value>,
+    pub id: Option<JsonScalar>,
     pub image_id: String,
-    pub category_id: serde_json::Value,
+    pub category_id: JsonScalar,
     pub lines: BTreeMap<PitchClass, Vec<NormalizedPoint>>,
 }
 
 /// A camera annotation (supercategory "camera", category 6).
 #[derive(Debug, Clone, PartialEq)]
 pub struct CameraAnnotation {
-    pub id: Option<serde_json::Value>,
+    pub id: Option<JsonScalar>,
     pub image_id: String,
-    pub category_id: serde_json::Value,
+    pub category_id: JsonScalar,
     pub parameters: Camera,
 }
 
@@ -106,11 +109,45 @@ pub struct Labels {
 }
 
 #[derive(Deserialize)]
-struct RawLabels {
+struct RawLabels<'a> {
     info: SequenceInfo,
     images: Vec<ImageInfo>,
     categories: Vec<Category>,
-    annotations: Vec<Box<RawValue>>,
+    #[serde(borrow)]
+    annotations: Vec<&'a RawValue>,
+}
+
+/// Every annotation kind in one struct, for the single-pass fast path.
+#[derive(Deserialize)]
+struct FastAnnotation {
+    supercategory: String,
+    #[serde(default)]
+    id: Option<JsonScalar>,
+    image_id: String,
+    #[serde(default)]
+    track_id: Option<u64>,
+    #[serde(default)]
+    category_id: Option<JsonScalar>,
+    #[serde(default)]
+    attributes: Option<RecordAttributes>,
+    #[serde(default)]
+    bbox_image: Option<BboxImage>,
+    #[serde(default)]
+    bbox_pitch: Option<BboxPitch>,
+    #[serde(default)]
+    confidence: Option<f64>,
+    #[serde(default)]
+    lines: Option<BTreeMap<String, Vec<NormalizedPoint>>>,
+    #[serde(default)]
+    parameters: Option<Camera>,
+}
+
+#[derive(Deserialize)]
+struct FastLabels {
+    info: SequenceInfo,
+    images: Vec<ImageInfo>,
+    categories: Vec<Category>,
+    annotations: Vec<FastAnnotation>,
 }
 
 #[derive(Deserialize)]
@@ -121,18 +158,18 @@ struct Supercategory {
 #[derive(Deserialize)]
 struct RawPitch {
     #[serde(default)]
-    id: Option<serde_json::Value>,
+    id: Option<JsonScalar>,
     image_id: String,
-    category_id: serde_json::Value,
+    category_id: JsonScalar,
     lines: BTreeMap<String, Vec<NormalizedPoint>>,
 }
 
 #[derive(Deserialize)]
 struct RawCamera {
     #[serde(default)]
-    id: Option<serde_json::Value>,
+    id: Option<JsonScalar>,
     image_id: String,
-    category_id: serde_json::Value,
+    category_id: JsonScalar,
     parameters: Camera,
 }
 
@@ -155,11 +192,76 @@ pub(crate) fn supercategory_of(
 /// image ids that are not integers, and a null `bbox_pitch` on a scored frame.
 pub fn read_labels(file: &Path) -> Result<Labels, DatasetError> {
     let bytes = read_bytes(file)?;
-    let raw: RawLabels = parse_document(file, &bytes)?;
+    if let Some(labels) = read_labels_fast(file, &bytes) {
+        return Ok(labels);
+    }
+    read_labels_careful(file, &bytes)
+}
 
-    let mut scored = std::collections::HashSet::new();
-    let mut seen = std::collections::HashSet::new();
-    for (i, img) in raw.images.iter().enumerate() {
+/// Fast path: one typed pass over the whole file. `None` when anything is unusual; the careful
+/// path then decides (and words the error).
+fn read_labels_fast(file: &Path, bytes: &[u8]) -> Option<Labels> {
+    let raw: FastLabels = serde_json::from_slice(bytes).ok()?;
+    let scored = check_images(file, &raw.images).ok()?;
+    let mut persons = Vec::with_capacity(raw.annotations.len());
+    let mut pitches = Vec::new();
+    let mut cameras = Vec::new();
+    for (i, a) in raw.annotations.into_iter().enumerate() {
+        match a.supercategory.as_str() {
+            "object" => {
+                let p = PersonRecord {
+                    id: a.id,
+                    image_id: a.image_id,
+                    track_id: a.track_id?,
+                    supercategory: a.supercategory,
+                    category_id: a.category_id?,
+                    attributes: a.attributes?,
+                    bbox_image: a.bbox_image,
+                    bbox_pitch: a.bbox_pitch,
+                    confidence: a.confidence,
+                };
+                check_person(file, i, &p, &scored).ok()?;
+                persons.push(p);
+            }
+            "pitch" => {
+                let mut lines = BTreeMap::new();
+                for (name, pts) in a.lines? {
+                    lines.insert(name.parse::<PitchClass>().ok()?, pts);
+                }
+                pitches.push(PitchAnnotation {
+                    id: a.id,
+                    image_id: a.image_id,
+                    category_id: a.category_id?,
+                    lines,
+                });
+            }
+            "camera" => cameras.push(CameraAnnotation {
+                id: a.id,
+                image_id: a.image_id,
+                category_id: a.category_id?,
+                parameters: a.parameters?,
+            }),
+            _ => return None,
+        }
+    }
+    Some(Labels {
+        info: raw.info,
+        images: raw.images,
+        categories: raw.categories,
+        persons,
+        pitches,
+        cameras,
+    })
+}
+
+/// Image ids unique and integer; returns the scored ones.
+fn check_images<'a>(
+    file: &Path,
+    images: &'a [ImageInfo],
+) -> Result<HashSet<&'a str>, DatasetError> {
+    let mut scored = HashSet::new();
+    let mut seen = HashSet::new();
+    for (i, img) in images.iter().enumerate() {
         if !seen.insert(img.image_id.as_str()) {
             return Err(DatasetError::invalid(
                 file,
@@ -178,83 +280,31 @@ pub fn read_labels(file: &Path) -> Result<Labels, DatasetError> {
             scored.insert(img.image_id.as_str());
         }
     }
+    Ok(scored)
+}
 
-    let mut persons = Vec::new();
+/// Careful path: annotation by annotation (in parallel), every error with its JSON path.
+fn read_labels_careful(file: &Path, bytes: &[u8]) -> Result<Labels, DatasetError> {
+    let raw: RawLabels = parse_document(file, bytes)?;
+    let scored = check_images(file, &raw.images)?;
+
+    let parsed: Vec<Result<Annotation, DatasetError>> = raw
+        .annotations
+        .par_iter()
+        .enumerate()
+        .map(|(i, ann)| parse_annotation(file, i, ann))
+        .collect();
+    let mut persons = Vec::with_capacity(parsed.len());
     let mut pitches = Vec::new();
     let mut cameras = Vec::new();
-    for (i, ann) in raw.annotations.iter().enumerate() {
-        let path = format!("annotations[{i}]");
-        match supercategory_of(file, &path, ann)?.as_str() {
-            "object" => {
-                let p: PersonRecord = parse_fragment(file, &path, ann.get())?;
-                if p.id.is_none() {
-                    return Err(DatasetError::invalid(
-                        file,
-                        format!("{path}.id"),
-                        "missing field",
-                    ));
-                }
-                if p.bbox_image.is_none() {
-                    return Err(DatasetError::invalid(
-                        file,
-                        format!("{path}.bbox_image"),
-                        "missing or null",
-                    ));
-                }
-                if p.attributes.role != Role::Ball && scored.contains(p.image_id.as_str()) {
-                    match &p.bbox_pitch {
-                        None => {
-                            return Err(DatasetError::invalid(
-                                file,
-                                format!("{path}.bbox_pitch"),
-                                format!("null on scored image {}", p.image_id),
-                            ))
-                        }
-                        Some(b) if !b.is_finite() => {
-                            return Err(DatasetError::invalid(
-                                file,
-                                format!("{path}.bbox_pitch"),
-                                "not finite",
-                            ))
-                        }
-                        _ => {}
-                    }
-                }
+    for (i, ann) in parsed.into_iter().enumerate() {
+        match ann? {
+            Annotation::Person(p) => {
+                check_person(file, i, &p, &scored)?;
                 persons.push(p);
             }
-            "pitch" => {
-                let p: RawPitch = parse_fragment(file, &path, ann.get())?;
-                let mut lines = BTreeMap::new();
-                for (name, pts) in p.lines {
-                    let class: PitchClass =
-                        name.parse().map_err(|e: crate::pitch::UnknownPitchClass| {
-                            DatasetError::invalid(file, format!("{path}.lines"), e.to_string())
-                        })?;
-                    lines.insert(class, pts);
-                }
-                pitches.push(PitchAnnotation {
-                    id: p.id,
-                    image_id: p.image_id,
-                    category_id: p.category_id,
-                    lines,
-                });
-            }
-            "camera" => {
-                let c: RawCamera = parse_fragment(file, &path, ann.get())?;
-                cameras.push(CameraAnnotation {
-                    id: c.id,
-                    image_id: c.image_id,
-                    category_id: c.category_id,
-                    parameters: c.parameters,
-                });
-            }
-            other => {
-                return Err(DatasetError::invalid(
-                    file,
-                    format!("{path}.supercategory"),
-                    format!("unknown supercategory {other:?} (expected object, pitch or camera)"),
-                ))
-            }
+            Annotation::Pitch(p) => pitches.push(p),
+            Annotation::Camera(c) => cameras.push(c),
         }
     }
 
@@ -268,6 +318,100 @@ pub fn read_labels(file: &Path) -> Result<Labels, DatasetError> {
     })
 }
 
+enum Annotation {
+    Person(PersonRecord),
+    Pitch(PitchAnnotation),
+    Camera(CameraAnnotation),
+}
+
+/// Parses `annotations[i]`. Nearly all annotations are persons, so that parse is tried first;
+/// the supercategory decides otherwise (and words the error).
+fn parse_annotation(file: &Path, i: usize, ann: &RawValue) -> Result<Annotation, DatasetError> {
+    if let Ok(p) = serde_json::from_str::<PersonRecord>(ann.get()) {
+        if p.supercategory == "object" {
+            return Ok(Annotation::Person(p));
+        }
+    }
+    let path = format!("annotations[{i}]");
+    match supercategory_of(file, &path, ann)?.as_str() {
+        "object" => Ok(Annotation::Person(parse_fragment(file, &path, ann.get())?)),
+        "pitch" => {
+            let p: RawPitch = parse_fragment(file, &path, ann.get())?;
+            let mut lines = BTreeMap::new();
+            for (name, pts) in p.lines {
+                let class: PitchClass = name.parse().map_err(|e: UnknownPitchClass| {
+                    DatasetError::invalid(file, format!("{path}.lines"), e.to_string())
+                })?;
+                lines.insert(class, pts);
+            }
+            Ok(Annotation::Pitch(PitchAnnotation {
+                id: p.id,
+                image_id: p.image_id,
+                category_id: p.category_id,
+                lines,
+            }))
+        }
+        "camera" => {
+            let c: RawCamera = parse_fragment(file, &path, ann.get())?;
+            Ok(Annotation::Camera(CameraAnnotation {
+                id: c.id,
+                image_id: c.image_id,
+                category_id: c.category_id,
+                parameters: c.parameters,
+            }))
+        }
+        other => Err(DatasetError::invalid(
+            file,
+            format!("{path}.supercategory"),
+            format!("unknown supercategory {other:?} (expected object, pitch or camera)"),
+        )),
+    }
+}
+
+/// What a ground-truth person annotation needs beyond its JSON shape.
+fn check_person(
+    file: &Path,
+    i: usize,
+    p: &PersonRecord,
+    scored: &HashSet<&str>,
+) -> Result<(), DatasetError> {
+    let path = format!("annotations[{i}]");
+    if p.id.is_none() {
+        return Err(DatasetError::invalid(
+            file,
+            format!("{path}.id"),
+            "missing field",
+        ));
+    }
+    if p.bbox_image.is_none() {
+        return Err(DatasetError::invalid(
+            file,
+            format!("{path}.bbox_image"),
+            "missing or null",
+        ));
+    }
+    if p.attributes.role != Role::Ball && scored.contains(p.image_id.as_str()) {
+        match &p.bbox_pitch {
+            None => {
+                return Err(DatasetError::invalid(
+                    file,
+                    format!("{path}.bbox_pitch"),
+                    format!("null on scored image {}", p.image_id),
+                ))
+            }
+            Some(b) if !b.is_finite() => {
+                return Err(DatasetError::invalid(
+                    file,
+                    format!("{path}.bbox_pitch"),
+                    "not finite",
+                ))
+            }
+            _ => {}
+        }
+    }
+    Ok(())
+}
+
 /// The integer the official evaluator sorts frames by: the image id after its last '_'.
 pub fn frame_order_key(image_id: &str) -> Option<u64> {
     image_id.rsplit('_').next()?.parse().ok()
@@ -276,20 +420,20 @@ pub fn frame_order_key(image_id: &str) -> Option<u64> {
 #[derive(Serialize)]
 struct LinesOut<'a> {
     #[serde(skip_serializing_if = "Option::is_none")]
-    id: &'a Option<serde_json::Value>,
+    id: &'a Option<JsonScalar>,
     image_id: &'a str,
     supercategory: &'static str,
-    category_id: &'a serde_json::Value,
+    category_id: &'a JsonScalar,
     lines: BTreeMap<&'static str, &'a Vec<NormalizedPoint>>,
 }
 
 #[derive(Serialize)]
 struct CameraOut<'a> {
     #[serde(skip_serializing_if = "Option::is_none")]
-    id: &'a Option<serde_json::Value>,
+    id: &'a Option<JsonScalar>,
     image_id: &'a str,
     supercategory: &'static str,
-    category_id: &'a serde_json::Value,
+    category_id: &'a JsonScalar,
     parameters: &'a Camera,
 }
 

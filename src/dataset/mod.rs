@@ -20,5 +20,7 @@ pub use labels::{
     PitchAnnotation, SequenceInfo,
 };
 pub use predictions::{read_predictions, write_predictions, Predictions};
-pub use records::{BboxImage, BboxPitch, NormalizedPoint, PersonRecord, RecordAttributes};
+pub use records::{
+    BboxImage, BboxPitch, JsonScalar, NormalizedPoint, PersonRecord, RecordAttributes,
+};
 pub use root::{prediction_path, sequence_dirs, SequenceDir, LABELS_FILE};

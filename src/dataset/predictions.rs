@@ -3,6 +3,7 @@
 use std::collections::HashSet;
 use std::path::Path;
 
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use serde_json::value::RawValue;
 
@@ -22,8 +23,14 @@ pub struct Predictions {
 }
 
 #[derive(Deserialize)]
-struct RawPredictions {
-    predictions: Vec<Box<RawValue>>,
+struct RawPredictions<'a> {
+    #[serde(borrow)]
+    predictions: Vec<&'a RawValue>,
+}
+
+#[derive(Deserialize)]
+struct TypedPredictions {
+    predictions: Vec<PersonRecord>,
 }
 
 #[derive(Serialize)]
@@ -36,28 +43,64 @@ struct PredictionsOut<'a> {
 /// boxes are optional here (the evaluator checks the one it needs on the frames it scores).
 pub fn read_predictions(file: &Path) -> Result<Predictions, DatasetError> {
     let bytes = read_bytes(file)?;
+    // Fast path: one typed pass, valid when every entry is a well-formed object prediction.
+    if let Ok(fast) = serde_json::from_slice::<TypedPredictions>(&bytes) {
+        let clean = fast
+            .predictions
+            .iter()
+            .all(|r| r.supercategory == "object" && r.confidence.is_none_or(|c| c.is_finite()));
+        if clean {
+            return Ok(Predictions {
+                records: fast.predictions,
+                skipped_non_object: 0,
+            });
+        }
+    }
+    // Careful path: entry by entry, skipping other supercategories and naming errors.
     let raw: RawPredictions = parse_document(file, &bytes)?;
+    let parsed: Vec<Result<Option<PersonRecord>, DatasetError>> = raw
+        .predictions
+        .par_iter()
+        .enumerate()
+        .map(|(i, p)| parse_prediction(file, i, p))
+        .collect();
     let mut out = Predictions::default();
-    out.records.reserve(raw.predictions.len());
-    for (i, p) in raw.predictions.iter().enumerate() {
-        let path = format!("predictions[{i}]");
-        if supercategory_of(file, &path, p)? != "object" {
-            out.skipped_non_object += 1;
-            continue;
+    out.records.reserve(parsed.len());
+    for rec in parsed {
+        match rec? {
+            Some(r) => out.records.push(r),
+            None => out.skipped_non_object += 1,
         }
-        let rec: PersonRecord = parse_fragment(file, &path, p.get())?;
-        if let Some(c) = rec.confidence {
-            if !c.is_finite() {
-                return Err(DatasetError::invalid(
-                    file,
-                    format!("{path}.confidence"),
-                    "not finite",
-                ));
-            }
-        }
-        out.records.push(rec);
     }
     Ok(out)
+}
+
+/// `predictions[i]`: the record, or `None` for another supercategory.
+fn parse_prediction(
+    file: &Path,
+    i: usize,
+    p: &RawValue,
+) -> Result<Option<PersonRecord>, DatasetError> {
+    let rec = match serde_json::from_str::<PersonRecord>(p.get()) {
+        Ok(r) if r.supercategory == "object" => r,
+        _ => {
+            let path = format!("predictions[{i}]");
+            if supercategory_of(file, &path, p)? != "object" {
+                return Ok(None);
+            }
+            parse_fragment(file, &path, p.get())?
+        }
+    };
+    if let Some(c) = rec.confidence {
+        if !c.is_finite() {
+            return Err(DatasetError::invalid(
+                file,
+                format!("predictions[{i}].confidence"),
+                "not finite",
+            ));
+        }
+    }
+    Ok(Some(rec))
 }
 
 /// Writes a prediction file atomically, after checking what the official evaluator needs:

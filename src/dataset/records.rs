@@ -82,12 +82,25 @@ impl BboxPitch {
     }
 }
 
-/// `attributes`: all three keys must be present; team and jersey may be null.
+/// `attributes`: all three keys must be present (the official evaluator reads each one);
+/// team and jersey may be null.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub struct RecordAttributes {
     pub role: Role,
+    #[serde(deserialize_with = "required_nullable")]
     pub team: Option<Team>,
+    #[serde(deserialize_with = "required_nullable")]
     pub jersey: Option<JerseyNumber>,
+}
+
+/// An `Option` field whose key must be present (serde treats a missing `Option` as `None`
+/// unless the field has its own deserialiser).
+fn required_nullable<'de, D, T>(d: D) -> Result<Option<T>, D::Error>
+where
+    D: serde::Deserializer<'de>,
+    T: Deserialize<'de>,
+{
+    Option::<T>::deserialize(d)
 }
 
 /// A normalised image point of a pitch-line annotation (x, y in [0, 1] of width, height).
@@ -95,6 +108,67 @@ pub struct RecordAttributes {
 pub struct NormalizedPoint {
     pub x: f64,
     pub y: f64,
+}
+
+/// A JSON scalar kept as read: annotation ids (strings in the dataset) and `category_id`
+/// (which the evaluator requires but never reads, so any scalar is accepted).
+#[derive(Debug, Clone, PartialEq)]
+pub enum JsonScalar {
+    Text(String),
+    Integer(i64),
+    Float(f64),
+    Bool(bool),
+}
+
+impl From<u32> for JsonScalar {
+    fn from(v: u32) -> Self {
+        JsonScalar::Integer(v.into())
+    }
+}
+
+impl From<String> for JsonScalar {
+    fn from(v: String) -> Self {
+        JsonScalar::Text(v)
+    }
+}
+
+impl Serialize for JsonScalar {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        match self {
+            JsonScalar::Text(t) => s.serialize_str(t),
+            JsonScalar::Integer(i) => s.serialize_i64(*i),
+            JsonScalar::Float(f) => s.serialize_f64(*f),
+            JsonScalar::Bool(b) => s.serialize_bool(*b),
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for JsonScalar {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl serde::de::Visitor<'_> for V {
+            type Value = JsonScalar;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a string or a number")
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<JsonScalar, E> {
+                Ok(JsonScalar::Text(v.to_string()))
+            }
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<JsonScalar, E> {
+                Ok(JsonScalar::Integer(v))
+            }
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<JsonScalar, E> {
+                Ok(i64::try_from(v).map_or(JsonScalar::Float(v as f64), JsonScalar::Integer))
+            }
+            fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<JsonScalar, E> {
+                Ok(JsonScalar::Float(v))
+            }
+            fn visit_bool<E: serde::de::Error>(self, v: bool) -> Result<JsonScalar, E> {
+                Ok(JsonScalar::Bool(v))
+            }
+        }
+        d.deserialize_any(V)
+    }
 }
 
 fn object() -> String {
@@ -109,13 +183,13 @@ fn object() -> String {
 pub struct PersonRecord {
     /// Annotation id (a string in the dataset; any JSON value is kept as read).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub id: Option<serde_json::Value>,
+    pub id: Option<JsonScalar>,
     pub image_id: String,
     pub track_id: u64,
     #[serde(default = "object")]
     pub supercategory: String,
     /// Required by the evaluator, never read by it; kept as read.
-    pub category_id: serde_json::Value,
+    pub category_id: JsonScalar,
     pub attributes: RecordAttributes,
     #[serde(default)]
     pub bbox_image: Option<BboxImage>,
@@ -133,7 +207,7 @@ impl PersonRecord {
             image_id: image_id.to_string(),
             track_id: a.track_id,
             supercategory: object(),
-            category_id: serde_json::Value::from(a.attributes.role.category_id()),
+            category_id: JsonScalar::from(a.attributes.role.category_id()),
             attributes: RecordAttributes {
                 role: a.attributes.role,
                 team: a.attributes.team,

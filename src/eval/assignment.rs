@@ -15,12 +15,13 @@ pub fn max_weight_assignment(score: &[f64], rows: usize, cols: usize) -> Vec<(us
     } else {
         (rows, cols)
     };
-    let cost = |i: usize, j: usize| -> f64 {
-        if transposed {
-            -score[j * cols + i]
-        } else {
-            -score[i * cols + j]
-        }
+    // Cost = -score, laid out n x m.
+    let cost: Vec<f64> = if transposed {
+        (0..n)
+            .flat_map(|i| (0..m).map(move |j| -score[j * cols + i]))
+            .collect()
+    } else {
+        score.iter().map(|s| -s).collect()
     };
     // 1-based arrays; index 0 is the virtual start column.
     let mut u = vec![0.0f64; n + 1];
@@ -39,11 +40,13 @@ pub fn max_weight_assignment(score: &[f64], rows: usize, cols: usize) -> Vec<(us
             let i0 = row_of_col[j0];
             let mut delta = f64::INFINITY;
             let mut j1 = 0usize;
+            let cost_row = &cost[(i0 - 1) * m..i0 * m];
+            let u_i0 = u[i0];
             for j in 1..=m {
                 if used[j] {
                     continue;
                 }
-                let reduced = cost(i0 - 1, j - 1) - u[i0] - v[j];
+                let reduced = cost_row[j - 1] - u_i0 - v[j];
                 if reduced < min_reduced[j] {
                     min_reduced[j] = reduced;
                     way[j] = j0;

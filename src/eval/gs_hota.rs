@@ -452,8 +452,11 @@ pub fn evaluate_dataset(
             if !pred_file.is_file() {
                 return Err(EvalError::MissingPredictions { file: pred_file });
             }
-            let labels = dataset::read_labels(&gt_file)?;
-            let preds = dataset::read_predictions(&pred_file)?;
+            let (labels, preds) = rayon::join(
+                || dataset::read_labels(&gt_file),
+                || dataset::read_predictions(&pred_file),
+            );
+            let (labels, preds) = (labels?, preds?);
             let (seq, counts) = build_sequence(
                 &labels, &preds, params, split, &d.name, &gt_file, &pred_file,
             )?;

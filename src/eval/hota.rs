@@ -108,19 +108,21 @@ pub fn eval_sequence(seq: &HotaSequence) -> HotaResult {
 
     let (ng, np) = (seq.num_gt_ids, seq.num_pred_ids);
     // Pass 1: soft matches accumulated into a global alignment score per (gt id, pred id).
-    let mut potential: HashMap<(usize, usize), f64> = HashMap::new();
+    let mut potential = PairMap::new(ng, np);
     let mut gt_count = vec![0.0f64; ng];
     let mut pred_count = vec![0.0f64; np];
+    let mut row_sum = Vec::new();
+    let mut col_sum = Vec::new();
     for f in &seq.frames {
         let (rows, cols) = (f.gt_ids.len(), f.pred_ids.len());
         let sim = &f.similarity;
-        let row_sum: Vec<f64> = (0..rows)
-            .map(|i| sim[i * cols..(i + 1) * cols].iter().sum())
-            .collect();
-        let mut col_sum = vec![0.0f64; cols];
+        row_sum.clear();
+        row_sum.extend((0..rows).map(|i| sim[i * cols..(i + 1) * cols].iter().sum::<f64>()));
+        col_sum.clear();
+        col_sum.resize(cols, 0.0);
         for i in 0..rows {
-            for j in 0..cols {
-                col_sum[j] += sim[i * cols + j];
+            for (c, s) in col_sum.iter_mut().zip(&sim[i * cols..(i + 1) * cols]) {
+                *c += s;
             }
         }
         for i in 0..rows {
@@ -128,7 +130,7 @@ pub fn eval_sequence(seq: &HotaSequence) -> HotaResult {
                 let s = sim[i * cols + j];
                 let denom = col_sum[j] + row_sum[i] - s;
                 if denom > eps && s != 0.0 {
-                    *potential.entry((f.gt_ids[i], f.pred_ids[j])).or_insert(0.0) += s / denom;
+                    *potential.entry(f.gt_ids[i], f.pred_ids[j]) += s / denom;
                 }
             }
         }
@@ -139,13 +141,17 @@ pub fn eval_sequence(seq: &HotaSequence) -> HotaResult {
             pred_count[p] += 1.0;
         }
     }
-    let global: HashMap<(usize, usize), f64> = potential
-        .iter()
-        .map(|(&(g, p), &v)| ((g, p), v / (gt_count[g] + pred_count[p] - v)))
-        .collect();
+    // Global alignment: potential / (gt count + pred count - potential), in place.
+    potential.for_each_mut(|g, p, v| *v /= gt_count[g] + pred_count[p] - *v);
+    let global = potential;
 
-    // Pass 2: one assignment per frame, then the per-alpha counts.
-    let mut matches: HashMap<(usize, usize), [f64; NUM_ALPHAS]> = HashMap::new();
+    // Pass 2: one assignment per frame. A match with similarity s counts as a true positive at
+    // every alpha with s >= alpha - eps: the first `k` alphas. Histograms over k are summed
+    // into per-alpha figures at the end.
+    let accepted = |s: f64| alphas.iter().take_while(|&&a| s >= a - eps).count();
+    let mut tp_hist = [0.0f64; NUM_ALPHAS + 1];
+    let mut loc_hist = [0.0f64; NUM_ALPHAS + 1];
+    let mut match_hist: HashMap<(usize, usize), [f64; NUM_ALPHAS + 1]> = HashMap::new();
     let mut score = Vec::new();
     for f in &seq.frames {
         let (rows, cols) = (f.gt_ids.len(), f.pred_ids.len());
@@ -164,42 +170,52 @@ pub fn eval_sequence(seq: &HotaSequence) -> HotaResult {
                 let g = if s == 0.0 {
                     0.0
                 } else {
-                    global
-                        .get(&(f.gt_ids[i], f.pred_ids[j]))
-                        .copied()
-                        .unwrap_or(0.0)
+                    global.get(f.gt_ids[i], f.pred_ids[j])
                 };
                 score.push(g * s);
             }
         }
-        let pairs = max_weight_assignment(&score, rows, cols);
-        for (a, &alpha) in alphas.iter().enumerate() {
-            let mut k = 0usize;
-            for &(i, j) in &pairs {
-                let s = f.similarity[i * cols + j];
-                if s >= alpha - eps {
-                    k += 1;
-                    res.loc_a[a] += s;
-                    matches
-                        .entry((f.gt_ids[i], f.pred_ids[j]))
-                        .or_insert([0.0; NUM_ALPHAS])[a] += 1.0;
-                }
+        for (i, j) in max_weight_assignment(&score, rows, cols) {
+            let s = f.similarity[i * cols + j];
+            let k = accepted(s);
+            tp_hist[k] += 1.0;
+            loc_hist[k] += s;
+            if k > 0 {
+                match_hist
+                    .entry((f.gt_ids[i], f.pred_ids[j]))
+                    .or_insert([0.0; NUM_ALPHAS + 1])[k] += 1.0;
             }
-            res.tp[a] += k as f64;
-            res.fn_[a] += (rows - k) as f64;
-            res.fp[a] += (cols - k) as f64;
         }
+        res.fn_.iter_mut().for_each(|x| *x += rows as f64);
+        res.fp.iter_mut().for_each(|x| *x += cols as f64);
+    }
+    // Matches accepted at alpha a are those with k > a.
+    let above = |hist: &[f64; NUM_ALPHAS + 1]| -> PerAlpha {
+        let mut out = [0.0; NUM_ALPHAS];
+        let mut acc = 0.0;
+        for a in (0..NUM_ALPHAS).rev() {
+            acc += hist[a + 1];
+            out[a] = acc;
+        }
+        out
+    };
+    res.tp = above(&tp_hist);
+    let loc_sum = above(&loc_hist);
+    for a in 0..NUM_ALPHAS {
+        res.fn_[a] -= res.tp[a];
+        res.fp[a] -= res.tp[a];
     }
 
     // Association: per matched id pair, then averaged over true positives.
     let mut ass_a = [0.0f64; NUM_ALPHAS];
     let mut ass_re = [0.0f64; NUM_ALPHAS];
     let mut ass_pr = [0.0f64; NUM_ALPHAS];
-    for (&(g, p), counts) in &matches {
+    for (&(g, p), hist) in &match_hist {
+        let counts = above(hist);
         for a in 0..NUM_ALPHAS {
             let m = counts[a];
             if m == 0.0 {
-                continue;
+                break;
             }
             ass_a[a] += m * (m / (gt_count[g] + pred_count[p] - m).max(1.0));
             ass_re[a] += m * (m / gt_count[g].max(1.0));
@@ -211,9 +227,60 @@ pub fn eval_sequence(seq: &HotaSequence) -> HotaResult {
         res.ass_a[a] = ass_a[a] / tp;
         res.ass_re[a] = ass_re[a] / tp;
         res.ass_pr[a] = ass_pr[a] / tp;
-        res.loc_a[a] = res.loc_a[a].max(1e-10) / res.tp[a].max(1e-10);
+        res.loc_a[a] = loc_sum[a].max(1e-10) / res.tp[a].max(1e-10);
     }
     res.finish()
+}
+
+/// A map over (gt id, pred id) pairs: dense when the id counts allow, else hashed.
+enum PairMap {
+    Dense { cols: usize, values: Vec<f64> },
+    Sparse(HashMap<(usize, usize), f64>),
+}
+
+/// Largest dense table (entries): 4M f64 = 32 MiB.
+const MAX_DENSE_PAIRS: usize = 1 << 22;
+
+impl PairMap {
+    fn new(rows: usize, cols: usize) -> Self {
+        match rows.checked_mul(cols) {
+            Some(n) if n <= MAX_DENSE_PAIRS => PairMap::Dense {
+                cols,
+                values: vec![0.0; n],
+            },
+            _ => PairMap::Sparse(HashMap::new()),
+        }
+    }
+
+    fn entry(&mut self, g: usize, p: usize) -> &mut f64 {
+        match self {
+            PairMap::Dense { cols, values } => &mut values[g * *cols + p],
+            PairMap::Sparse(m) => m.entry((g, p)).or_insert(0.0),
+        }
+    }
+
+    fn get(&self, g: usize, p: usize) -> f64 {
+        match self {
+            PairMap::Dense { cols, values } => values[g * cols + p],
+            PairMap::Sparse(m) => m.get(&(g, p)).copied().unwrap_or(0.0),
+        }
+    }
+
+    /// Applies `f` to every stored pair (in the dense case, every pair).
+    fn for_each_mut(&mut self, mut f: impl FnMut(usize, usize, &mut f64)) {
+        match self {
+            PairMap::Dense { cols, values } => {
+                for (k, v) in values.iter_mut().enumerate() {
+                    f(k / *cols, k % *cols, v);
+                }
+            }
+            PairMap::Sparse(m) => {
+                for (&(g, p), v) in m.iter_mut() {
+                    f(g, p, v);
+                }
+            }
+        }
+    }
 }
 
 /// Combines sequences as TrackEval does: counts summed, AssA/AssRe/AssPr and LocA weighted by

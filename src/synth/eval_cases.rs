@@ -18,7 +18,7 @@ use std::path::Path;
 use serde_json::json;
 
 use crate::dataset::{
-    self, BboxImage, BboxPitch, DatasetError, ImageId, ImageInfo, Labels, PersonRecord,
+    self, BboxImage, BboxPitch, DatasetError, ImageId, ImageInfo, JsonScalar, Labels, PersonRecord,
     RecordAttributes, SequenceInfo, Split, LABELS_FILE,
 };
 use crate::rng::Rng;
@@ -149,13 +149,25 @@ fn pitch_box(x_m: f64, y_m: f64, half_w_m: f64) -> BboxPitch {
     }
 }
 
-fn ground_truth(r: &mut Rng, p: &EvalCaseParams, split: Split, seq_number: u32) -> Labels {
+/// Sizes and difficulty of one generated ground-truth sequence.
+struct GtShape {
+    frames: u32,
+    athletes: usize,
+    /// Probability that a frame is scored.
+    scored_p: f64,
+    /// Probability that an athlete is present over the whole clip.
+    always_present_p: f64,
+    /// Probability that a scored frame has nobody.
+    empty_frame_p: f64,
+}
+
+fn ground_truth(r: &mut Rng, shape: &GtShape, split: Split, seq_number: u32) -> Labels {
     let name = format!("SNGS-{seq_number:03}");
-    let frames = 1 + r.below(p.max_frames as usize) as u32;
+    let frames = shape.frames;
     let mut images = Vec::new();
     for f in 1..=frames {
         let id = ImageId::new(split, seq_number, f).to_string();
-        let scored = r.chance(0.85);
+        let scored = r.chance(shape.scored_p);
         let mut flags = [true; 3];
         if !scored {
             flags[r.below(3)] = false;
@@ -176,24 +188,26 @@ fn ground_truth(r: &mut Rng, p: &EvalCaseParams, split: Split, seq_number: u32) 
             ignore_regions_y: vec![],
         });
     }
-    let empty_frames: Vec<bool> = (0..frames).map(|_| r.chance(0.05)).collect();
-    let n = if r.chance(0.05) {
-        0
-    } else {
-        r.below(p.max_athletes + 1)
-    };
+    let empty_frames: Vec<bool> = (0..frames).map(|_| r.chance(shape.empty_frame_p)).collect();
+    let n = shape.athletes;
     let mut used_ids = std::collections::HashSet::new();
     let mut athletes: Vec<Athlete> = Vec::new();
+    let id_range = 400.max(4 * n);
     for _ in 0..n {
-        let mut id = 1 + r.below(400) as u64;
+        let mut id = 1 + r.below(id_range) as u64;
         while !used_ids.insert(id) {
-            id = 1 + r.below(400) as u64;
+            id = 1 + r.below(id_range) as u64;
         }
-        let first = 1 + r.below(frames as usize) as u32;
-        let last = if r.chance(0.6) {
-            frames
+        let (first, last) = if r.chance(shape.always_present_p) {
+            (1, frames)
         } else {
-            first + r.below((frames - first + 1) as usize) as u32
+            let first = 1 + r.below(frames as usize) as u32;
+            let last = if r.chance(0.6) {
+                frames
+            } else {
+                first + r.below((frames - first + 1) as usize) as u32
+            };
+            (first, last)
         };
         athletes.push(Athlete {
             track_id: id,
@@ -208,7 +222,7 @@ fn ground_truth(r: &mut Rng, p: &EvalCaseParams, split: Split, seq_number: u32) 
     }
     if r.chance(0.7) {
         athletes.push(Athlete {
-            track_id: 1000,
+            track_id: 100_000,
             attributes: RecordAttributes {
                 role: Role::Ball,
                 team: None,
@@ -236,7 +250,7 @@ fn ground_truth(r: &mut Rng, p: &EvalCaseParams, split: Split, seq_number: u32) 
             let scored = img.has_labeled_person && img.has_labeled_pitch && img.has_labeled_camera;
             let null_pitch = !scored && r.chance(0.3);
             persons.push(PersonRecord {
-                id: Some(json!(format!(
+                id: Some(JsonScalar::from(format!(
                     "{}{:04}",
                     img.image_id,
                     persons.len() % 10_000
@@ -244,7 +258,7 @@ fn ground_truth(r: &mut Rng, p: &EvalCaseParams, split: Split, seq_number: u32) 
                 image_id: img.image_id.clone(),
                 track_id: a.track_id,
                 supercategory: "object".into(),
-                category_id: json!(a.attributes.role.category_id()),
+                category_id: JsonScalar::from(a.attributes.role.category_id()),
                 attributes: a.attributes,
                 bbox_image: Some(image_box(r, a.x_m, a.y_m)),
                 bbox_pitch: (!null_pitch).then(|| pitch_box(a.x_m, a.y_m, r.range(0.2, 0.5))),
@@ -319,8 +333,13 @@ fn perturb_attributes(r: &mut Rng, a: RecordAttributes, n: &Noise) -> RecordAttr
     out
 }
 
-fn predictions(r: &mut Rng, labels: &Labels, split: Split, seq_number: u32) -> Vec<PersonRecord> {
-    let n = random_noise(r);
+fn predictions(
+    r: &mut Rng,
+    labels: &Labels,
+    split: Split,
+    seq_number: u32,
+    n: &Noise,
+) -> Vec<PersonRecord> {
     let frame_of: HashMap<&str, u32> = labels
         .images
         .iter()
@@ -366,7 +385,7 @@ fn predictions(r: &mut Rng, labels: &Labels, split: Split, seq_number: u32) -> V
             }
             let attributes = *attrs_of
                 .entry(gt.track_id)
-                .or_insert_with(|| perturb_attributes(r, gt.attributes, &n));
+                .or_insert_with(|| perturb_attributes(r, gt.attributes, n));
             let (mut x, mut y) = gt
                 .bbox_pitch
                 .map(|b| (b.x_bottom_middle, b.y_bottom_middle))
@@ -395,7 +414,7 @@ fn predictions(r: &mut Rng, labels: &Labels, split: Split, seq_number: u32) -> V
                 image_id: gt.image_id.clone(),
                 track_id: tid,
                 supercategory: "object".into(),
-                category_id: json!(*r.pick(&[1, 2, 3, 7])),
+                category_id: JsonScalar::from(*r.pick(&[1u32, 2, 3, 7])),
                 attributes,
                 bbox_image: bi,
                 bbox_pitch: Some(pitch_box(x, y, 0.3)),
@@ -415,7 +434,7 @@ fn predictions(r: &mut Rng, labels: &Labels, split: Split, seq_number: u32) -> V
                 image_id: img.image_id.clone(),
                 track_id: tid,
                 supercategory: "object".into(),
-                category_id: json!(1),
+                category_id: JsonScalar::from(1u32),
                 attributes: random_attributes(r),
                 bbox_image: Some(image_box(r, x, y)),
                 bbox_pitch: Some(pitch_box(x, y, 0.3)),
@@ -458,7 +477,7 @@ fn extra_record(r: &mut Rng, image_id: String, track_id: u64, x: f64, y: f64) ->
         image_id,
         track_id,
         supercategory: "object".into(),
-        category_id: json!(1),
+        category_id: JsonScalar::from(1u32),
         attributes: random_attributes(r),
         bbox_image: Some(image_box(r, x, y)),
         bbox_pitch: Some(pitch_box(x, y, 0.3)),
@@ -506,13 +525,25 @@ pub fn generate_case(seed: u64, index: u64, params: &EvalCaseParams) -> EvalCase
     let sequences = numbers[..num_seqs]
         .iter()
         .map(|&n| {
-            let labels = ground_truth(&mut r, params, split, n);
+            let shape = GtShape {
+                frames: 1 + r.below(params.max_frames as usize) as u32,
+                athletes: if r.chance(0.05) {
+                    0
+                } else {
+                    r.below(params.max_athletes + 1)
+                },
+                scored_p: 0.85,
+                always_present_p: 0.0,
+                empty_frame_p: 0.05,
+            };
+            let labels = ground_truth(&mut r, &shape, split, n);
             let preds = if exact_copy {
                 labels_as_predictions(&labels)
             } else if r.chance(0.05) {
                 Vec::new()
             } else {
-                predictions(&mut r, &labels, split, n)
+                let noise = random_noise(&mut r);
+                predictions(&mut r, &labels, split, n, &noise)
             };
             CaseSequence {
                 name: labels.info.name.clone(),
@@ -522,6 +553,58 @@ pub fn generate_case(seed: u64, index: u64, params: &EvalCaseParams) -> EvalCase
         })
         .collect();
     EvalCase { config, sequences }
+}
+
+/// A benchmark-sized case: `sequences` sequences (SNGS-001, ...) of `frames` frames, all
+/// scored, with `athletes` athletes present throughout (plus a ball), and predictions with
+/// typical tracker errors (1 m noise, 5% misses, some false positives, id switches and
+/// attribute errors).
+pub fn benchmark_case(seed: u64, frames: u32, athletes: usize, sequences: usize) -> EvalCase {
+    let mut r = Rng::new(seed);
+    let split = Split::Valid;
+    let shape = GtShape {
+        frames: frames.max(1),
+        athletes,
+        scored_p: 1.0,
+        always_present_p: 1.0,
+        empty_frame_p: 0.0,
+    };
+    let noise = Noise {
+        position_sigma_m: 1.0,
+        big_offset_p: 0.02,
+        miss_p: 0.05,
+        extra_per_frame: 1.0,
+        switch_p: 0.002,
+        team_error_p: 0.05,
+        jersey_error_p: 0.2,
+        role_error_p: 0.02,
+        unscored_p: 0.0,
+        legacy_id_p: 0.0,
+    };
+    let sequences = (1..=sequences.max(1) as u32)
+        .map(|n| {
+            let labels = ground_truth(&mut r, &shape, split, n);
+            let predictions = predictions(&mut r, &labels, split, n, &noise);
+            CaseSequence {
+                name: labels.info.name.clone(),
+                labels,
+                predictions,
+            }
+        })
+        .collect();
+    EvalCase {
+        config: CaseConfig {
+            split,
+            tracker: "gen".into(),
+            tau_m: 5.0,
+            use_roles: true,
+            use_teams: true,
+            use_jerseys: true,
+            space: "pitch",
+            exact_copy: false,
+        },
+        sequences,
+    }
 }
 
 /// Writes a case under `dir`: `gt/<split>/SNGS-XXX/Labels-GameState.json`,

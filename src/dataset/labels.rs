@@ -521,3 +521,27 @@ impl Labels {
         ]
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::synth::eval_cases::{generate_case, EvalCaseParams};
+
+    #[test]
+    fn fast_and_careful_paths_agree() {
+        let dir = tempfile::tempdir().unwrap();
+        for index in 0..10 {
+            let case = generate_case(21, index, &EvalCaseParams::default());
+            for s in &case.sequences {
+                let file = dir.path().join(format!("{index}-{}.json", s.name));
+                write_labels(&file, &s.labels).unwrap();
+                let bytes = std::fs::read(&file).unwrap();
+                let fast =
+                    read_labels_fast(&file, &bytes).expect("fast path takes generated files");
+                let careful = read_labels_careful(&file, &bytes).unwrap();
+                assert_eq!(fast, careful);
+                assert_eq!(fast, s.labels);
+            }
+        }
+    }
+}

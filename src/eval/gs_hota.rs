@@ -474,3 +474,289 @@ pub fn evaluate_dataset(
         combined,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dataset::{BboxPitch, ImageInfo, JsonScalar, RecordAttributes, SequenceInfo};
+
+    fn image(id: &str, scored: bool) -> ImageInfo {
+        ImageInfo {
+            image_id: id.into(),
+            file_name: "x.jpg".into(),
+            width: 1920,
+            height: 1080,
+            is_labeled: true,
+            has_labeled_person: true,
+            has_labeled_pitch: scored,
+            has_labeled_camera: true,
+            ignore_regions_x: vec![],
+            ignore_regions_y: vec![],
+        }
+    }
+
+    fn rec(
+        image_id: &str,
+        track_id: u64,
+        role: Role,
+        team: Option<Team>,
+        jersey: Option<u16>,
+        x: f64,
+    ) -> PersonRecord {
+        PersonRecord {
+            id: Some(JsonScalar::from(format!("{image_id}-{track_id}"))),
+            image_id: image_id.into(),
+            track_id,
+            supercategory: "object".into(),
+            category_id: JsonScalar::from(1u32),
+            attributes: RecordAttributes {
+                role,
+                team,
+                jersey: jersey.map(|j| JerseyNumber::new(j).unwrap()),
+            },
+            bbox_image: Some(crate::dataset::BboxImage::from_box(&ImageBox::new(
+                10.0 * x,
+                0.0,
+                10.0,
+                20.0,
+            ))),
+            bbox_pitch: Some(BboxPitch {
+                x_bottom_left: x,
+                y_bottom_left: 0.0,
+                x_bottom_right: x,
+                y_bottom_right: 0.0,
+                x_bottom_middle: x,
+                y_bottom_middle: 0.0,
+            }),
+            confidence: None,
+        }
+    }
+
+    fn labels(images: Vec<ImageInfo>, persons: Vec<PersonRecord>) -> Labels {
+        Labels {
+            info: SequenceInfo {
+                name: "SNGS-021".into(),
+                im_dir: "img1".into(),
+                frame_rate: 25.0,
+                seq_length: images.len() as u32,
+                im_ext: ".jpg".into(),
+                version: None,
+            },
+            images,
+            categories: vec![],
+            persons,
+            pitches: vec![],
+            cameras: vec![],
+        }
+    }
+
+    fn sims(gt: PersonRecord, pred: PersonRecord, params: &EvalParams) -> Vec<f64> {
+        let l = labels(vec![image("2021000001", true)], vec![gt]);
+        let p = Predictions {
+            records: vec![pred],
+            skipped_non_object: 0,
+        };
+        let (seq, _) = build_sequence(
+            &l,
+            &p,
+            params,
+            Split::Valid,
+            "SNGS-021",
+            Path::new("g"),
+            Path::new("p"),
+        )
+        .unwrap();
+        seq.frames[0].similarity.clone()
+    }
+
+    const ID: &str = "2021000001";
+
+    #[test]
+    fn similarity_is_gaussian_with_005_at_tau() {
+        let p = EvalParams::default();
+        assert!((p.sigma_m() - 2.042694913268175).abs() < 1e-12);
+        let s = sims(
+            rec(ID, 1, Role::Player, Some(Team::Left), Some(7), 0.0),
+            rec(ID, 9, Role::Player, Some(Team::Left), Some(7), 5.0),
+            &p,
+        );
+        assert!((s[0] - 0.05).abs() < 1e-12, "{s:?}");
+    }
+
+    #[test]
+    fn identity_rules_follow_the_official_normalisation() {
+        let p = EvalParams::default();
+        let player = |team, jersey| rec(ID, 1, Role::Player, team, jersey, 0.0);
+        // Null equals null, a number against null does not match.
+        assert!(
+            sims(
+                player(Some(Team::Left), None),
+                player(Some(Team::Left), None),
+                &p
+            )[0] > 0.99
+        );
+        assert_eq!(
+            sims(
+                player(Some(Team::Left), None),
+                player(Some(Team::Left), Some(7)),
+                &p
+            )[0],
+            0.0
+        );
+        assert_eq!(
+            sims(
+                player(Some(Team::Left), Some(7)),
+                player(Some(Team::Left), None),
+                &p
+            )[0],
+            0.0
+        );
+        assert_eq!(
+            sims(
+                player(Some(Team::Left), Some(7)),
+                player(Some(Team::Right), Some(7)),
+                &p
+            )[0],
+            0.0
+        );
+        // Goalkeeper jerseys are ignored, their teams are not.
+        let gk = |team, jersey| rec(ID, 1, Role::Goalkeeper, team, jersey, 0.0);
+        assert!(
+            sims(
+                gk(Some(Team::Left), Some(1)),
+                gk(Some(Team::Left), None),
+                &p
+            )[0] > 0.99
+        );
+        assert_eq!(
+            sims(
+                gk(Some(Team::Left), Some(1)),
+                gk(Some(Team::Right), Some(1)),
+                &p
+            )[0],
+            0.0
+        );
+        // Referees: team and jersey ignored; the role still counts.
+        let referee = rec(ID, 1, Role::Referee, Some(Team::Left), Some(3), 0.0);
+        let referee_pred = rec(ID, 1, Role::Referee, None, None, 0.0);
+        assert!(sims(referee.clone(), referee_pred.clone(), &p)[0] > 0.99);
+        assert_eq!(sims(referee.clone(), player(None, None), &p)[0], 0.0);
+        // Without roles, team and jersey are compared for everybody.
+        let no_roles = EvalParams {
+            use_roles: false,
+            ..EvalParams::default()
+        };
+        assert_eq!(
+            sims(referee.clone(), referee_pred.clone(), &no_roles)[0],
+            0.0
+        );
+        assert!(
+            sims(
+                referee,
+                rec(ID, 1, Role::Player, Some(Team::Left), Some(3), 0.0),
+                &no_roles
+            )[0] > 0.99
+        );
+        // Switching an attribute off makes it match whatever it is.
+        let no_jerseys = EvalParams {
+            use_jerseys: false,
+            ..EvalParams::default()
+        };
+        assert!(
+            sims(
+                player(Some(Team::Left), Some(7)),
+                player(Some(Team::Left), Some(8)),
+                &no_jerseys
+            )[0] > 0.99
+        );
+        // Image space ignores identity entirely.
+        let image = EvalParams {
+            space: EvalSpace::Image,
+            ..EvalParams::default()
+        };
+        assert_eq!(
+            sims(
+                player(Some(Team::Left), Some(7)),
+                player(None, Some(9)),
+                &image
+            )[0],
+            1.0
+        );
+    }
+
+    #[test]
+    fn frames_balls_and_legacy_ids_are_selected_as_the_evaluator_does() {
+        let images = vec![
+            image("2021000002", true),
+            image("2021000001", true),
+            image("2021000003", false),
+        ];
+        let p = |id: &str, t| rec(id, t, Role::Player, Some(Team::Left), None, 0.0);
+        let gt = vec![
+            p("2021000001", 1),
+            p("2021000002", 1),
+            p("2021000003", 1), // unscored
+            rec("2021000001", 50, Role::Ball, None, None, 3.0),
+        ];
+        let preds = Predictions {
+            records: vec![
+                p("2021000001", 4),
+                p("2021000003", 4), // unscored frame: dropped
+                p("2021000099", 4), // not in the ground truth: dropped
+                p("1", 5),          // legacy 0-based index 1 -> frame 2
+                p("x0000", 6),      // legacy index 0 -> frame 1
+                rec("2021000002", 7, Role::Ball, None, None, 0.0), // balls are not scored
+            ],
+            skipped_non_object: 0,
+        };
+        let l = labels(images, gt);
+        let (seq, counts) = build_sequence(
+            &l,
+            &preds,
+            &EvalParams::default(),
+            Split::Valid,
+            "SNGS-021",
+            Path::new("g"),
+            Path::new("p"),
+        )
+        .unwrap();
+        assert_eq!(counts.scored_frames, 2);
+        // Frames in image-id order: 000001 then 000002.
+        assert_eq!(seq.frames[0].gt_ids.len(), 1);
+        assert_eq!(seq.frames[0].pred_ids.len(), 2); // track 4 and legacy track 6
+        assert_eq!(seq.frames[1].pred_ids.len(), 1); // legacy track 5
+        assert_eq!(counts.gt_dets, 2);
+        assert_eq!(counts.pred_dets, 3);
+        assert_eq!(counts.pred_ids, 3);
+    }
+
+    #[test]
+    fn duplicate_track_ids_in_a_frame_are_errors() {
+        let l = labels(
+            vec![image(ID, true)],
+            vec![rec(ID, 1, Role::Player, None, None, 0.0)],
+        );
+        let preds = Predictions {
+            records: vec![
+                rec(ID, 2, Role::Player, None, None, 0.0),
+                rec(ID, 2, Role::Player, None, None, 1.0),
+            ],
+            skipped_non_object: 0,
+        };
+        let e = build_sequence(
+            &l,
+            &preds,
+            &EvalParams::default(),
+            Split::Valid,
+            "SNGS-021",
+            Path::new("g"),
+            Path::new("p.json"),
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.contains("p.json") && e.contains("predictions[1].track_id"),
+            "{e}"
+        );
+    }
+}

@@ -210,7 +210,11 @@ pub fn eval_sequence(seq: &HotaSequence) -> HotaResult {
     let mut ass_a = [0.0f64; NUM_ALPHAS];
     let mut ass_re = [0.0f64; NUM_ALPHAS];
     let mut ass_pr = [0.0f64; NUM_ALPHAS];
-    for (&(g, p), hist) in &match_hist {
+    // Summed in (gt id, pred id) order, so results do not depend on hash order.
+    let mut matched: Vec<_> = match_hist.into_iter().collect();
+    matched.sort_unstable_by_key(|(k, _)| *k);
+    for ((g, p), hist) in &matched {
+        let (g, p) = (*g, *p);
         let counts = above(hist);
         for a in 0..NUM_ALPHAS {
             let m = counts[a];

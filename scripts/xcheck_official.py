@@ -3,6 +3,7 @@
 
 Usage: xcheck_official.py GSR_BINARY CASES_DIR [--tolerance 1e-6]
        xcheck_official.py --official-only CASE_DIR
+       xcheck_official.py --record CASE_DIR OUT_JSON
 
 For every CASES_DIR/case-*/ (written by `gsr gen-eval-cases`), runs the official SoccerNetGS
 dataset + HOTA metric in this process and `gsr eval --json` as a subprocess with the same
@@ -109,9 +110,33 @@ def official_only(case_dir):
     return 0
 
 
+def record(case_dir, out_file):
+    """Write the official figures of one case (percent, and TP/FN/FP per alpha) to a JSON file."""
+    case_dir = pathlib.Path(case_dir)
+    cfg = json.loads((case_dir / "case.json").read_text())
+    with tempfile.TemporaryDirectory() as tmp:
+        res = official(case_dir, cfg, pathlib.Path(tmp))
+
+    def figures(r):
+        out = {key: 100.0 * float(np.mean(r[official_key])) for key, official_key in FIELDS}
+        for key, official_key in (("TP", "HOTA_TP"), ("FN", "HOTA_FN"), ("FP", "HOTA_FP")):
+            out[key] = [int(v) for v in r[official_key]]
+        return out
+
+    doc = {
+        "evaluator": "sn-trackeval 0.4.0 (SoccerNetGS dataset, HOTA metric, settings of case.json)",
+        "sequences": {s: figures(res["sequences"][s]) for s in cfg["sequences"]},
+        "combined": figures(res["combined"]),
+    }
+    pathlib.Path(out_file).write_text(json.dumps(doc, indent=1) + "\n")
+    return 0
+
+
 def main():
     if len(sys.argv) == 3 and sys.argv[1] == "--official-only":
         return official_only(sys.argv[2])
+    if len(sys.argv) == 4 and sys.argv[1] == "--record":
+        return record(sys.argv[2], sys.argv[3])
     ap = argparse.ArgumentParser()
     ap.add_argument("gsr")
     ap.add_argument("cases")

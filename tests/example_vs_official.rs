@@ -18,16 +18,26 @@ fn example_matches_the_recorded_official_figures() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("r.json");
     let out_s = out.display().to_string();
-    let r = run_eval(&root.join("gt"), &root.join("pred"), &["--json", out_s.as_str()]);
+    let r = run_eval(
+        &root.join("gt"),
+        &root.join("pred"),
+        &["--json", out_s.as_str()],
+    );
     assert_eq!(r.code, 0, "{}", r.stderr);
     let ours: Value = serde_json::from_slice(&std::fs::read(&out).unwrap()).unwrap();
-    let mut groups = vec![("combined".to_string(), &ours["combined"], &official["combined"])];
+    let mut groups = vec![(
+        "combined".to_string(),
+        &ours["combined"],
+        &official["combined"],
+    )];
     for (name, theirs) in official["sequences"].as_object().unwrap() {
         groups.push((name.clone(), &ours["sequences"][name], theirs));
     }
     assert_eq!(groups.len(), 3);
     for (name, o, t) in groups {
-        for key in ["GS-HOTA", "DetA", "AssA", "LocA", "DetRe", "DetPr", "AssRe", "AssPr"] {
+        for key in [
+            "GS-HOTA", "DetA", "AssA", "LocA", "DetRe", "DetPr", "AssRe", "AssPr",
+        ] {
             let (a, b) = (o[key].as_f64().unwrap(), t[key].as_f64().unwrap());
             assert!((a - b).abs() <= 1e-6, "{name} {key}: gsr {a} official {b}");
         }

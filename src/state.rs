@@ -198,10 +198,95 @@ pub struct FrameState {
     pub athletes: Vec<AthleteState>,
 }
 
-/// The game state of a whole clip: one entry per frame that has any athlete.
+/// The game state of a whole clip: one entry per frame that has any athlete, in frame order.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct GameState {
     pub frames: Vec<FrameState>,
+}
+
+/// A detector's output in one frame: a box and a confidence in [0, 1].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Detection {
+    pub image_box: ImageBox,
+    pub score: f64,
+}
+
+/// One observation of a track.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrackPoint {
+    /// 1-based frame number.
+    pub frame: u32,
+    pub image_box: Option<ImageBox>,
+    pub pitch: Option<PitchBox>,
+    pub confidence: Option<f64>,
+}
+
+/// An athlete followed over time, with one identity for the whole track.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Track {
+    pub track_id: u64,
+    pub attributes: Attributes,
+    /// Observations in increasing frame order, at most one per frame.
+    pub points: Vec<TrackPoint>,
+}
+
+impl GameState {
+    /// The game state of a set of tracks: every observation becomes an athlete in its frame.
+    /// Frames come out in increasing order, athletes within a frame in track order.
+    pub fn from_tracks(tracks: &[Track]) -> GameState {
+        let mut by_frame: std::collections::BTreeMap<u32, Vec<AthleteState>> = Default::default();
+        for t in tracks {
+            for p in &t.points {
+                by_frame.entry(p.frame).or_default().push(AthleteState {
+                    track_id: t.track_id,
+                    attributes: t.attributes,
+                    pitch: p.pitch,
+                    image_box: p.image_box,
+                    confidence: p.confidence,
+                });
+            }
+        }
+        GameState {
+            frames: by_frame
+                .into_iter()
+                .map(|(frame, athletes)| FrameState { frame, athletes })
+                .collect(),
+        }
+    }
+
+    /// The tracks of this game state, by track id. A track whose attributes change between
+    /// frames keeps those of its first observation.
+    pub fn tracks(&self) -> Vec<Track> {
+        let mut by_id: std::collections::BTreeMap<u64, Track> = Default::default();
+        for f in &self.frames {
+            for a in &f.athletes {
+                by_id
+                    .entry(a.track_id)
+                    .or_insert_with(|| Track {
+                        track_id: a.track_id,
+                        attributes: a.attributes,
+                        points: Vec::new(),
+                    })
+                    .points
+                    .push(TrackPoint {
+                        frame: f.frame,
+                        image_box: a.image_box,
+                        pitch: a.pitch,
+                        confidence: a.confidence,
+                    });
+            }
+        }
+        let mut tracks: Vec<Track> = by_id.into_values().collect();
+        for t in &mut tracks {
+            t.points.sort_by_key(|p| p.frame);
+        }
+        tracks
+    }
+
+    /// Number of athlete observations over the clip.
+    pub fn num_observations(&self) -> usize {
+        self.frames.iter().map(|f| f.athletes.len()).sum()
+    }
 }
 
 #[cfg(test)]
@@ -218,6 +303,42 @@ mod tests {
         assert_eq!("left".parse::<Team>().unwrap(), Team::Left);
         assert!("nan".parse::<Team>().is_err());
         assert_eq!(Team::Left.other(), Team::Right);
+    }
+
+    #[test]
+    fn tracks_and_game_state_convert_both_ways() {
+        use crate::geom::{PitchBox, PitchPoint};
+        let attrs = Attributes::new(
+            Role::Player,
+            Some(Team::Left),
+            Some(JerseyNumber::new(9).unwrap()),
+        );
+        let point = |frame, x| TrackPoint {
+            frame,
+            image_box: Some(ImageBox::new(x, 0.0, 10.0, 30.0)),
+            pitch: Some(PitchBox::at(PitchPoint::new(x, 1.0))),
+            confidence: Some(0.9),
+        };
+        let tracks = vec![
+            Track {
+                track_id: 3,
+                attributes: attrs,
+                points: vec![point(1, 0.0), point(2, 1.0)],
+            },
+            Track {
+                track_id: 8,
+                attributes: Attributes::new(Role::Referee, None, None),
+                points: vec![point(2, 5.0), point(4, 6.0)],
+            },
+        ];
+        let gs = GameState::from_tracks(&tracks);
+        assert_eq!(
+            gs.frames.iter().map(|f| f.frame).collect::<Vec<_>>(),
+            vec![1, 2, 4]
+        );
+        assert_eq!(gs.frames[1].athletes.len(), 2);
+        assert_eq!(gs.num_observations(), 4);
+        assert_eq!(gs.tracks(), tracks);
     }
 
     #[test]

@@ -21,6 +21,7 @@ pub use labels::{
 };
 pub use predictions::{read_predictions, write_predictions, Predictions};
 pub use records::{
-    BboxImage, BboxPitch, JsonScalar, NormalizedPoint, PersonRecord, RecordAttributes,
+    game_state_records, records_game_state, BboxImage, BboxPitch, JsonScalar, NormalizedPoint,
+    PersonRecord, RecordAttributes,
 };
 pub use root::{prediction_path, sequence_dirs, SequenceDir, LABELS_FILE};

@@ -199,6 +199,44 @@ pub struct PersonRecord {
     pub confidence: Option<f64>,
 }
 
+/// The prediction records of a clip's game state: one per athlete observation that has a pitch
+/// position (the official format requires `bbox_pitch`), with image ids for `split` and
+/// sequence number `sequence`.
+pub fn game_state_records(
+    state: &crate::state::GameState,
+    split: super::Split,
+    sequence: u32,
+) -> Vec<PersonRecord> {
+    state
+        .frames
+        .iter()
+        .flat_map(|f| {
+            let image_id = super::ImageId::new(split, sequence, f.frame).to_string();
+            f.athletes
+                .iter()
+                .filter(|a| a.pitch.is_some())
+                .map(move |a| PersonRecord::from_athlete(&image_id, a))
+        })
+        .collect()
+}
+
+/// The game state of a set of records (ground truth or predictions); records whose image id is
+/// not a 10-digit id are left out. Frames come out in increasing order.
+pub fn records_game_state(records: &[PersonRecord]) -> crate::state::GameState {
+    let mut by_frame: std::collections::BTreeMap<u32, Vec<AthleteState>> = Default::default();
+    for r in records {
+        if let Some(id) = super::ImageId::parse(&r.image_id) {
+            by_frame.entry(id.frame).or_default().push(r.to_athlete());
+        }
+    }
+    crate::state::GameState {
+        frames: by_frame
+            .into_iter()
+            .map(|(frame, athletes)| crate::state::FrameState { frame, athletes })
+            .collect(),
+    }
+}
+
 impl PersonRecord {
     /// The record of an athlete seen in image `image_id`.
     pub fn from_athlete(image_id: &str, a: &AthleteState) -> Self {
@@ -232,5 +270,45 @@ impl PersonRecord {
             image_box: self.bbox_image.map(|b| b.to_box()),
             confidence: self.confidence,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dataset::Split;
+    use crate::geom::PitchPoint;
+    use crate::state::{FrameState, GameState};
+
+    #[test]
+    fn game_state_and_records_convert_both_ways() {
+        let athlete = |track_id, x| AthleteState {
+            track_id,
+            attributes: Attributes::new(Role::Goalkeeper, Some(Team::Right), None),
+            pitch: Some(PitchBox::at(PitchPoint::new(x, -3.0))),
+            image_box: Some(ImageBox::new(100.0, 200.0, 20.0, 60.0)),
+            confidence: Some(0.5),
+        };
+        let gs = GameState {
+            frames: vec![
+                FrameState {
+                    frame: 1,
+                    athletes: vec![athlete(1, 0.5), athlete(2, 7.0)],
+                },
+                FrameState {
+                    frame: 7,
+                    athletes: vec![athlete(1, 1.5)],
+                },
+            ],
+        };
+        let recs = game_state_records(&gs, Split::Test, 42);
+        assert_eq!(recs.len(), 3);
+        assert_eq!(recs[2].image_id, "3042000007");
+        assert_eq!(recs[0].category_id, JsonScalar::Integer(2));
+        assert_eq!(records_game_state(&recs), gs);
+        // Athletes without a pitch position have no place in the official format.
+        let mut unplaced = gs.clone();
+        unplaced.frames[0].athletes[0].pitch = None;
+        assert_eq!(game_state_records(&unplaced, Split::Test, 42).len(), 2);
     }
 }

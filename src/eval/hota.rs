@@ -6,6 +6,8 @@
 
 use std::collections::HashMap;
 
+use rayon::prelude::*;
+
 use super::assignment::max_weight_assignment;
 
 /// Number of localisation thresholds.
@@ -111,28 +113,11 @@ pub fn eval_sequence(seq: &HotaSequence) -> HotaResult {
     let mut potential = PairMap::new(ng, np);
     let mut gt_count = vec![0.0f64; ng];
     let mut pred_count = vec![0.0f64; np];
-    let mut row_sum = Vec::new();
-    let mut col_sum = Vec::new();
-    for f in &seq.frames {
-        let (rows, cols) = (f.gt_ids.len(), f.pred_ids.len());
-        let sim = &f.similarity;
-        row_sum.clear();
-        row_sum.extend((0..rows).map(|i| sim[i * cols..(i + 1) * cols].iter().sum::<f64>()));
-        col_sum.clear();
-        col_sum.resize(cols, 0.0);
-        for i in 0..rows {
-            for (c, s) in col_sum.iter_mut().zip(&sim[i * cols..(i + 1) * cols]) {
-                *c += s;
-            }
-        }
-        for i in 0..rows {
-            for j in 0..cols {
-                let s = sim[i * cols + j];
-                let denom = col_sum[j] + row_sum[i] - s;
-                if denom > eps && s != 0.0 {
-                    *potential.entry(f.gt_ids[i], f.pred_ids[j]) += s / denom;
-                }
-            }
+    // Per-frame soft matches computed in parallel, accumulated in frame order (deterministic).
+    let soft: Vec<Vec<(usize, usize, f64)>> = seq.frames.par_iter().map(soft_matches).collect();
+    for (f, contributions) in seq.frames.iter().zip(&soft) {
+        for &(g, p, v) in contributions {
+            *potential.entry(g, p) += v;
         }
         for &g in &f.gt_ids {
             gt_count[g] += 1.0;
@@ -152,30 +137,15 @@ pub fn eval_sequence(seq: &HotaSequence) -> HotaResult {
     let mut tp_hist = [0.0f64; NUM_ALPHAS + 1];
     let mut loc_hist = [0.0f64; NUM_ALPHAS + 1];
     let mut match_hist: HashMap<(usize, usize), [f64; NUM_ALPHAS + 1]> = HashMap::new();
-    let mut score = Vec::new();
-    for f in &seq.frames {
+    // The per-frame assignments are independent given the global alignment: in parallel.
+    let assignments: Vec<Vec<(usize, usize)>> = seq
+        .frames
+        .par_iter()
+        .map(|f| frame_assignment(f, &global))
+        .collect();
+    for (f, pairs) in seq.frames.iter().zip(&assignments) {
         let (rows, cols) = (f.gt_ids.len(), f.pred_ids.len());
-        if rows == 0 {
-            res.fp.iter_mut().for_each(|x| *x += cols as f64);
-            continue;
-        }
-        if cols == 0 {
-            res.fn_.iter_mut().for_each(|x| *x += rows as f64);
-            continue;
-        }
-        score.clear();
-        for i in 0..rows {
-            for j in 0..cols {
-                let s = f.similarity[i * cols + j];
-                let g = if s == 0.0 {
-                    0.0
-                } else {
-                    global.get(f.gt_ids[i], f.pred_ids[j])
-                };
-                score.push(g * s);
-            }
-        }
-        for (i, j) in max_weight_assignment(&score, rows, cols) {
+        for &(i, j) in pairs {
             let s = f.similarity[i * cols + j];
             let k = accepted(s);
             tp_hist[k] += 1.0;
@@ -234,6 +204,55 @@ pub fn eval_sequence(seq: &HotaSequence) -> HotaResult {
         res.loc_a[a] = loc_sum[a].max(1e-10) / res.tp[a].max(1e-10);
     }
     res.finish()
+}
+
+/// Pass-1 contributions of one frame: S / (row sum + column sum - S) for each non-zero pair.
+fn soft_matches(f: &HotaFrame) -> Vec<(usize, usize, f64)> {
+    let eps = f64::EPSILON;
+    let (rows, cols) = (f.gt_ids.len(), f.pred_ids.len());
+    let sim = &f.similarity;
+    let row_sum: Vec<f64> = (0..rows)
+        .map(|i| sim[i * cols..(i + 1) * cols].iter().sum())
+        .collect();
+    let mut col_sum = vec![0.0f64; cols];
+    for i in 0..rows {
+        for (c, s) in col_sum.iter_mut().zip(&sim[i * cols..(i + 1) * cols]) {
+            *c += s;
+        }
+    }
+    let mut out = Vec::with_capacity(rows * cols);
+    for i in 0..rows {
+        for j in 0..cols {
+            let s = sim[i * cols + j];
+            let denom = col_sum[j] + row_sum[i] - s;
+            if denom > eps && s != 0.0 {
+                out.push((f.gt_ids[i], f.pred_ids[j], s / denom));
+            }
+        }
+    }
+    out
+}
+
+/// Pass-2 assignment of one frame, maximising global alignment x similarity; empty when
+/// either side is empty.
+fn frame_assignment(f: &HotaFrame, global: &PairMap) -> Vec<(usize, usize)> {
+    let (rows, cols) = (f.gt_ids.len(), f.pred_ids.len());
+    if rows == 0 || cols == 0 {
+        return Vec::new();
+    }
+    let mut score = Vec::with_capacity(rows * cols);
+    for i in 0..rows {
+        for j in 0..cols {
+            let s = f.similarity[i * cols + j];
+            let g = if s == 0.0 {
+                0.0
+            } else {
+                global.get(f.gt_ids[i], f.pred_ids[j])
+            };
+            score.push(g * s);
+        }
+    }
+    max_weight_assignment(&score, rows, cols)
 }
 
 /// A map over (gt id, pred id) pairs: dense when the id counts allow, else hashed.

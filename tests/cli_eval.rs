@@ -259,6 +259,22 @@ fn bad_ids_are_named() {
 }
 
 #[test]
+fn predictions_in_a_data_subfolder_are_found() {
+    let f = Fixture::new(5, 3, 1, false);
+    let file = f.pred_file(&f.case.sequences[0].name);
+    let moved = file
+        .parent()
+        .unwrap()
+        .join("data")
+        .join(file.file_name().unwrap());
+    std::fs::create_dir_all(moved.parent().unwrap()).unwrap();
+    std::fs::rename(&file, &moved).unwrap();
+    let r = run_eval(&f.gt(), &f.pred(), &[]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(r.stdout.contains("100.00"), "{}", r.stdout);
+}
+
+#[test]
 fn missing_files_and_bad_arguments_exit_2() {
     let f = Fixture::new(4, 3, 1, true);
     std::fs::remove_file(f.pred_file(&f.case.sequences[0].name)).unwrap();

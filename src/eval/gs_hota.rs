@@ -448,9 +448,16 @@ pub fn evaluate_dataset(
         .par_iter()
         .map(|d| -> Result<SequenceScore, EvalError> {
             let gt_file = d.labels_path();
-            let pred_file = prediction_path(pred_root, split, &tracker, &d.name);
+            let mut pred_file = prediction_path(pred_root, split, &tracker, &d.name);
             if !pred_file.is_file() {
-                return Err(EvalError::MissingPredictions { file: pred_file });
+                // The official evaluator's default TRACKER_SUB_FOLDER is "data".
+                let with_data = pred_file
+                    .parent()
+                    .map(|p| p.join("data").join(format!("{}.json", d.name)));
+                match with_data {
+                    Some(f) if f.is_file() => pred_file = f,
+                    _ => return Err(EvalError::MissingPredictions { file: pred_file }),
+                }
             }
             let (labels, preds) = rayon::join(
                 || dataset::read_labels(&gt_file),

@@ -2,6 +2,7 @@
 
 mod eval;
 mod gen_eval_cases;
+mod synth;
 
 use std::process::ExitCode;
 
@@ -21,6 +22,8 @@ enum Command {
     Eval(eval::EvalArgs),
     /// Write random ground-truth / prediction cases for cross-checking evaluators.
     GenEvalCases(gen_eval_cases::GenArgs),
+    /// Render a synthetic broadcast clip with complete ground truth.
+    Synth(synth::SynthArgs),
 }
 
 /// A failure, with the exit code it maps to.
@@ -43,6 +46,7 @@ pub fn run() -> ExitCode {
     let result = match cli.command {
         Command::Eval(a) => eval::run(a),
         Command::GenEvalCases(a) => gen_eval_cases::run(a),
+        Command::Synth(a) => synth::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

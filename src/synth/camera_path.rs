@@ -1,0 +1,116 @@
+//! The broadcast camera over a clip: a fixed position in the main stand, pan and tilt that
+//! follow the play with a smooth lag, a zoom that drifts between wide and tight shots, and now
+//! and then a fast re-framing.
+
+use super::scene::{Scene, SceneParams};
+use crate::geom::Camera;
+use crate::rng::Rng;
+
+/// Pan and tilt (degrees) that point the optical axis from `pos` to the ground point (x, y).
+pub fn look_at(pos: [f64; 3], x_m: f64, y_m: f64) -> (f64, f64) {
+    let (dx, dy, dz) = (x_m - pos[0], y_m - pos[1], -pos[2]);
+    let n = (dx * dx + dy * dy + dz * dz).sqrt();
+    let (dx, dy, dz) = (dx / n, dy / n, dz / n);
+    let tilt = dz.clamp(-1.0, 1.0).acos();
+    let pan = dx.atan2(-dy);
+    (pan.to_degrees(), tilt.to_degrees())
+}
+
+/// Focal length in pixels for a horizontal field of view.
+pub fn focal_for_fov(width_px: u32, fov_deg: f64) -> f64 {
+    width_px as f64 / 2.0 / (fov_deg.to_radians() / 2.0).tan()
+}
+
+/// One camera per frame.
+pub fn camera_path(
+    r: &mut Rng,
+    params: &SceneParams,
+    scene: &Scene,
+    width_px: u32,
+    height_px: u32,
+    fps: f64,
+) -> Vec<Camera> {
+    let position = [
+        r.range(-3.0, 3.0),
+        r.range(50.0, 65.0),
+        -r.range(12.0, 22.0),
+    ];
+    let k1 = if params.max_k1 > 0.0 {
+        -r.range(0.0, params.max_k1)
+    } else {
+        0.0
+    };
+    let roll_deg = r.range(-0.6, 0.6);
+    let dt = 1.0 / fps;
+    let (fov_lo, fov_hi) = params.fov_deg;
+    let log_fov = |r: &mut Rng| (r.range(fov_lo.ln(), fov_hi.ln())).exp();
+    let first = scene
+        .ball
+        .first()
+        .map(|b| (b.x_m, b.y_m))
+        .unwrap_or((0.0, 0.0));
+    let mut aim = first;
+    let mut fov = log_fov(r);
+    let mut fov_target = fov;
+    let mut next_zoom_s = r.range(3.0, 8.0);
+    let mut fast_left_s = 0.0f64;
+    let mut fast_offset = (0.0, 0.0);
+    let mut t = 0.0;
+    let mut out = Vec::with_capacity(scene.ball.len());
+    for b in &scene.ball {
+        t += dt;
+        if t >= next_zoom_s {
+            fov_target = log_fov(r);
+            next_zoom_s = t + r.range(3.0, 8.0);
+        }
+        if fast_left_s <= 0.0 && r.chance(params.fast_pan_per_s * dt) {
+            fast_left_s = r.range(0.6, 1.5);
+            fast_offset = (r.range(-25.0, 25.0), r.range(-8.0, 8.0));
+            fov_target = (fov_target * 1.5).min(fov_hi);
+        }
+        let (goal_x, goal_y, tau) = if fast_left_s > 0.0 {
+            fast_left_s -= dt;
+            (b.x_m + fast_offset.0, b.y_m + fast_offset.1, 0.25)
+        } else {
+            // Lead the play a little towards the pitch centre.
+            (b.x_m * 0.92, b.y_m * 0.85, 0.9)
+        };
+        let k = 1.0 - (-dt / tau).exp();
+        aim.0 += (goal_x - aim.0) * k;
+        aim.1 += (goal_y - aim.1) * k;
+        fov += (fov_target - fov) * (1.0 - (-dt / 1.5f64).exp());
+        let (pan, tilt) = look_at(position, aim.0, aim.1);
+        let mut cam = Camera::with_angles(
+            pan,
+            tilt,
+            roll_deg,
+            focal_for_fov(width_px, fov),
+            [width_px as f64 / 2.0, height_px as f64 / 2.0],
+            position,
+        );
+        cam.radial_distortion[0] = k1;
+        out.push(cam);
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geom::WorldPoint;
+
+    #[test]
+    fn look_at_centres_the_target() {
+        let pos = [1.0, 58.0, -16.0];
+        for (x, y) in [(0.0, 0.0), (-40.0, 10.0), (30.0, -25.0)] {
+            let (pan, tilt) = look_at(pos, x, y);
+            let cam = Camera::with_angles(pan, tilt, 0.0, 1500.0, [960.0, 540.0], pos);
+            let p = cam.project(WorldPoint::new(x, y, 0.0)).unwrap();
+            assert!(
+                (p.x_px - 960.0).abs() < 1e-6 && (p.y_px - 540.0).abs() < 1e-6,
+                "{p:?}"
+            );
+        }
+        assert!((focal_for_fov(1920, 90.0) - 960.0).abs() < 1e-9);
+    }
+}

@@ -32,8 +32,9 @@ impl Default for Fonts {
     }
 }
 
-/// Fraction of the font's pixel scale that a digit's height takes (DejaVu Sans Bold).
-const DIGIT_HEIGHT_OF_SCALE: f32 = 0.73;
+/// Fraction of the font's pixel scale that a digit's height takes (DejaVu Sans Bold: digits
+/// are 0.729 em, the scale spans ascent - descent = 1.164 em).
+const DIGIT_HEIGHT_OF_SCALE: f32 = 0.626;
 
 /// Draws `text` centred at (cx, cy) with digits `height_px` tall, squeezed horizontally by
 /// `squeeze` in (0, 1].

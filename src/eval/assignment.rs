@@ -1,5 +1,10 @@
-//! Rectangular linear assignment (the Hungarian method with potentials and shortest augmenting
-//! paths, Kuhn 1955 / Munkres 1957 / Jonker-Volgenant 1987), O(n^2 m) for n <= m.
+//! Rectangular linear assignment by shortest augmenting paths (Jonker-Volgenant 1987, in the
+//! form Crouse 2016 describes for rectangular problems), with the same scan order and
+//! tie-breaking as `scipy.optimize.linear_sum_assignment`: the problem is transposed when it
+//! has more rows than columns; rows are augmented in order; each search scans the remaining
+//! columns from the last one backwards, and on equal reduced cost prefers a column that is not
+//! yet assigned. With exact ties (two predictions at the same position with the same
+//! identity), any other choice can change HOTA, so the official evaluator's choice is kept.
 
 /// Pairs (row, column) maximising the total score, one per row when rows <= columns, else one
 /// per column; sorted by row. `score` is row-major, `rows x cols`, finite values.
@@ -8,85 +13,100 @@ pub fn max_weight_assignment(score: &[f64], rows: usize, cols: usize) -> Vec<(us
     if rows == 0 || cols == 0 {
         return Vec::new();
     }
-    // Minimise cost = -score over the orientation with n <= m.
+    // Minimise cost = -score over the orientation with nr <= nc.
     let transposed = rows > cols;
-    let (n, m) = if transposed {
+    let (nr, nc) = if transposed {
         (cols, rows)
     } else {
         (rows, cols)
     };
-    // Cost = -score, laid out n x m.
     let cost: Vec<f64> = if transposed {
-        (0..n)
-            .flat_map(|i| (0..m).map(move |j| -score[j * cols + i]))
+        (0..nr)
+            .flat_map(|i| (0..nc).map(move |j| -score[j * cols + i]))
             .collect()
     } else {
         score.iter().map(|s| -s).collect()
     };
-    // 1-based arrays; index 0 is the virtual start column.
-    let mut u = vec![0.0f64; n + 1];
-    let mut v = vec![0.0f64; m + 1];
-    let mut row_of_col = vec![0usize; m + 1];
-    let mut way = vec![0usize; m + 1];
-    let mut min_reduced = vec![0.0f64; m + 1];
-    let mut used = vec![false; m + 1];
-    for i in 1..=n {
-        row_of_col[0] = i;
-        let mut j0 = 0usize;
-        min_reduced.iter_mut().for_each(|x| *x = f64::INFINITY);
-        used.iter_mut().for_each(|x| *x = false);
-        loop {
-            used[j0] = true;
-            let i0 = row_of_col[j0];
-            let mut delta = f64::INFINITY;
-            let mut j1 = 0usize;
-            let cost_row = &cost[(i0 - 1) * m..i0 * m];
-            let u_i0 = u[i0];
-            for j in 1..=m {
-                if used[j] {
-                    continue;
+    const NONE: usize = usize::MAX;
+    let mut u = vec![0.0f64; nr];
+    let mut v = vec![0.0f64; nc];
+    let mut path = vec![NONE; nc];
+    let mut col4row = vec![NONE; nr];
+    let mut row4col = vec![NONE; nc];
+    let mut shortest = vec![f64::INFINITY; nc];
+    let mut sr = vec![false; nr];
+    let mut sc = vec![false; nc];
+    let mut remaining = vec![0usize; nc];
+    for cur_row in 0..nr {
+        // Dijkstra-like search for the shortest augmenting path from cur_row.
+        let mut min_val = 0.0f64;
+        let mut i = cur_row;
+        for (it, r) in remaining.iter_mut().enumerate() {
+            *r = nc - it - 1;
+        }
+        let mut num_remaining = nc;
+        sr.iter_mut().for_each(|x| *x = false);
+        sc.iter_mut().for_each(|x| *x = false);
+        shortest.iter_mut().for_each(|x| *x = f64::INFINITY);
+        let sink = loop {
+            sr[i] = true;
+            let mut index = NONE;
+            let mut lowest = f64::INFINITY;
+            let row = &cost[i * nc..(i + 1) * nc];
+            for (it, &j) in remaining[..num_remaining].iter().enumerate() {
+                let r = min_val + row[j] - u[i] - v[j];
+                if r < shortest[j] {
+                    path[j] = i;
+                    shortest[j] = r;
                 }
-                let reduced = cost_row[j - 1] - u_i0 - v[j];
-                if reduced < min_reduced[j] {
-                    min_reduced[j] = reduced;
-                    way[j] = j0;
-                }
-                if min_reduced[j] < delta {
-                    delta = min_reduced[j];
-                    j1 = j;
-                }
-            }
-            for j in 0..=m {
-                if used[j] {
-                    u[row_of_col[j]] += delta;
-                    v[j] -= delta;
-                } else {
-                    min_reduced[j] -= delta;
+                if shortest[j] < lowest || (shortest[j] == lowest && row4col[j] == NONE) {
+                    lowest = shortest[j];
+                    index = it;
                 }
             }
-            j0 = j1;
-            if row_of_col[j0] == 0 {
-                break;
+            min_val = lowest;
+            if index == NONE {
+                // Only with infinite costs, which finite scores exclude.
+                unreachable!("assignment infeasible with finite scores");
+            }
+            let j = remaining[index];
+            sc[j] = true;
+            num_remaining -= 1;
+            remaining[index] = remaining[num_remaining];
+            if row4col[j] == NONE {
+                break j;
+            }
+            i = row4col[j];
+        };
+        // Dual update.
+        u[cur_row] += min_val;
+        for r in 0..nr {
+            if sr[r] && r != cur_row {
+                u[r] += min_val - shortest[col4row[r]];
             }
         }
-        // Augment along the path back to the start column.
+        for c in 0..nc {
+            if sc[c] {
+                v[c] -= min_val - shortest[c];
+            }
+        }
+        // Augment along the path.
+        let mut j = sink;
         loop {
-            let j1 = way[j0];
-            row_of_col[j0] = row_of_col[j1];
-            j0 = j1;
-            if j0 == 0 {
+            let r = path[j];
+            row4col[j] = r;
+            std::mem::swap(&mut col4row[r], &mut j);
+            if r == cur_row {
                 break;
             }
         }
     }
-    let mut pairs: Vec<(usize, usize)> = (1..=m)
-        .filter(|&j| row_of_col[j] != 0)
-        .map(|j| {
-            let (i, j) = (row_of_col[j] - 1, j - 1);
+    let mut pairs: Vec<(usize, usize)> = (0..nr)
+        .map(|r| {
             if transposed {
-                (j, i)
+                (col4row[r], r)
             } else {
-                (i, j)
+                (r, col4row[r])
             }
         })
         .collect();

@@ -295,6 +295,9 @@ struct Noise {
     role_error_p: f64,
     unscored_p: f64,
     legacy_id_p: f64,
+    /// Probability that a track is emitted twice (1 mm apart, same identity, another id):
+    /// near-ties for the assignment.
+    duplicate_p: f64,
 }
 
 fn random_noise(r: &mut Rng) -> Noise {
@@ -309,6 +312,7 @@ fn random_noise(r: &mut Rng) -> Noise {
         role_error_p: *r.pick(&[0.0, 0.05, 0.2]),
         unscored_p: *r.pick(&[0.0, 0.5, 1.0]),
         legacy_id_p: *r.pick(&[0.0, 0.0, 0.1]),
+        duplicate_p: *r.pick(&[0.0, 0.0, 0.05, 0.2]),
     }
 }
 
@@ -356,6 +360,7 @@ fn predictions(
     let mut next_id = 5000 + r.below(100) as u64;
     // Per-track constant attribute errors (as a real tracker's per-tracklet vote would make).
     let mut attrs_of: HashMap<u64, RecordAttributes> = HashMap::new();
+    let mut doubled_tracks: HashMap<u64, bool> = HashMap::new();
     let mut out = Vec::new();
     let mut by_frame: HashMap<u32, Vec<&PersonRecord>> = HashMap::new();
     for p in &labels.persons {
@@ -409,7 +414,7 @@ fn predictions(
                     h: (b.h + r.normal() * s).max(1.0),
                 }
             });
-            out.push(PersonRecord {
+            let rec = PersonRecord {
                 id: None,
                 image_id: gt.image_id.clone(),
                 track_id: tid,
@@ -419,7 +424,31 @@ fn predictions(
                 bbox_image: bi,
                 bbox_pitch: Some(pitch_box(x, y, 0.3)),
                 confidence: Some(r.uniform()),
-            });
+            };
+            // Some tracks are emitted twice for their whole life, 1 mm apart, in a random order
+            // per frame: near-ties for the assignment. (Exact duplicates are left out: their
+            // tie is resolved by last-bit differences elsewhere in the matrix, which numpy's
+            // SIMD exp and pairwise sums make differently from libm; see the README.)
+            let doubled = *doubled_tracks
+                .entry(gt.track_id)
+                .or_insert_with(|| r.chance(n.duplicate_p));
+            let twin_id = 50_000 + gt.track_id;
+            if doubled && used_in_frame.insert(twin_id) {
+                let twin = PersonRecord {
+                    track_id: twin_id,
+                    bbox_pitch: Some(pitch_box(x + 0.001, y, 0.3)),
+                    ..rec.clone()
+                };
+                if r.chance(0.5) {
+                    out.push(twin);
+                    out.push(rec);
+                } else {
+                    out.push(rec);
+                    out.push(twin);
+                }
+            } else {
+                out.push(rec);
+            }
         }
         // False positives, some of them short tracks.
         let extras = (n.extra_per_frame * r.uniform() * 2.0).round() as usize;
@@ -580,6 +609,7 @@ pub fn benchmark_case(seed: u64, frames: u32, athletes: usize, sequences: usize)
         role_error_p: 0.02,
         unscored_p: 0.0,
         legacy_id_p: 0.0,
+        duplicate_p: 0.0,
     };
     let sequences = (1..=sequences.max(1) as u32)
         .map(|n| {

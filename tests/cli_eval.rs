@@ -302,3 +302,74 @@ fn missing_files_and_bad_arguments_exit_2() {
     let r = gsr(&["eval", "--bogus"]);
     assert_eq!(r.code, 2);
 }
+
+#[test]
+fn fields_the_official_evaluator_does_not_need_are_optional() {
+    // sn-calibration's extra line classes, a camera without rotation_matrix, a person without
+    // an annotation id, a null category_id: all accepted, the score unchanged.
+    let f = Fixture::new(5, 3, 1, false);
+    let seq = f.case.sequences[0].name.clone();
+    edit_json(&f.labels_file(&seq), |v| {
+        let image_id = v["images"][0]["image_id"].clone();
+        let anns = v["annotations"].as_array_mut().unwrap();
+        anns[0].as_object_mut().unwrap().remove("id");
+        anns[1]["category_id"] = Value::Null;
+        anns.push(json!({
+            "id": "p1", "image_id": image_id, "supercategory": "pitch", "category_id": 5,
+            "lines": {"Line unknown": [{"x": 0.2, "y": 0.3}], "Side line top": [{"x": 0.1, "y": 0.2}]}
+        }));
+        anns.push(json!({
+            "id": "c1", "image_id": image_id, "supercategory": "camera", "category_id": 6,
+            "parameters": {"pan_degrees": 1.0, "tilt_degrees": 70.0, "roll_degrees": 0.0,
+                "x_focal_length": 1500.0, "y_focal_length": 1500.0, "principal_point": [960.0, 540.0],
+                "position_meters": [0.0, 58.0, -16.0]}
+        }));
+    });
+    let r = run_eval(&f.gt(), &f.pred(), &[]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(r.stdout.contains("100.00"), "{}", r.stdout);
+    let labels = gsr::dataset::read_labels(&f.labels_file(&seq)).unwrap();
+    let cam = &labels.cameras[0].parameters;
+    let r = cam.rotation();
+    assert_eq!(
+        cam.rotation_matrix[1][2],
+        r[(1, 2)],
+        "rotation rebuilt from the angles"
+    );
+    assert_eq!(labels.pitches[0].other_lines.len(), 1);
+}
+
+#[test]
+fn what_the_official_evaluator_rejects_is_rejected() {
+    expect_bad_input(
+        "pred",
+        |v| {
+            v["predictions"][0]
+                .as_object_mut()
+                .unwrap()
+                .remove("supercategory");
+        },
+        &["predictions[0]", "supercategory"],
+    );
+    expect_bad_input(
+        "pred",
+        |v| v["predictions"][0]["image_id"] = json!("frame_x"),
+        &["predictions[0].image_id", "frame_x"],
+    );
+    // A sequence folder without ground truth.
+    let f = Fixture::new(4, 3, 1, true);
+    std::fs::create_dir_all(f.gt().join("valid/SNGS-099")).unwrap();
+    let r = run_eval(&f.gt(), &f.pred(), &[]);
+    assert_eq!(r.code, 2);
+    assert!(r.stderr.contains("SNGS-099"), "{}", r.stderr);
+}
+
+#[test]
+fn a_sequence_named_twice_counts_once() {
+    let f = Fixture::new(5, 3, 1, true);
+    let name = f.case.sequences[0].name.clone();
+    let once = report(&f, &["--seqs", name.as_str()]);
+    let twice_arg = format!("{name},{name}");
+    let twice = report(&f, &["--seqs", twice_arg.as_str()]);
+    assert_eq!(once["combined"], twice["combined"]);
+}

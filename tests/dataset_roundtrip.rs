@@ -34,6 +34,10 @@ fn labels_round_trip_with_pitch_and_camera_annotations() {
         image_id: image_id.clone(),
         category_id: JsonScalar::from(5u32),
         lines,
+        other_lines: BTreeMap::from([(
+            "Line unknown".to_string(),
+            vec![NormalizedPoint { x: 0.7, y: 0.9 }],
+        )]),
     });
     let mut cam = Camera::with_angles(3.0, 72.0, 0.5, 1800.0, [960.0, 540.0], [0.5, 57.0, -17.0]);
     cam.radial_distortion[0] = -0.02;

@@ -13,7 +13,7 @@ use super::records::{
 };
 use super::DatasetError;
 use crate::geom::Camera;
-use crate::pitch::{PitchClass, UnknownPitchClass};
+use crate::pitch::PitchClass;
 use crate::state::Role;
 
 fn default_im_dir() -> String {
@@ -85,6 +85,8 @@ pub struct PitchAnnotation {
     pub image_id: String,
     pub category_id: JsonScalar,
     pub lines: BTreeMap<PitchClass, Vec<NormalizedPoint>>,
+    /// Lines under other names ("Line unknown", "Goal unknown"), kept as read.
+    pub other_lines: BTreeMap<String, Vec<NormalizedPoint>>,
 }
 
 /// A camera annotation (supercategory "camera", category 6).
@@ -224,22 +226,20 @@ fn read_labels_fast(file: &Path, bytes: &[u8]) -> Option<Labels> {
                 persons.push(p);
             }
             "pitch" => {
-                let mut lines = BTreeMap::new();
-                for (name, pts) in a.lines? {
-                    lines.insert(name.parse::<PitchClass>().ok()?, pts);
-                }
+                let (lines, other_lines) = split_lines(a.lines?);
                 pitches.push(PitchAnnotation {
                     id: a.id,
                     image_id: a.image_id,
                     category_id: a.category_id?,
                     lines,
+                    other_lines,
                 });
             }
             "camera" => cameras.push(CameraAnnotation {
                 id: a.id,
                 image_id: a.image_id,
                 category_id: a.category_id?,
-                parameters: a.parameters?,
+                parameters: a.parameters?.with_rotation_from_angles_if_missing(),
             }),
             _ => return None,
         }
@@ -337,18 +337,13 @@ fn parse_annotation(file: &Path, i: usize, ann: &RawValue) -> Result<Annotation,
         "object" => Ok(Annotation::Person(parse_fragment(file, &path, ann.get())?)),
         "pitch" => {
             let p: RawPitch = parse_fragment(file, &path, ann.get())?;
-            let mut lines = BTreeMap::new();
-            for (name, pts) in p.lines {
-                let class: PitchClass = name.parse().map_err(|e: UnknownPitchClass| {
-                    DatasetError::invalid(file, format!("{path}.lines"), e.to_string())
-                })?;
-                lines.insert(class, pts);
-            }
+            let (lines, other_lines) = split_lines(p.lines);
             Ok(Annotation::Pitch(PitchAnnotation {
                 id: p.id,
                 image_id: p.image_id,
                 category_id: p.category_id,
                 lines,
+                other_lines,
             }))
         }
         "camera" => {
@@ -357,7 +352,7 @@ fn parse_annotation(file: &Path, i: usize, ann: &RawValue) -> Result<Annotation,
                 id: c.id,
                 image_id: c.image_id,
                 category_id: c.category_id,
-                parameters: c.parameters,
+                parameters: c.parameters.with_rotation_from_angles_if_missing(),
             }))
         }
         other => Err(DatasetError::invalid(
@@ -368,6 +363,29 @@ fn parse_annotation(file: &Path, i: usize, ann: &RawValue) -> Result<Annotation,
     }
 }
 
+/// Line polylines by class: the 26 pitch classes, and other names (sn-calibration also has
+/// "Line unknown" and "Goal unknown"), kept as read.
+type SplitLines = (
+    BTreeMap<PitchClass, Vec<NormalizedPoint>>,
+    BTreeMap<String, Vec<NormalizedPoint>>,
+);
+
+fn split_lines(raw: BTreeMap<String, Vec<NormalizedPoint>>) -> SplitLines {
+    let mut lines = BTreeMap::new();
+    let mut other = BTreeMap::new();
+    for (name, pts) in raw {
+        match name.parse::<PitchClass>() {
+            Ok(class) => {
+                lines.insert(class, pts);
+            }
+            Err(_) => {
+                other.insert(name, pts);
+            }
+        }
+    }
+    (lines, other)
+}
+
 /// What a ground-truth person annotation needs beyond its JSON shape.
 fn check_person(
     file: &Path,
@@ -376,20 +394,6 @@ fn check_person(
     scored: &HashSet<&str>,
 ) -> Result<(), DatasetError> {
     let path = format!("annotations[{i}]");
-    if p.id.is_none() {
-        return Err(DatasetError::invalid(
-            file,
-            format!("{path}.id"),
-            "missing field",
-        ));
-    }
-    if p.bbox_image.is_none() {
-        return Err(DatasetError::invalid(
-            file,
-            format!("{path}.bbox_image"),
-            "missing or null",
-        ));
-    }
     if p.attributes.role != Role::Ball && scored.contains(p.image_id.as_str()) {
         match &p.bbox_pitch {
             None => {
@@ -424,7 +428,7 @@ struct LinesOut<'a> {
     image_id: &'a str,
     supercategory: &'static str,
     category_id: &'a JsonScalar,
-    lines: BTreeMap<&'static str, &'a Vec<NormalizedPoint>>,
+    lines: BTreeMap<&'a str, &'a Vec<NormalizedPoint>>,
 }
 
 #[derive(Serialize)]
@@ -463,7 +467,12 @@ pub fn write_labels(file: &Path, labels: &Labels) -> Result<(), DatasetError> {
             image_id: &p.image_id,
             supercategory: "pitch",
             category_id: &p.category_id,
-            lines: p.lines.iter().map(|(c, v)| (c.name(), v)).collect(),
+            lines: p
+                .lines
+                .iter()
+                .map(|(c, v)| (c.name(), v))
+                .chain(p.other_lines.iter().map(|(n, v)| (n.as_str(), v)))
+                .collect(),
         })
     }));
     annotations.extend(labels.cameras.iter().map(|c| {

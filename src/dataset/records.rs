@@ -118,6 +118,7 @@ pub enum JsonScalar {
     Integer(i64),
     Float(f64),
     Bool(bool),
+    Null,
 }
 
 impl From<u32> for JsonScalar {
@@ -139,6 +140,7 @@ impl Serialize for JsonScalar {
             JsonScalar::Integer(i) => s.serialize_i64(*i),
             JsonScalar::Float(f) => s.serialize_f64(*f),
             JsonScalar::Bool(b) => s.serialize_bool(*b),
+            JsonScalar::Null => s.serialize_unit(),
         }
     }
 }
@@ -149,7 +151,7 @@ impl<'de> Deserialize<'de> for JsonScalar {
         impl serde::de::Visitor<'_> for V {
             type Value = JsonScalar;
             fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
-                f.write_str("a string or a number")
+                f.write_str("a string, a number, a boolean or null")
             }
             fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<JsonScalar, E> {
                 Ok(JsonScalar::Text(v.to_string()))
@@ -166,13 +168,12 @@ impl<'de> Deserialize<'de> for JsonScalar {
             fn visit_bool<E: serde::de::Error>(self, v: bool) -> Result<JsonScalar, E> {
                 Ok(JsonScalar::Bool(v))
             }
+            fn visit_unit<E: serde::de::Error>(self) -> Result<JsonScalar, E> {
+                Ok(JsonScalar::Null)
+            }
         }
         d.deserialize_any(V)
     }
-}
-
-fn object() -> String {
-    "object".to_string()
 }
 
 /// One person (or ball) annotation or prediction: supercategory "object".
@@ -186,7 +187,6 @@ pub struct PersonRecord {
     pub id: Option<JsonScalar>,
     pub image_id: String,
     pub track_id: u64,
-    #[serde(default = "object")]
     pub supercategory: String,
     /// Required by the evaluator, never read by it; kept as read.
     pub category_id: JsonScalar,
@@ -244,7 +244,7 @@ impl PersonRecord {
             id: None,
             image_id: image_id.to_string(),
             track_id: a.track_id,
-            supercategory: object(),
+            supercategory: "object".to_string(),
             category_id: JsonScalar::from(a.attributes.role.category_id()),
             attributes: RecordAttributes {
                 role: a.attributes.role,

@@ -29,8 +29,9 @@ impl SequenceDir {
     }
 }
 
-/// The sequences of `root/<split>`: every sub-folder holding a `Labels-GameState.json`, sorted
-/// by name. An empty split, or a missing folder, is an error.
+/// The sequences of `root/<split>`: every sub-folder (hidden ones aside), sorted by name. As
+/// in the official evaluator, a sub-folder without a `Labels-GameState.json` is an error, and
+/// so are an empty split and a missing folder.
 pub fn sequence_dirs(root: &Path, split: Split) -> Result<Vec<SequenceDir>, DatasetError> {
     let dir = root.join(split.as_str());
     let entries = fs::read_dir(&dir).map_err(|e| DatasetError::io(&dir, e))?;
@@ -38,12 +39,17 @@ pub fn sequence_dirs(root: &Path, split: Split) -> Result<Vec<SequenceDir>, Data
     for entry in entries {
         let entry = entry.map_err(|e| DatasetError::io(&dir, e))?;
         let path = entry.path();
-        if path.is_dir() && path.join(LABELS_FILE).is_file() {
-            seqs.push(SequenceDir {
-                name: entry.file_name().to_string_lossy().into_owned(),
-                path,
+        let name = entry.file_name().to_string_lossy().into_owned();
+        if !path.is_dir() || name.starts_with('.') {
+            continue;
+        }
+        if !path.join(LABELS_FILE).is_file() {
+            return Err(DatasetError::Layout {
+                dir: path,
+                reason: format!("sequence folder without a {LABELS_FILE}"),
             });
         }
+        seqs.push(SequenceDir { name, path });
     }
     seqs.sort_by(|a, b| a.name.cmp(&b.name));
     if seqs.is_empty() {

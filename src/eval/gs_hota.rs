@@ -214,9 +214,17 @@ fn collect_side(
                 if rec.image_id.chars().count() == 10 {
                     continue;
                 }
-                match legacy_image_id(&rec.image_id, split, seq)
-                    .and_then(|id| timeline.index_of.get(&id))
-                {
+                let Some(id) = legacy_image_id(&rec.image_id, split, seq) else {
+                    return Err(DatasetError::invalid(
+                        file,
+                        format!("{path}.image_id"),
+                        format!(
+                            "{:?} is neither a 10-character image id nor a frame index",
+                            rec.image_id
+                        ),
+                    ));
+                };
+                match timeline.index_of.get(&id) {
                     Some(&t) => t,
                     None => continue,
                 }
@@ -362,7 +370,7 @@ pub enum EvalError {
     UnknownSequence { name: String, dir: PathBuf },
     #[error("{file}: prediction file not found")]
     MissingPredictions { file: PathBuf },
-    #[error("tau must be a positive number of metres, got {0}")]
+    #[error("tau must be a number of metres of at least 0.001, got {0}")]
     BadTau(f64),
 }
 
@@ -423,15 +431,18 @@ pub fn evaluate_dataset(
     seqs: Option<&[String]>,
     params: &EvalParams,
 ) -> Result<EvalReport, EvalError> {
-    if !(params.tau_m.is_finite() && params.tau_m > 0.0) {
+    if !(params.tau_m.is_finite() && params.tau_m >= 1e-3) {
         return Err(EvalError::BadTau(params.tau_m));
     }
     let tracker = resolve_tracker(pred_root, split, tracker)?;
     let mut dirs = sequence_dirs(gt_root, split)?;
     if let Some(wanted) = seqs {
         let split_dir = gt_root.join(split.as_str());
-        let mut chosen = Vec::new();
+        let mut chosen: Vec<crate::dataset::SequenceDir> = Vec::new();
         for name in wanted {
+            if chosen.iter().any(|d| &d.name == name) {
+                continue; // named twice: evaluated once, as the official evaluator does
+            }
             match dirs.iter().find(|d| &d.name == name) {
                 Some(d) => chosen.push(d.clone()),
                 None => {

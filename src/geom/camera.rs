@@ -34,7 +34,9 @@ pub struct Camera {
     pub principal_point: [f64; 2],
     /// Camera centre in metres, [x, y, z] (z negative above ground).
     pub position_meters: [f64; 3],
-    /// World -> camera rotation, row-major.
+    /// World -> camera rotation, row-major. sn-calibration does not always write it; a
+    /// missing matrix is rebuilt from the angles (see [`Camera::with_rotation_from_angles_if_missing`]).
+    #[serde(default)]
     pub rotation_matrix: [[f64; 3]; 3],
     #[serde(default)]
     pub radial_distortion: [f64; 6],
@@ -87,6 +89,16 @@ impl Camera {
             tangential_distortion: [0.0; 2],
             thin_prism_distortion: [0.0; 4],
         }
+    }
+
+    /// The same camera with `rotation_matrix` rebuilt from the angles when it was missing
+    /// (read as all zeros).
+    pub fn with_rotation_from_angles_if_missing(mut self) -> Self {
+        if self.rotation_matrix.iter().flatten().all(|v| *v == 0.0) {
+            let r = self.rotation();
+            self.rotation_matrix = std::array::from_fn(|i| std::array::from_fn(|j| r[(i, j)]));
+        }
+        self
     }
 
     /// Checks that every parameter is finite and the focal lengths positive.

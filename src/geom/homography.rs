@@ -17,8 +17,10 @@ pub enum HomographyError {
 /// An invertible homography mapping pitch metres to image pixels, stored with its inverse.
 ///
 /// Construction checks that the matrix is finite and well conditioned enough to invert, so
-/// every `Homography` value has a valid inverse. Mapping a point at (or beyond) the horizon
-/// returns `None`, never NaN.
+/// every `Homography` value has a valid inverse, and fixes the matrix sign so that the centre
+/// spot has a positive homogeneous scale (true of any camera that sees the pitch in front of
+/// it). Mapping a pitch point behind the camera, or an image point on or above the horizon,
+/// returns `None`, never NaN or a point on the wrong side.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Homography {
     pitch_to_image: Matrix3<f64>,
@@ -44,6 +46,10 @@ impl Homography {
         if relative_det.abs() < 1e-14 {
             return Err(HomographyError::Singular { relative_det });
         }
+        // Fix the overall sign so that the centre spot has a positive homogeneous scale: for a
+        // camera looking at the pitch that scale is the centre spot's depth, so points with a
+        // positive scale are in front of the camera and the others are not imaged.
+        let (m, n) = if m[(2, 2)] < 0.0 { (-m, -n) } else { (m, n) };
         let inv = n
             .try_inverse()
             .ok_or(HomographyError::Singular { relative_det })?;
@@ -98,10 +104,12 @@ impl Homography {
     }
 }
 
+/// Maps (x, y); `None` unless the homogeneous scale is positive (in front of the camera for
+/// pitch -> image; below the horizon for image -> pitch, whose inverse shares the sign).
 fn apply(m: &Matrix3<f64>, x: f64, y: f64) -> Option<(f64, f64)> {
     let v = m * Vector3::new(x, y, 1.0);
     let scale = m.iter().fold(0.0f64, |a, e| a.max(e.abs()));
-    if v.z.abs() <= MIN_W * scale {
+    if v.z <= MIN_W * scale {
         return None;
     }
     let (px, py) = (v.x / v.z, v.y / v.z);
@@ -134,6 +142,27 @@ mod tests {
             Err(HomographyError::NonFinite)
         );
         assert!(Homography::from_row_major([[0.0; 3]; 3]).is_err());
+    }
+
+    #[test]
+    fn points_behind_the_camera_and_above_the_horizon_are_not_mapped() {
+        use crate::geom::Camera;
+        let cam = Camera::with_angles(0.0, 75.0, 0.0, 1500.0, [960.0, 540.0], [0.0, 58.0, -16.0]);
+        let h = cam.ground_homography().unwrap();
+        let flipped = Homography::from_pitch_to_image(-h.pitch_to_image_matrix()).unwrap();
+        for h in [h, flipped] {
+            // Behind the camera (y = 100 m; the camera is at y = 58 m looking towards -y).
+            assert!(h.pitch_to_image(PitchPoint::new(0.0, 100.0)).is_none());
+            // In front: agrees with the camera projection.
+            let p = h.pitch_to_image(PitchPoint::new(10.0, -5.0)).unwrap();
+            let q = cam
+                .project(crate::geom::WorldPoint::new(10.0, -5.0, 0.0))
+                .unwrap();
+            assert!((p.x_px - q.x_px).abs() < 1e-6 && (p.y_px - q.y_px).abs() < 1e-6);
+            // The sky above the horizon has no ground point; the image centre does.
+            assert!(h.image_to_pitch(ImagePoint::new(960.0, 100.0)).is_none());
+            assert!(h.image_to_pitch(ImagePoint::new(960.0, 540.0)).is_some());
+        }
     }
 
     #[test]

@@ -553,6 +553,7 @@ pub fn synth_clip(
             image_id: image_id.clone(),
             category_id: JsonScalar::from(5u32),
             lines,
+            other_lines: BTreeMap::new(),
         });
         cameras_out.push(dataset::CameraAnnotation {
             id: Some(JsonScalar::from(format!("{image_id}c"))),

@@ -2,6 +2,7 @@
 
 mod eval;
 mod gen_eval_cases;
+mod realism;
 mod synth;
 
 use std::process::ExitCode;
@@ -24,6 +25,8 @@ enum Command {
     GenEvalCases(gen_eval_cases::GenArgs),
     /// Render a synthetic broadcast clip with complete ground truth.
     Synth(synth::SynthArgs),
+    /// Measure the same realism figures on rendered clips and on real frames.
+    Realism(realism::RealismArgs),
 }
 
 /// A failure, with the exit code it maps to.
@@ -47,6 +50,7 @@ pub fn run() -> ExitCode {
         Command::Eval(a) => eval::run(a),
         Command::GenEvalCases(a) => gen_eval_cases::run(a),
         Command::Synth(a) => synth::run(a),
+        Command::Realism(a) => realism::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

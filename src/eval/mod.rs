@@ -6,6 +6,7 @@
 pub mod assignment;
 pub mod gs_hota;
 pub mod hota;
+pub mod realism;
 pub mod report;
 
 pub use gs_hota::{

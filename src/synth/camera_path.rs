@@ -41,9 +41,17 @@ pub fn camera_path(
         0.0
     };
     let roll_deg = r.range(-0.6, 0.6);
+    let aim_beyond_m = r.range(4.0, 10.0);
     let dt = 1.0 / fps;
-    let (fov_lo, fov_hi) = params.fov_deg;
-    let log_fov = |r: &mut Rng| (r.range(fov_lo.ln(), fov_hi.ln())).exp();
+    let fov_hi = params.fov_wide_deg.1;
+    let log_fov = |r: &mut Rng| {
+        if r.chance(params.tight_shot_p) {
+            let (lo, hi) = params.fov_tight_deg;
+            r.range(lo.ln(), hi.ln()).exp()
+        } else {
+            r.range(params.fov_wide_deg.0, params.fov_wide_deg.1)
+        }
+    };
     let first = scene
         .ball
         .first()
@@ -72,8 +80,9 @@ pub fn camera_path(
             fast_left_s -= dt;
             (b.x_m + fast_offset.0, b.y_m + fast_offset.1, 0.25)
         } else {
-            // Lead the play a little towards the pitch centre.
-            (b.x_m * 0.92, b.y_m * 0.85, 0.9)
+            // Frame the play with the ball in the lower half: aim a little beyond it, towards
+            // the far side and the pitch centre, as broadcast directors do.
+            (b.x_m * 0.92, b.y_m * 0.8 - aim_beyond_m, 0.9)
         };
         let k = 1.0 - (-dt / tau).exp();
         aim.0 += (goal_x - aim.0) * k;

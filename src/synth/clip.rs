@@ -275,10 +275,10 @@ fn render_frame(
     let mut overlay = Patch::new(
         0,
         0,
-        (440.0 * scale) as i64 + 60,
+        (560.0 * scale) as i64 + 60,
         (110.0 * scale) as i64 + 40,
     );
-    let (ox, oy, ow, oh) = (40.0 * scale, 40.0 * scale, 400.0 * scale, 56.0 * scale);
+    let (ox, oy, ow, oh) = (40.0 * scale, 40.0 * scale, 500.0 * scale, 56.0 * scale);
     overlay.polygon(
         &[(ox, oy), (ox + ow, oy), (ox + ow, oy + oh), (ox, oy + oh)],
         [0.05, 0.07, 0.12],
@@ -306,9 +306,9 @@ fn render_frame(
         &mut overlay,
         &fonts.bold,
         &text,
-        ox + ow / 2.0,
+        ox + 6.0 * scale + ow / 2.0,
         oy + oh / 2.0,
-        26.0 * scale,
+        24.0 * scale,
         1.0,
         [0.95, 0.95, 0.95],
         1.0,

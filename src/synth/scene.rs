@@ -34,8 +34,13 @@ impl std::str::FromStr for Preset {
 /// Everything that makes a clip easy or hard, with the values of each preset.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SceneParams {
-    /// Horizontal field of view range, degrees (broadcast: 10 to 60).
-    pub fov_deg: (f64, f64),
+    /// Horizontal field of view of the usual wide shots, degrees (broadcast: 28 to 60), drawn
+    /// uniformly.
+    pub fov_wide_deg: (f64, f64),
+    /// Field of view of tight shots, degrees (broadcast: 10 to 28), drawn log-uniformly.
+    pub fov_tight_deg: (f64, f64),
+    /// Share of zoom targets that are tight shots (broadcast: 0.2).
+    pub tight_shot_p: f64,
     /// Probability per second of a fast re-framing (pan and zoom jump).
     pub fast_pan_per_s: f64,
     /// Largest |k1| of the radial distortion (0 = none).
@@ -69,7 +74,9 @@ impl SceneParams {
     pub fn preset(p: Preset) -> Self {
         match p {
             Preset::Easy => SceneParams {
-                fov_deg: (22.0, 45.0),
+                fov_wide_deg: (30.0, 50.0),
+                fov_tight_deg: (22.0, 30.0),
+                tight_shot_p: 0.05,
                 fast_pan_per_s: 0.0,
                 max_k1: 0.0,
                 stripe_contrast: (0.02, 0.05),
@@ -86,10 +93,12 @@ impl SceneParams {
                 max_accel_mps2: 3.0,
             },
             Preset::Broadcast => SceneParams {
-                fov_deg: (10.0, 60.0),
+                fov_wide_deg: (28.0, 60.0),
+                fov_tight_deg: (10.0, 28.0),
+                tight_shot_p: 0.2,
                 fast_pan_per_s: 0.04,
                 max_k1: 0.03,
-                stripe_contrast: (0.03, 0.10),
+                stripe_contrast: (0.06, 0.16),
                 shadow_p: 0.4,
                 shadow_strength: (0.15, 0.35),
                 hard_kits_p: 0.25,
@@ -103,10 +112,12 @@ impl SceneParams {
                 max_accel_mps2: 4.0,
             },
             Preset::Hard => SceneParams {
-                fov_deg: (8.0, 60.0),
+                fov_wide_deg: (28.0, 60.0),
+                fov_tight_deg: (8.0, 28.0),
+                tight_shot_p: 0.35,
                 fast_pan_per_s: 0.12,
                 max_k1: 0.05,
-                stripe_contrast: (0.06, 0.14),
+                stripe_contrast: (0.08, 0.18),
                 shadow_p: 0.9,
                 shadow_strength: (0.3, 0.5),
                 hard_kits_p: 0.8,
@@ -541,7 +552,18 @@ impl Scene {
                 } else {
                     r.range(6.0, 22.0)
                 };
-                let ang = r.range(0.0, std::f64::consts::TAU);
+                // Play spends much of its time in the final thirds: passes lean towards the
+                // goal the ball is nearer to, and back out again from the goal line.
+                let towards = if ball.x_m >= 0.0 {
+                    0.0
+                } else {
+                    std::f64::consts::PI
+                };
+                let ang = if ball.x_m.abs() < 38.0 && r.chance(0.5) {
+                    towards + r.range(-1.0, 1.0)
+                } else {
+                    r.range(0.0, std::f64::consts::TAU)
+                };
                 let tx = (ball.x_m + len * ang.cos()).clamp(-48.0, 48.0);
                 let ty = (ball.y_m + len * ang.sin()).clamp(-30.0, 30.0);
                 ball_target = (tx, ty);

@@ -71,6 +71,54 @@ enum Mark {
 }
 
 impl Mark {
+    /// Distance and the unit direction from the nearest marking point to (x, y).
+    fn distance_normal(&self, x: f64, y: f64) -> (f64, f64, f64) {
+        let (qx, qy) = match *self {
+            Mark::Segment { ax, ay, bx, by } => {
+                let (dx, dy) = (bx - ax, by - ay);
+                let t = (((x - ax) * dx + (y - ay) * dy) / (dx * dx + dy * dy)).clamp(0.0, 1.0);
+                (ax + t * dx, ay + t * dy)
+            }
+            Mark::Arc { cx, cy, r, a0, a1 } => {
+                let mut a = (y - cy).atan2(x - cx);
+                while a < a0 {
+                    a += std::f64::consts::TAU;
+                }
+                while a >= a0 + std::f64::consts::TAU {
+                    a -= std::f64::consts::TAU;
+                }
+                if a > a1 {
+                    // Nearer end of the arc.
+                    let e0 = (cx + r * a0.cos(), cy + r * a0.sin());
+                    let e1 = (cx + r * a1.cos(), cy + r * a1.sin());
+                    if (x - e0.0).powi(2) + (y - e0.1).powi(2)
+                        <= (x - e1.0).powi(2) + (y - e1.1).powi(2)
+                    {
+                        e0
+                    } else {
+                        e1
+                    }
+                } else {
+                    (cx + r * a.cos(), cy + r * a.sin())
+                }
+            }
+            Mark::Spot { cx, cy, r } => {
+                let d = ((x - cx).powi(2) + (y - cy).powi(2)).sqrt();
+                if d <= r || d == 0.0 {
+                    return (0.0, 1.0, 0.0);
+                }
+                (cx + (x - cx) * r / d, cy + (y - cy) * r / d)
+            }
+        };
+        let (dx, dy) = (x - qx, y - qy);
+        let d = (dx * dx + dy * dy).sqrt();
+        if d < 1e-12 {
+            (0.0, 1.0, 0.0)
+        } else {
+            (d, dx / d, dy / d)
+        }
+    }
+
     fn distance(&self, x: f64, y: f64) -> f64 {
         match *self {
             Mark::Segment { ax, ay, bx, by } => {
@@ -167,16 +215,17 @@ impl Markings {
         Markings { marks, cells }
     }
 
-    fn distance(&self, x: f64, y: f64) -> f64 {
+    /// Distance to the nearest marking and the unit direction away from it.
+    fn nearest(&self, x: f64, y: f64) -> Option<(f64, f64, f64)> {
         let gx = (x - GRID_X0).floor();
         let gy = (y - GRID_Y0).floor();
         if gx < 0.0 || gy < 0.0 || gx >= GRID_W as f64 || gy >= GRID_H as f64 {
-            return f64::INFINITY;
+            return None;
         }
         self.cells[gy as usize * GRID_W + gx as usize]
             .iter()
-            .map(|&k| self.marks[k as usize].distance(x, y))
-            .fold(f64::INFINITY, f64::min)
+            .map(|&k| self.marks[k as usize].distance_normal(x, y))
+            .min_by(|a, b| a.0.total_cmp(&b.0))
     }
 }
 
@@ -226,7 +275,7 @@ fn hsv(h_deg: f64, s: f64, v: f64) -> Rgb {
 impl Stadium {
     pub fn draw(r: &mut Rng, p: &SceneParams) -> Stadium {
         let grass = hsv(
-            r.range(88.0, 112.0),
+            r.range(72.0, 92.0),
             r.range(0.45, 0.62),
             r.range(0.40, 0.58),
         );
@@ -276,10 +325,10 @@ impl Stadium {
             shadow,
             wear: r.range(0.2, 0.6),
             line_colour: {
-                let w = r.range(0.86, 0.97) as f32;
+                let w = r.range(0.80, 0.93) as f32;
                 [w, w, w * 0.98]
             },
-            line_alpha: r.range(0.80, 0.95) as f32,
+            line_alpha: r.range(0.70, 0.90) as f32,
             boards,
             board_len_m: r.range(6.0, 12.0),
             seed,
@@ -318,7 +367,7 @@ impl Stadium {
                     (y * 10.0).floor() as i64,
                     self.seed,
                 );
-        k *= 0.96 + 0.08 * self.patchiness(x, y);
+        k *= 0.93 + 0.14 * self.patchiness(x, y);
         let mut c = [
             self.grass[0] * k as f32,
             self.grass[1] * k as f32,
@@ -339,7 +388,7 @@ impl Stadium {
         if let Some(((nx, ny), off, strength)) = self.shadow {
             if x * nx + y * ny > off {
                 let s = (1.0 - strength) as f32;
-                c = [c[0] * s * 0.95, c[1] * s, c[2] * s * 1.08];
+                c = [c[0] * s * 0.97, c[1] * s, c[2] * s * 1.02];
             }
         }
         c
@@ -442,13 +491,31 @@ impl Stadium {
                 };
                 let (xn, yn) = (xd * g, yd * g);
                 let d = rt * Vector3::new(xn, yn, 1.0);
-                *px = self.shade_ray(&c, &d, fx);
+                // Rays one pixel right and one pixel down, for the line coverage.
+                let ray = |du: f64, dv: f64| {
+                    let (xd, yd) = (
+                        (u as f64 + 0.5 + du - cx) / fx,
+                        (v as f64 + 0.5 + dv - cy) / fy,
+                    );
+                    let g = if distorted {
+                        factor(xd * xd + yd * yd)
+                    } else {
+                        1.0
+                    };
+                    rt * Vector3::new(xd * g, yd * g, 1.0)
+                };
+                *px = self.shade_ray(&c, &d, &ray);
             }
         });
         out
     }
 
-    fn shade_ray(&self, c: &Vector3<f64>, d: &Vector3<f64>, f: f64) -> Rgb {
+    fn shade_ray(
+        &self,
+        c: &Vector3<f64>,
+        d: &Vector3<f64>,
+        ray: &dyn Fn(f64, f64) -> Vector3<f64>,
+    ) -> Rgb {
         let grass_x = pitch::HALF_LENGTH_M + SURROUND_X_M;
         let grass_y = pitch::HALF_WIDTH_M + SURROUND_Y_M;
         if d.z > 1e-9 {
@@ -456,11 +523,24 @@ impl Stadium {
             let (x, y) = (c.x + t * d.x, c.y + t * d.y);
             if x.abs() <= grass_x && y.abs() <= grass_y + 6.0 && y > -grass_y {
                 let mut col = self.grass_at(x, y);
-                let dist = self.markings.distance(x, y);
-                if dist < 1.0 {
-                    let dn = d.norm();
-                    let footprint = t * dn / f / (d.z / dn).max(0.05).sqrt();
-                    let cov = ((LINE_HALF_WIDTH_M - dist) / footprint + 0.5).clamp(0.0, 1.0) as f32
+                if let Some((dist, nx, ny)) = self.markings.nearest(x, y).filter(|n| n.0 < 1.0) {
+                    // Coverage from the distance's change per pixel across the line: the ground
+                    // Jacobian applied to the line normal (right for any viewing angle).
+                    let ground = |r: Vector3<f64>| -> Option<(f64, f64)> {
+                        (r.z > 1e-9).then(|| {
+                            let t = -c.z / r.z;
+                            (c.x + t * r.x, c.y + t * r.y)
+                        })
+                    };
+                    let per_px = match (ground(ray(1.0, 0.0)), ground(ray(0.0, 1.0))) {
+                        (Some(a), Some(b)) => {
+                            let du = (a.0 - x) * nx + (a.1 - y) * ny;
+                            let dv = (b.0 - x) * nx + (b.1 - y) * ny;
+                            (du * du + dv * dv).sqrt().max(1e-4)
+                        }
+                        _ => 1.0,
+                    };
+                    let cov = ((LINE_HALF_WIDTH_M - dist) / per_px + 0.5).clamp(0.0, 1.0) as f32
                         * self.line_alpha;
                     if cov > 0.0 {
                         for (c, l) in col.iter_mut().zip(self.line_colour) {
@@ -560,17 +640,21 @@ pub fn undistort_radial(xd: f64, yd: f64, k: &[f64; 6]) -> (f64, f64) {
 mod tests {
     use super::*;
 
+    fn dist(m: &Markings, x: f64, y: f64) -> f64 {
+        m.nearest(x, y).map_or(f64::INFINITY, |n| n.0)
+    }
+
     #[test]
     fn marking_distance_matches_the_model() {
         let m = Markings::new();
-        assert!(m.distance(0.0, 20.0) < 1e-9); // middle line
-        assert!(m.distance(9.15, 0.0) < 1e-9); // centre circle
-        assert!(m.distance(-36.0, 5.0) < 1e-9); // left penalty area
-        assert!((m.distance(0.0, 0.0) - 0.0).abs() < 1e-9); // centre spot
-        assert!(m.distance(20.0, 10.0) > 5.0);
+        assert!(dist(&m, 0.0, 20.0) < 1e-9); // middle line
+        assert!(dist(&m, 9.15, 0.0) < 1e-9); // centre circle
+        assert!(dist(&m, -36.0, 5.0) < 1e-9); // left penalty area
+        assert!((dist(&m, 0.0, 0.0) - 0.0).abs() < 1e-9); // centre spot
+        assert!(dist(&m, 20.0, 10.0) > 5.0);
         // The penalty arc exists only outside the penalty area.
-        assert!(m.distance(-41.5 + 9.15, 0.0) < 1e-9);
-        assert!(m.distance(-41.5 - 9.15, 0.0) > 1.0);
+        assert!(dist(&m, -41.5 + 9.15, 0.0) < 1e-9);
+        assert!(dist(&m, -41.5 - 9.15, 0.0) > 1.0);
     }
 
     #[test]

@@ -523,11 +523,7 @@ pub fn render_ball(cam: &Camera, ball: &BallPose) -> Option<(Patch, PixelBox, f6
         0.0,
         0.0,
     );
-    for px in p.px.iter_mut() {
-        for v in px.iter_mut() {
-            *v *= 0.35;
-        }
-    }
+    p.fade(0.35);
     p.capsule(
         (c.x_px, c.y_px),
         (c.x_px, c.y_px),
@@ -608,19 +604,19 @@ pub fn render_goal(cam: &Camera, side: f64, width: usize, height: usize) -> Opti
         }
     };
     let step = 0.25;
-    let mut net = Patch::new(x0, y0, x1, y1);
+    let net = &mut p;
     let back = gx + side * depth_m;
     let mut y = -post_y;
     while y <= post_y + 1e-9 {
         net_line(
             WorldPoint::new(back, y, 0.0),
             WorldPoint::new(back, y, bar_z),
-            &mut net,
+            net,
         );
         net_line(
             WorldPoint::new(gx, y, bar_z),
             WorldPoint::new(back, y, bar_z),
-            &mut net,
+            net,
         );
         y += step;
     }
@@ -629,13 +625,13 @@ pub fn render_goal(cam: &Camera, side: f64, width: usize, height: usize) -> Opti
         net_line(
             WorldPoint::new(back, -post_y, z),
             WorldPoint::new(back, post_y, z),
-            &mut net,
+            net,
         );
         for sy in [-post_y, post_y] {
             net_line(
                 WorldPoint::new(gx, sy, z),
                 WorldPoint::new(back, sy, z),
-                &mut net,
+                net,
             );
         }
         z -= step;
@@ -646,24 +642,18 @@ pub fn render_goal(cam: &Camera, side: f64, width: usize, height: usize) -> Opti
             net_line(
                 WorldPoint::new(gx + side * x, sy, 0.0),
                 WorldPoint::new(gx + side * x, sy, bar_z),
-                &mut net,
+                net,
             );
         }
         net_line(
             WorldPoint::new(gx + side * x, -post_y, bar_z),
             WorldPoint::new(gx + side * x, post_y, bar_z),
-            &mut net,
+            net,
         );
         x += step;
     }
-    for px in net.px.iter_mut() {
-        for v in px.iter_mut() {
-            *v *= 0.45;
-        }
-    }
-    for (k, v) in net.px.iter().enumerate() {
-        p.px[k] = *v;
-    }
+    // The net is translucent; the posts drawn next are not.
+    net.fade(0.45);
     // Posts and crossbar: 12 cm white tubes.
     let post_r = (0.06 * scale).max(0.6);
     for (a, b) in [

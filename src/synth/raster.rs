@@ -217,6 +217,15 @@ impl Patch {
         }
     }
 
+    /// Scales the whole patch's opacity by `k` (premultiplied: colour and alpha alike).
+    pub fn fade(&mut self, k: f32) {
+        for px in self.px.iter_mut() {
+            for v in px.iter_mut() {
+                *v *= k;
+            }
+        }
+    }
+
     /// Blurs the patch along a direction (dx, dy) in pixels (a box filter of that length),
     /// as a moving figure looks during the exposure.
     pub fn motion_blur(&mut self, dx: f64, dy: f64) {

@@ -234,7 +234,6 @@ pub fn render_athlete(
     let r = |m: f64| (m * h * px_per_m).max(0.6);
 
     // Shadow on the grass under the feet.
-    let feet = get("feet");
     let shadow: Vec<(f64, f64)> = (0..12)
         .filter_map(|k| {
             let a = k as f64 / 12.0 * std::f64::consts::TAU;
@@ -247,7 +246,6 @@ pub fn render_athlete(
         })
         .collect();
     patch.polygon(&shadow, [0.02, 0.05, 0.02], 0.28);
-    let _ = feet;
 
     let kit = spec.kit;
     let boots: Rgb = [0.08, 0.08, 0.08];

@@ -498,7 +498,6 @@ impl Scene {
             z_m: 0.0,
         };
         let mut ball_target = (ball.x_m, ball.y_m);
-        let mut ball_speed = 12.0;
         let mut pass_t = 0.0;
         let mut pass_len_s = 0.0;
         let mut hold_s = 0.0;
@@ -567,7 +566,7 @@ impl Scene {
                 let tx = (ball.x_m + len * ang.cos()).clamp(-48.0, 48.0);
                 let ty = (ball.y_m + len * ang.sin()).clamp(-30.0, 30.0);
                 ball_target = (tx, ty);
-                ball_speed = if long {
+                let ball_speed = if long {
                     r.range(18.0, 25.0)
                 } else {
                     r.range(9.0, 16.0)
@@ -620,7 +619,6 @@ impl Scene {
             all_poses.push(poses.clone());
             all_ball.push(ball);
         }
-        let _ = ball_speed;
         Scene {
             agents,
             poses: all_poses,

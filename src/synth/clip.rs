@@ -314,33 +314,8 @@ fn render_frame(
         1.0,
     );
     canvas.composite(&overlay);
-    // Camera: slight blur, colour cast, sensor noise.
-    let mut img = canvas.px;
-    if look.blur > 0.0 {
-        let src = img.clone();
-        img.par_chunks_mut(w).enumerate().for_each(|(y, row)| {
-            for x in 0..w {
-                let mut acc = [0.0f32; 3];
-                for (dx, dy, k) in [
-                    (-1i64, 0i64, 1.0f32),
-                    (1, 0, 1.0),
-                    (0, -1, 1.0),
-                    (0, 1, 1.0),
-                ] {
-                    let xx = (x as i64 + dx).clamp(0, w as i64 - 1) as usize;
-                    let yy = (y as i64 + dy).clamp(0, h as i64 - 1) as usize;
-                    let s = src[yy * w + xx];
-                    for c in 0..3 {
-                        acc[c] += k * s[c];
-                    }
-                }
-                let c0 = src[y * w + x];
-                for c in 0..3 {
-                    row[x][c] = c0[c] * (1.0 - look.blur) + acc[c] / 4.0 * look.blur;
-                }
-            }
-        });
-    }
+    // Camera, in one pass per row: slight blur, colour cast, sensor noise, 8-bit output.
+    let img = canvas.px;
     let sigma = look.noise_sigma / 255.0;
     let mut bytes = vec![0u8; w * h * 3];
     bytes
@@ -352,12 +327,22 @@ fn render_frame(
                 seed ^ (f as u64).wrapping_mul(0x2545_F491_4F6C_DD1D)
                     ^ (y as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15),
             );
+            let (up, down) = (y.saturating_sub(1), (y + 1).min(h - 1));
             for x in 0..w {
-                let px = img[y * w + x];
+                let (left, right) = (x.saturating_sub(1), (x + 1).min(w - 1));
+                let c0 = img[y * w + x];
+                let n = [
+                    img[y * w + left],
+                    img[y * w + right],
+                    img[up * w + x],
+                    img[down * w + x],
+                ];
                 for c in 0..3 {
+                    let mean = (n[0][c] + n[1][c] + n[2][c] + n[3][c]) * 0.25;
+                    let blurred = c0[c] * (1.0 - look.blur) + mean * look.blur;
                     // Sum of two uniforms: triangular noise with standard deviation sigma.
                     let noise = (rng.uniform() + rng.uniform() - 1.0) * sigma * 2.449;
-                    let v = (px[c] * look.cast[c]) as f64 + noise;
+                    let v = (blurred * look.cast[c]) as f64 + noise;
                     row[x * 3 + c] = (v.clamp(0.0, 1.0) * 255.0 + 0.5) as u8;
                 }
             }
@@ -367,13 +352,18 @@ fn render_frame(
 }
 
 fn encode_jpeg(file: &Path, rgb: &[u8], w: u32, h: u32, quality: u8) -> Result<(), SynthError> {
+    let err = |message: String| SynthError::Jpeg {
+        file: file.to_path_buf(),
+        message,
+    };
+    let (w16, h16) = (
+        u16::try_from(w).map_err(|_| err(format!("width {w} too large")))?,
+        u16::try_from(h).map_err(|_| err(format!("height {h} too large")))?,
+    );
     let mut buf = Vec::with_capacity(rgb.len() / 8);
-    image::codecs::jpeg::JpegEncoder::new_with_quality(&mut buf, quality)
-        .encode(rgb, w, h, image::ExtendedColorType::Rgb8)
-        .map_err(|e| SynthError::Jpeg {
-            file: file.to_path_buf(),
-            message: e.to_string(),
-        })?;
+    jpeg_encoder::Encoder::new(&mut buf, quality)
+        .encode(rgb, w16, h16, jpeg_encoder::ColorType::Rgb)
+        .map_err(|e| err(e.to_string()))?;
     dataset::write_atomic(file, &buf)?;
     Ok(())
 }

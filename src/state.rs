@@ -234,17 +234,28 @@ impl GameState {
     /// The game state of a set of tracks: every observation becomes an athlete in its frame.
     /// Frames come out in increasing order, athletes within a frame in track order.
     pub fn from_tracks(tracks: &[Track]) -> GameState {
+        GameState::from_observations(tracks.iter().flat_map(|t| {
+            t.points.iter().map(move |p| {
+                (
+                    p.frame,
+                    AthleteState {
+                        track_id: t.track_id,
+                        attributes: t.attributes,
+                        pitch: p.pitch,
+                        image_box: p.image_box,
+                        confidence: p.confidence,
+                    },
+                )
+            })
+        }))
+    }
+
+    /// The game state of (frame, athlete) observations: frames in increasing order, athletes
+    /// within a frame in the order given.
+    pub fn from_observations(obs: impl IntoIterator<Item = (u32, AthleteState)>) -> GameState {
         let mut by_frame: std::collections::BTreeMap<u32, Vec<AthleteState>> = Default::default();
-        for t in tracks {
-            for p in &t.points {
-                by_frame.entry(p.frame).or_default().push(AthleteState {
-                    track_id: t.track_id,
-                    attributes: t.attributes,
-                    pitch: p.pitch,
-                    image_box: p.image_box,
-                    confidence: p.confidence,
-                });
-            }
+        for (frame, a) in obs {
+            by_frame.entry(frame).or_default().push(a);
         }
         GameState {
             frames: by_frame

@@ -223,18 +223,11 @@ pub fn game_state_records(
 /// The game state of a set of records (ground truth or predictions); records whose image id is
 /// not a 10-digit id are left out. Frames come out in increasing order.
 pub fn records_game_state(records: &[PersonRecord]) -> crate::state::GameState {
-    let mut by_frame: std::collections::BTreeMap<u32, Vec<AthleteState>> = Default::default();
-    for r in records {
-        if let Some(id) = super::ImageId::parse(&r.image_id) {
-            by_frame.entry(id.frame).or_default().push(r.to_athlete());
-        }
-    }
-    crate::state::GameState {
-        frames: by_frame
-            .into_iter()
-            .map(|(frame, athletes)| crate::state::FrameState { frame, athletes })
-            .collect(),
-    }
+    crate::state::GameState::from_observations(
+        records.iter().filter_map(|r| {
+            super::ImageId::parse(&r.image_id).map(|id| (id.frame, r.to_athlete()))
+        }),
+    )
 }
 
 impl PersonRecord {

@@ -458,17 +458,9 @@ fn predictions(
                 continue;
             }
             let (x, y) = (r.range(-52.5, 52.5), r.range(-34.0, 34.0));
-            out.push(PersonRecord {
-                id: None,
-                image_id: img.image_id.clone(),
-                track_id: tid,
-                supercategory: "object".into(),
-                category_id: JsonScalar::from(1u32),
-                attributes: random_attributes(r),
-                bbox_image: Some(image_box(r, x, y)),
-                bbox_pitch: Some(pitch_box(x, y, 0.3)),
-                confidence: Some(r.uniform()),
-            });
+            let mut fp = extra_record(r, img.image_id.clone(), tid, x, y);
+            fp.confidence = Some(r.uniform());
+            out.push(fp);
         }
     }
     // Images the ground truth does not have, and legacy short ids.

@@ -6,6 +6,7 @@
 //! scores predictions with GS-HOTA exactly as the official evaluator does, and [`synth`] makes
 //! synthetic data with known ground truth.
 
+pub mod calib;
 pub mod dataset;
 pub mod eval;
 pub mod geom;

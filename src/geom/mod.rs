@@ -7,6 +7,6 @@ mod homography;
 mod points;
 
 pub use boxes::ImageBox;
-pub use camera::{Camera, CameraError};
+pub use camera::{rotation_from_angles, Camera, CameraError};
 pub use homography::{Homography, HomographyError};
 pub use points::{ImagePoint, PitchBox, PitchPoint, WorldPoint};

@@ -1,0 +1,673 @@
+//! Fitting a camera to pitch-marking observations: groups of image points that each lie on one
+//! pitch-model class, labelled (class known, e.g. SoccerNet line annotations) or not (class to
+//! be found, e.g. segments detected in a frame).
+//!
+//! Method: a coarse search over cameras (look-at target on the pitch x focal length, from a few
+//! prior positions in the main stand) scored by the robust reprojection distance of every group
+//! to its best class plus a penalty for model classes that would be visible but are not
+//! observed; then, from the best distinct hypotheses, iterated "assign each group its nearest
+//! class, Levenberg-Marquardt over pan, tilt, roll, focal length, position and k1" (an ICP over
+//! classes). The point-to-class residual maps the observed pixel to the ground, takes the
+//! class's closest point there and projects it back, so it is the image distance to the
+//! projected marking; raised classes (posts, crossbars) use the projected 3-D segment.
+
+use std::cmp::Ordering;
+
+use nalgebra::Vector3;
+
+use super::lm::{huber_cost, minimise, LmParams};
+use super::model::{elements, Element};
+use super::view::{CameraParams, View};
+use crate::pitch::PitchClass;
+
+/// One observed marking: image points on a single class.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Observation {
+    /// Pixels of the image being calibrated.
+    pub points: Vec<[f64; 2]>,
+    /// The class when known (labelled data), `None` when the fit must classify it.
+    pub class: Option<PitchClass>,
+}
+
+/// Settings of the camera fit. Pixel figures are for the image being fitted and scale with its
+/// width relative to 960 px (the SoccerNet evaluation width).
+#[derive(Debug, Clone)]
+pub struct FitParams {
+    /// Prior camera positions tried by the coarse search (metres). Default: three main-stand
+    /// positions around (0, 57, -17).
+    pub positions_m: Vec<[f64; 3]>,
+    /// Look-at targets: x from -57.5 to 57.5 and y from -34 to 34 in this step (metres).
+    /// Default 5 m in x, 8.5 m in y.
+    pub target_step_m: [f64; 2],
+    /// Horizontal fields of view tried, degrees, log-spaced. Default 6 to 80 in 11 steps.
+    pub fov_range_deg: (f64, f64),
+    pub fov_steps: usize,
+    /// Residual cap of the coarse score (px at 960 wide). Default 24.
+    pub cap_px: f64,
+    /// Huber threshold of the refinement (px at 960 wide). Default 3.
+    pub huber_px: f64,
+    /// Coarse-score penalty per visible model class without an observation (a group costs at
+    /// most 1). Default 0.35.
+    pub unobserved_penalty: f64,
+    /// Hypotheses given a quick refinement on the subsampled points. Default 24.
+    pub quick_k: usize,
+    /// Of those, hypotheses given the full refinement. Default 4.
+    pub top_k: usize,
+    /// The coarse search caps residuals at this multiple of `cap_px`. Default 3.
+    pub search_cap_factor: f64,
+    /// Points per group used by the coarse search. Default 5.
+    pub search_points: usize,
+    /// Prior standard deviations of the refinement: position (m), roll (deg), k1. They only
+    /// matter when the markings leave these parameters free. Default 20 m, 3 deg, 0.1.
+    pub prior_position_m: f64,
+    pub prior_roll_deg: f64,
+    pub prior_k1: f64,
+    /// Fit k1 in the final refinement. Default true.
+    pub fit_k1: bool,
+}
+
+impl Default for FitParams {
+    fn default() -> Self {
+        FitParams {
+            positions_m: vec![[0.0, 57.0, -17.0], [0.0, 45.0, -10.0], [0.0, 75.0, -30.0]],
+            target_step_m: [5.0, 8.5],
+            fov_range_deg: (6.0, 80.0),
+            fov_steps: 11,
+            cap_px: 24.0,
+            huber_px: 3.0,
+            unobserved_penalty: 0.35,
+            quick_k: 24,
+            top_k: 4,
+            search_cap_factor: 3.0,
+            search_points: 5,
+            prior_position_m: 20.0,
+            prior_roll_deg: 3.0,
+            prior_k1: 0.1,
+            fit_k1: true,
+        }
+    }
+}
+
+/// A fitted camera and the class of every observation.
+#[derive(Debug, Clone)]
+pub struct Fit {
+    pub params: CameraParams,
+    /// Class per observation (`None`: treated as an outlier).
+    pub classes: Vec<Option<PitchClass>>,
+    /// Coarse score of the final camera (lower is better).
+    pub score: f64,
+    /// Root mean square residual of the inlier points, pixels.
+    pub rms_px: f64,
+    /// Share of all points within 2x the Huber threshold of their class.
+    pub inlier_fraction: f64,
+    /// Distinct classes assigned.
+    pub n_classes: usize,
+}
+
+/// Precomputed model: elements and coarse samples for visibility.
+pub struct Model {
+    elems: [Element; 26],
+    samples: Vec<Vec<Vector3<f64>>>,
+}
+
+impl Default for Model {
+    fn default() -> Self {
+        Model::new()
+    }
+}
+
+impl Model {
+    pub fn new() -> Self {
+        let samples = PitchClass::ALL
+            .iter()
+            .map(|c| {
+                c.sample(if c.is_goal() { 0.6 } else { 2.0 })
+                    .into_iter()
+                    .map(|p| Vector3::new(p.x_m, p.y_m, p.z_m))
+                    .collect()
+            })
+            .collect();
+        Model {
+            elems: elements(),
+            samples,
+        }
+    }
+
+    /// Image residual (observed - model) of pixel `p` against class `k`, given the ground point
+    /// seen at `p`.
+    #[inline]
+    pub fn residual(
+        &self,
+        view: &View,
+        k: usize,
+        p: [f64; 2],
+        ground: Option<[f64; 2]>,
+    ) -> Option<[f64; 2]> {
+        match &self.elems[k] {
+            Element::Raised { a, b } => {
+                let pa = view.project(a)?;
+                let pb = view.project(b)?;
+                let c = super::model::closest_on_segment(pa, pb, p);
+                Some([p[0] - c[0], p[1] - c[1]])
+            }
+            e => {
+                let q = e.closest_ground(ground?)?;
+                let m = view.project_ground(q)?;
+                Some([p[0] - m[0], p[1] - m[1]])
+            }
+        }
+    }
+
+    /// Number of coarse samples of class `k` inside the image.
+    pub fn visible_samples(&self, view: &View, k: usize, width: f64, height: f64) -> usize {
+        self.samples[k]
+            .iter()
+            .filter(|x| {
+                view.project(x)
+                    .is_some_and(|p| p[0] >= 0.0 && p[1] >= 0.0 && p[0] < width && p[1] < height)
+            })
+            .count()
+    }
+}
+
+struct Problem<'a> {
+    model: &'a Model,
+    obs: &'a [Observation],
+    /// Subsampled points per observation for the coarse score.
+    sparse: Vec<Vec<[f64; 2]>>,
+    width: f64,
+    height: f64,
+    /// Pixel scale relative to 960 wide.
+    scale: f64,
+    p: &'a FitParams,
+}
+
+fn subsample(points: &[[f64; 2]], n: usize) -> Vec<[f64; 2]> {
+    if points.len() <= n {
+        return points.to_vec();
+    }
+    (0..n)
+        .map(|i| points[i * (points.len() - 1) / (n - 1).max(1)])
+        .collect()
+}
+
+impl Problem<'_> {
+    fn candidates(&self, o: &Observation) -> Vec<usize> {
+        match o.class {
+            Some(c) => vec![super::model::class_index(c)],
+            None => (0..26).collect(),
+        }
+    }
+
+    /// Mean capped squared residual (in [0, 1]) of `points` against class k.
+    fn group_cost(
+        &self,
+        view: &View,
+        k: usize,
+        points: &[[f64; 2]],
+        grounds: &[Option<[f64; 2]>],
+        cap: f64,
+    ) -> f64 {
+        let mut s = 0.0;
+        for (p, g) in points.iter().zip(grounds) {
+            let d2 = match self.model.residual(view, k, *p, *g) {
+                Some(r) => (r[0] * r[0] + r[1] * r[1]).min(cap * cap),
+                None => cap * cap,
+            };
+            s += d2;
+        }
+        s / (cap * cap * points.len().max(1) as f64)
+    }
+
+    /// Coarse score and the best class per observation.
+    fn score(&self, view: &View, sparse: bool) -> (f64, Vec<Option<usize>>) {
+        self.score_with_cap(view, sparse, self.p.cap_px * self.scale)
+    }
+
+    fn score_with_cap(&self, view: &View, sparse: bool, cap: f64) -> (f64, Vec<Option<usize>>) {
+        let mut total = 0.0;
+        let mut assign = Vec::with_capacity(self.obs.len());
+        let mut used = [false; 26];
+        let mut grounds = Vec::new();
+        for (i, o) in self.obs.iter().enumerate() {
+            let pts: &[[f64; 2]] = if sparse { &self.sparse[i] } else { &o.points };
+            grounds.clear();
+            grounds.extend(pts.iter().map(|p| view.pixel_to_ground(*p)));
+            let mut best = (1.0, None);
+            for k in self.candidates(o) {
+                let c = self.group_cost(view, k, pts, &grounds, cap);
+                if c < best.0 {
+                    best = (c, Some(k));
+                }
+            }
+            // A group that fits nothing is an outlier (cost 1, no class).
+            if best.0 > 0.5 && o.class.is_none() {
+                best.1 = None;
+            }
+            if let Some(k) = best.1 {
+                used[k] = true;
+            }
+            total += best.0;
+            assign.push(best.1);
+        }
+        for k in 0..26 {
+            if !used[k] && self.model.visible_samples(view, k, self.width, self.height) >= 3 {
+                total += self.p.unobserved_penalty;
+            }
+        }
+        (total, assign)
+    }
+}
+
+/// Parameter vector: pan, tilt, roll (deg), ln focal, x, y, z (m), k1.
+fn to_vec(c: &CameraParams) -> [f64; 8] {
+    [
+        c.pan_deg,
+        c.tilt_deg,
+        c.roll_deg,
+        c.focal_px.ln(),
+        c.position_m[0],
+        c.position_m[1],
+        c.position_m[2],
+        c.k1,
+    ]
+}
+
+fn from_vec(v: &[f64], base: &CameraParams) -> CameraParams {
+    CameraParams {
+        pan_deg: v[0],
+        tilt_deg: v[1],
+        roll_deg: v[2],
+        focal_px: v[3].exp(),
+        position_m: [v[4], v[5], v[6]],
+        k1: v[7],
+        principal_point: base.principal_point,
+    }
+}
+
+/// Which parameters the refinement moves.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FreeParams {
+    pub position: bool,
+    pub k1: bool,
+}
+
+/// Refines `start` by assigning classes and solving, `rounds` times. Observations assigned no
+/// class are left out.
+fn refine_problem(
+    pr: &Problem,
+    start: CameraParams,
+    free: FreeParams,
+    prior_position: [f64; 3],
+    rounds: usize,
+    sparse: bool,
+) -> (CameraParams, Vec<Option<usize>>) {
+    let mut cur = start;
+    let mut assign = pr.score(&View::new(cur), sparse).1;
+    let huber = pr.p.huber_px * pr.scale;
+    for round in 0..rounds {
+        let full = to_vec(&cur);
+        let idx: Vec<usize> = (0..8)
+            .filter(|&i| match i {
+                4..=6 => free.position,
+                7 => free.k1,
+                _ => true,
+            })
+            .collect();
+        let x0: Vec<f64> = idx.iter().map(|&i| full[i]).collect();
+        let steps: Vec<f64> = idx
+            .iter()
+            .map(|&i| match i {
+                0..=2 => 1e-4,
+                3 => 1e-6,
+                4..=6 => 1e-4,
+                _ => 1e-6,
+            })
+            .collect();
+        let pairs: Vec<(usize, usize)> = assign
+            .iter()
+            .enumerate()
+            .filter_map(|(i, a)| a.map(|k| (i, k)))
+            .collect();
+        if pairs.is_empty() {
+            break;
+        }
+        let cap = pr.p.cap_px * pr.scale * 4.0;
+        let lm = LmParams {
+            huber,
+            max_iterations: if sparse {
+                10
+            } else if round + 1 == rounds {
+                40
+            } else {
+                15
+            },
+            ..LmParams::default()
+        };
+        let sigma_pos = pr.p.prior_position_m;
+        let (best, _) = minimise(&x0, &steps, &lm, |x, out| {
+            let mut v = full;
+            for (j, &i) in idx.iter().enumerate() {
+                v[i] = x[j];
+            }
+            let view = View::new(from_vec(&v, &cur));
+            out.clear();
+            for &(i, k) in &pairs {
+                let pts: &[[f64; 2]] = if sparse {
+                    &pr.sparse[i]
+                } else {
+                    &pr.obs[i].points
+                };
+                for p in pts {
+                    let g = view.pixel_to_ground(*p);
+                    match pr.model.residual(&view, k, *p, g) {
+                        Some(r) => {
+                            out.push(r[0].clamp(-cap, cap));
+                            out.push(r[1].clamp(-cap, cap));
+                        }
+                        None => {
+                            out.push(cap);
+                            out.push(cap);
+                        }
+                    }
+                }
+            }
+            // Weak priors, in pixel-like units (one unit per standard deviation).
+            out.push(v[2] / pr.p.prior_roll_deg);
+            out.push(v[7] / pr.p.prior_k1);
+            if free.position {
+                for a in 0..3 {
+                    out.push((v[4 + a] - prior_position[a]) / sigma_pos);
+                }
+                // The camera stays above the ground.
+                out.push(if v[6] > -2.0 {
+                    (v[6] + 2.0) * 100.0
+                } else {
+                    0.0
+                });
+            }
+        });
+        let mut v = full;
+        for (j, &i) in idx.iter().enumerate() {
+            v[i] = best[j];
+        }
+        let next = from_vec(&v, &cur);
+        if !next.is_finite() || next.focal_px <= 1.0 {
+            break;
+        }
+        cur = next;
+        let new_assign = pr.score(&View::new(cur), sparse).1;
+        if new_assign == assign && round + 1 < rounds {
+            // Converged assignment: one last full solve is enough.
+            assign = new_assign;
+            continue;
+        }
+        assign = new_assign;
+    }
+    (cur, assign)
+}
+
+fn finish(pr: &Problem, params: CameraParams, assign: Vec<Option<usize>>) -> Fit {
+    let view = View::new(params);
+    let (score, _) = pr.score(&view, false);
+    let huber = pr.p.huber_px * pr.scale;
+    let (mut n, mut n_in, mut ss, mut n_all) = (0usize, 0usize, 0.0, 0usize);
+    let mut used = [false; 26];
+    for (o, a) in pr.obs.iter().zip(&assign) {
+        n_all += o.points.len();
+        let Some(k) = *a else { continue };
+        used[k] = true;
+        for p in &o.points {
+            if let Some(r) = pr.model.residual(&view, k, *p, view.pixel_to_ground(*p)) {
+                let d2 = r[0] * r[0] + r[1] * r[1];
+                if d2 <= (2.0 * huber).powi(2) {
+                    n_in += 1;
+                    ss += d2;
+                }
+                n += 1;
+            }
+        }
+    }
+    let _ = n;
+    Fit {
+        params,
+        classes: assign
+            .iter()
+            .map(|a| a.map(|k| PitchClass::ALL[k]))
+            .collect(),
+        score,
+        rms_px: if n_in > 0 {
+            (ss / n_in as f64).sqrt()
+        } else {
+            f64::INFINITY
+        },
+        inlier_fraction: if n_all > 0 {
+            n_in as f64 / n_all as f64
+        } else {
+            0.0
+        },
+        n_classes: used.iter().filter(|u| **u).count(),
+    }
+}
+
+/// Fits a camera to the observations of one image of `width` x `height` pixels, with the
+/// principal point at the image centre. `None` when there is nothing to fit.
+pub fn fit_camera(
+    model: &Model,
+    obs: &[Observation],
+    width: u32,
+    height: u32,
+    p: &FitParams,
+) -> Option<Fit> {
+    let obs: Vec<Observation> = obs
+        .iter()
+        .filter(|o| !o.points.is_empty())
+        .cloned()
+        .collect();
+    if obs.is_empty() || width == 0 || height == 0 {
+        return None;
+    }
+    let (w, h) = (width as f64, height as f64);
+    let pr = Problem {
+        model,
+        sparse: obs
+            .iter()
+            .map(|o| subsample(&o.points, p.search_points))
+            .collect(),
+        obs: &obs,
+        width: w,
+        height: h,
+        scale: w / 960.0,
+        p,
+    };
+    let pp = [w / 2.0, h / 2.0];
+    // Coarse search.
+    let search_cap = p.cap_px * p.search_cap_factor * pr.scale;
+    let mut hyps: Vec<(f64, CameraParams)> = Vec::new();
+    let nf = p.fov_steps.max(2);
+    let (lo, hi) = (p.fov_range_deg.0.ln(), p.fov_range_deg.1.ln());
+    for pos in &p.positions_m {
+        let mut tx = -57.5;
+        while tx <= 57.5 + 1e-9 {
+            let mut ty = -34.0;
+            while ty <= 34.0 + 1e-9 {
+                for i in 0..nf {
+                    let fov = (lo + (hi - lo) * i as f64 / (nf - 1) as f64).exp();
+                    let f = w / 2.0 / (fov.to_radians() / 2.0).tan();
+                    let c = CameraParams::looking_at(*pos, [tx, ty], f, pp);
+                    let (s, _) = pr.score_with_cap(&View::new(c), true, search_cap);
+                    hyps.push((s, c));
+                }
+                ty += p.target_step_m[1];
+            }
+            tx += p.target_step_m[0];
+        }
+    }
+    hyps.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap_or(Ordering::Equal));
+    // Distinct starts: skip hypotheses too close to a kept one.
+    let mut starts: Vec<CameraParams> = Vec::new();
+    for (_, c) in &hyps {
+        if starts.len() >= p.quick_k {
+            break;
+        }
+        let close = starts.iter().any(|s| {
+            (s.pan_deg - c.pan_deg).abs() < 2.0
+                && (s.tilt_deg - c.tilt_deg).abs() < 2.0
+                && (s.focal_px / c.focal_px).ln().abs() < 0.15
+        });
+        if !close {
+            starts.push(*c);
+        }
+    }
+    let free = FreeParams {
+        position: true,
+        k1: false,
+    };
+    // Quick refinement of every start on the subsampled points, then the full one for the best.
+    let mut quick: Vec<(f64, CameraParams)> = starts
+        .iter()
+        .map(|s| {
+            let (c, _) = refine_problem(&pr, *s, free, s.position_m, 2, true);
+            (pr.score(&View::new(c), true).0, c)
+        })
+        .collect();
+    quick.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap_or(Ordering::Equal));
+    let mut best: Option<(f64, CameraParams, Vec<Option<usize>>)> = None;
+    for (_, s) in quick.iter().take(p.top_k.max(1)) {
+        let (c, a) = refine_problem(&pr, *s, free, s.position_m, 4, false);
+        let (score, _) = pr.score(&View::new(c), false);
+        if best.as_ref().is_none_or(|b| score < b.0) {
+            best = Some((score, c, a));
+        }
+    }
+    let (_, mut c, mut a) = best?;
+    if p.fit_k1 {
+        let (c2, a2) = refine_problem(
+            &pr,
+            c,
+            FreeParams {
+                position: true,
+                k1: true,
+            },
+            c.position_m,
+            2,
+            false,
+        );
+        c = c2;
+        a = a2;
+    }
+    Some(finish(&pr, c, a))
+}
+
+/// Refines a camera from a nearby start (the previous frame's) without the coarse search.
+/// `free.position == false` keeps the position fixed (per-clip stage).
+pub fn refine_camera(
+    model: &Model,
+    obs: &[Observation],
+    width: u32,
+    height: u32,
+    start: CameraParams,
+    free: FreeParams,
+    p: &FitParams,
+) -> Option<Fit> {
+    let obs: Vec<Observation> = obs
+        .iter()
+        .filter(|o| !o.points.is_empty())
+        .cloned()
+        .collect();
+    if obs.is_empty() {
+        return None;
+    }
+    let w = width as f64;
+    let pr = Problem {
+        model,
+        sparse: obs
+            .iter()
+            .map(|o| subsample(&o.points, p.search_points))
+            .collect(),
+        obs: &obs,
+        width: w,
+        height: height as f64,
+        scale: w / 960.0,
+        p,
+    };
+    let (c, a) = refine_problem(&pr, start, free, start.position_m, 3, false);
+    Some(finish(&pr, c, a))
+}
+
+/// Robust cost helper re-exported for callers that score residuals the same way.
+pub fn robust_cost(r: &[f64], delta: f64) -> f64 {
+    huber_cost(r, delta)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn truth() -> CameraParams {
+        let mut c =
+            CameraParams::looking_at([1.0, 58.0, -16.0], [30.0, -2.0], 1100.0, [480.0, 270.0]);
+        c.roll_deg = 0.3;
+        c.k1 = -0.04;
+        c
+    }
+
+    /// Observations made by projecting the model classes with the true camera.
+    fn observe(c: &CameraParams, labelled: bool) -> Vec<Observation> {
+        let view = View::new(*c);
+        let inside = |p: [f64; 2]| p[0] >= 0.0 && p[1] >= 0.0 && p[0] < 960.0 && p[1] < 540.0;
+        let mut out = Vec::new();
+        for class in PitchClass::ALL {
+            let pts: Vec<[f64; 2]> = class
+                .sample(1.0)
+                .into_iter()
+                .map(|p| Vector3::new(p.x_m, p.y_m, p.z_m))
+                // Inside the image with and without distortion (far outside the field of
+                // view the polynomial lens model folds points back into the image).
+                .filter(|x| view.project_undistorted(x).is_some_and(inside))
+                .filter_map(|x| view.project(&x))
+                .filter(|p| inside(*p))
+                .collect();
+            if pts.len() >= 2 {
+                out.push(Observation {
+                    points: pts,
+                    class: labelled.then_some(class),
+                });
+            }
+        }
+        out
+    }
+
+    fn foot_error(a: &CameraParams, b: &CameraParams) -> f64 {
+        let (va, vb) = (View::new(*a), View::new(*b));
+        let mut worst: f64 = 0.0;
+        for q in [[25.0, 0.0], [40.0, -20.0], [45.0, 10.0]] {
+            let px = va.project_ground(q).unwrap();
+            let g = vb.pixel_to_ground(px).unwrap();
+            worst = worst.max(((g[0] - q[0]).powi(2) + (g[1] - q[1]).powi(2)).sqrt());
+        }
+        worst
+    }
+
+    #[test]
+    fn labelled_fit_recovers_the_camera() {
+        let t = truth();
+        let obs = observe(&t, true);
+        assert!(obs.len() >= 6);
+        let fit = fit_camera(&Model::new(), &obs, 960, 540, &FitParams::default()).unwrap();
+        assert!(fit.rms_px < 0.2, "{fit:?}");
+        assert!(foot_error(&t, &fit.params) < 0.05, "{fit:?}");
+    }
+
+    #[test]
+    fn unlabelled_fit_classifies_every_group() {
+        let t = truth();
+        let labelled = observe(&t, true);
+        let obs = observe(&t, false);
+        let fit = fit_camera(&Model::new(), &obs, 960, 540, &FitParams::default()).unwrap();
+        for (o, c) in labelled.iter().zip(&fit.classes) {
+            assert_eq!(o.class, *c, "{fit:?}");
+        }
+        assert!(foot_error(&t, &fit.params) < 0.05);
+    }
+}

@@ -1,0 +1,11 @@
+//! Camera calibration: the pitch model as the solver sees it ([`model`]), the solver's camera
+//! ([`view`]), a small robust Levenberg-Marquardt ([`lm`]) and the fit of a camera to marking
+//! observations, labelled or not ([`fit`]).
+
+pub mod fit;
+pub mod lm;
+pub mod model;
+pub mod view;
+
+pub use fit::{fit_camera, refine_camera, Fit, FitParams, FreeParams, Model, Observation};
+pub use view::{CameraParams, View};

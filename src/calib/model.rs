@@ -1,0 +1,144 @@
+//! The pitch model as the calibration stage sees it: each of the 26 classes as a ground segment,
+//! a ground arc, or a raised segment (goal posts and crossbars), with closest-point queries.
+
+use std::f64::consts::PI;
+
+use nalgebra::Vector3;
+
+use crate::pitch::{ClassGeometry, PitchClass};
+
+/// One class's geometry in the form the solver queries.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Element {
+    /// A segment on the ground, pitch metres.
+    Ground { a: [f64; 2], b: [f64; 2] },
+    /// A circular arc on the ground: centre, radius, middle angle and half span (radians).
+    Arc {
+        c: [f64; 2],
+        r: f64,
+        mid_rad: f64,
+        half_span_rad: f64,
+    },
+    /// A segment off the ground (world metres, z down).
+    Raised { a: Vector3<f64>, b: Vector3<f64> },
+}
+
+impl Element {
+    pub fn of(class: PitchClass) -> Element {
+        match class.geometry() {
+            ClassGeometry::Segment { from, to } => {
+                if from.z_m == 0.0 && to.z_m == 0.0 {
+                    Element::Ground {
+                        a: [from.x_m, from.y_m],
+                        b: [to.x_m, to.y_m],
+                    }
+                } else {
+                    Element::Raised {
+                        a: Vector3::new(from.x_m, from.y_m, from.z_m),
+                        b: Vector3::new(to.x_m, to.y_m, to.z_m),
+                    }
+                }
+            }
+            ClassGeometry::Arc {
+                cx_m,
+                cy_m,
+                radius_m,
+                start_rad,
+                end_rad,
+            } => Element::Arc {
+                c: [cx_m, cy_m],
+                r: radius_m,
+                mid_rad: 0.5 * (start_rad + end_rad),
+                half_span_rad: 0.5 * (end_rad - start_rad),
+            },
+        }
+    }
+
+    pub fn is_ground(&self) -> bool {
+        !matches!(self, Element::Raised { .. })
+    }
+
+    /// Closest point of a ground element to the pitch point `q` (metres). `None` for raised
+    /// elements.
+    pub fn closest_ground(&self, q: [f64; 2]) -> Option<[f64; 2]> {
+        match *self {
+            Element::Ground { a, b } => Some(closest_on_segment(a, b, q)),
+            Element::Arc {
+                c,
+                r,
+                mid_rad,
+                half_span_rad,
+            } => {
+                let (dx, dy) = (q[0] - c[0], q[1] - c[1]);
+                let ang = if dx == 0.0 && dy == 0.0 {
+                    mid_rad
+                } else {
+                    let d = wrap_pi(dy.atan2(dx) - mid_rad).clamp(-half_span_rad, half_span_rad);
+                    mid_rad + d
+                };
+                Some([c[0] + r * ang.cos(), c[1] + r * ang.sin()])
+            }
+            Element::Raised { .. } => None,
+        }
+    }
+}
+
+/// The 26 elements, indexed like [`PitchClass::ALL`].
+pub fn elements() -> [Element; 26] {
+    std::array::from_fn(|i| Element::of(PitchClass::ALL[i]))
+}
+
+/// Index of a class in [`PitchClass::ALL`].
+pub fn class_index(class: PitchClass) -> usize {
+    PitchClass::ALL
+        .iter()
+        .position(|c| *c == class)
+        .expect("every class is in ALL")
+}
+
+/// Angle wrapped to (-pi, pi].
+pub fn wrap_pi(a: f64) -> f64 {
+    let mut a = a % (2.0 * PI);
+    if a > PI {
+        a -= 2.0 * PI;
+    } else if a <= -PI {
+        a += 2.0 * PI;
+    }
+    a
+}
+
+/// Closest point to `q` on the segment a-b (2-D).
+pub fn closest_on_segment(a: [f64; 2], b: [f64; 2], q: [f64; 2]) -> [f64; 2] {
+    let (vx, vy) = (b[0] - a[0], b[1] - a[1]);
+    let len2 = vx * vx + vy * vy;
+    if len2 == 0.0 {
+        return a;
+    }
+    let t = (((q[0] - a[0]) * vx + (q[1] - a[1]) * vy) / len2).clamp(0.0, 1.0);
+    [a[0] + t * vx, a[1] + t * vy]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn closest_points_lie_on_the_elements() {
+        let side = Element::of(PitchClass::SideLineTop);
+        assert_eq!(side.closest_ground([10.0, -30.0]), Some([10.0, -34.0]));
+        assert_eq!(side.closest_ground([70.0, -30.0]), Some([52.5, -34.0]));
+        let circle = Element::of(PitchClass::CircleCentral);
+        let p = circle.closest_ground([3.0, 4.0]).unwrap();
+        assert!((p[0] - 9.15 * 0.6).abs() < 1e-9 && (p[1] - 9.15 * 0.8).abs() < 1e-9);
+        // The right penalty arc spans angles around pi; a point straight right of its centre
+        // (inside the penalty area) snaps to an arc end.
+        let arc = Element::of(PitchClass::CircleRight);
+        let end = arc.closest_ground([50.0, 0.0]).unwrap();
+        assert!((end[0] - 36.0).abs() < 1e-9, "{end:?}");
+        let mid = arc.closest_ground([20.0, 0.0]).unwrap();
+        assert!((mid[0] - (41.5 - 9.15)).abs() < 1e-9 && mid[1].abs() < 1e-9);
+        assert!(Element::of(PitchClass::GoalLeftCrossbar)
+            .closest_ground([0.0, 0.0])
+            .is_none());
+    }
+}

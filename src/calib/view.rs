@@ -1,0 +1,251 @@
+//! A pinhole camera with one radial distortion term, in the parameters the solver moves:
+//! pan, tilt, roll (degrees, SoccerNet convention), focal length (pixels, square pixels),
+//! position (metres) and k1. The principal point is fixed (the image centre unless known).
+
+use nalgebra::{Matrix3, Vector3};
+
+use crate::geom::{rotation_from_angles, Camera};
+
+/// The solver's camera parameters.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CameraParams {
+    pub pan_deg: f64,
+    pub tilt_deg: f64,
+    pub roll_deg: f64,
+    pub focal_px: f64,
+    pub position_m: [f64; 3],
+    /// First radial distortion coefficient (SoccerNet `radial_distortion[0]`).
+    pub k1: f64,
+    /// Principal point, pixels.
+    pub principal_point: [f64; 2],
+}
+
+impl CameraParams {
+    /// Pan and tilt that point the optical axis from `position_m` at the ground point `target`.
+    pub fn looking_at(
+        position_m: [f64; 3],
+        target: [f64; 2],
+        focal_px: f64,
+        principal_point: [f64; 2],
+    ) -> Self {
+        let (dx, dy, dz) = (
+            target[0] - position_m[0],
+            target[1] - position_m[1],
+            -position_m[2],
+        );
+        let n = (dx * dx + dy * dy + dz * dz).sqrt();
+        let tilt = (dz / n).clamp(-1.0, 1.0).acos();
+        let pan = (dx / n).atan2(-dy / n);
+        CameraParams {
+            pan_deg: pan.to_degrees(),
+            tilt_deg: tilt.to_degrees(),
+            roll_deg: 0.0,
+            focal_px,
+            position_m,
+            k1: 0.0,
+            principal_point,
+        }
+    }
+
+    /// The SoccerNet camera (rotation matrix in agreement with the angles).
+    pub fn to_camera(&self) -> Camera {
+        let mut cam = Camera::with_angles(
+            self.pan_deg,
+            self.tilt_deg,
+            self.roll_deg,
+            self.focal_px,
+            self.principal_point,
+            self.position_m,
+        );
+        cam.radial_distortion[0] = self.k1;
+        cam
+    }
+
+    /// The solver parameters of a SoccerNet camera (its mean focal length; distortion beyond
+    /// k1 is dropped).
+    pub fn from_camera(cam: &Camera) -> Self {
+        CameraParams {
+            pan_deg: cam.pan_degrees,
+            tilt_deg: cam.tilt_degrees,
+            roll_deg: cam.roll_degrees,
+            focal_px: 0.5 * (cam.x_focal_length + cam.y_focal_length),
+            position_m: cam.position_meters,
+            k1: cam.radial_distortion[0],
+            principal_point: cam.principal_point,
+        }
+    }
+
+    /// The same camera for an image scaled by `s` (e.g. 960 / 1920).
+    pub fn scaled(&self, s: f64) -> Self {
+        CameraParams {
+            focal_px: self.focal_px * s,
+            principal_point: [self.principal_point[0] * s, self.principal_point[1] * s],
+            ..*self
+        }
+    }
+
+    pub fn is_finite(&self) -> bool {
+        [
+            self.pan_deg,
+            self.tilt_deg,
+            self.roll_deg,
+            self.focal_px,
+            self.k1,
+            self.position_m[0],
+            self.position_m[1],
+            self.position_m[2],
+        ]
+        .iter()
+        .all(|v| v.is_finite())
+    }
+}
+
+/// Precomputed projection for one parameter set.
+#[derive(Debug, Clone)]
+pub struct View {
+    pub params: CameraParams,
+    r: Matrix3<f64>,
+    rt: Matrix3<f64>,
+    c: Vector3<f64>,
+}
+
+impl View {
+    pub fn new(params: CameraParams) -> Self {
+        let r = rotation_from_angles(params.pan_deg, params.tilt_deg, params.roll_deg);
+        View {
+            params,
+            r,
+            rt: r.transpose(),
+            c: Vector3::from(params.position_m),
+        }
+    }
+
+    /// Normalised camera coordinates of a world point; `None` at depth <= 1e-3.
+    #[inline]
+    fn normalised(&self, x: &Vector3<f64>) -> Option<[f64; 2]> {
+        let p = self.r * (x - self.c);
+        if p.z <= 1e-3 {
+            return None;
+        }
+        Some([p.x / p.z, p.y / p.z])
+    }
+
+    #[inline]
+    fn to_pixels(&self, n: [f64; 2]) -> [f64; 2] {
+        let f = self.params.focal_px;
+        [
+            f * n[0] + self.params.principal_point[0],
+            f * n[1] + self.params.principal_point[1],
+        ]
+    }
+
+    /// Pixel of a world point, with distortion.
+    #[inline]
+    pub fn project(&self, x: &Vector3<f64>) -> Option<[f64; 2]> {
+        let n = self.normalised(x)?;
+        let k = 1.0 + self.params.k1 * (n[0] * n[0] + n[1] * n[1]);
+        Some(self.to_pixels([n[0] * k, n[1] * k]))
+    }
+
+    /// Pixel of a world point without distortion.
+    #[inline]
+    pub fn project_undistorted(&self, x: &Vector3<f64>) -> Option<[f64; 2]> {
+        Some(self.to_pixels(self.normalised(x)?))
+    }
+
+    /// Pixel of a ground point, with distortion.
+    #[inline]
+    pub fn project_ground(&self, q: [f64; 2]) -> Option<[f64; 2]> {
+        self.project(&Vector3::new(q[0], q[1], 0.0))
+    }
+
+    /// Undistorted normalised coordinates of a pixel (fixed-point inversion of k1).
+    #[inline]
+    pub fn undistort_normalised(&self, p: [f64; 2]) -> [f64; 2] {
+        let f = self.params.focal_px;
+        let d = [
+            (p[0] - self.params.principal_point[0]) / f,
+            (p[1] - self.params.principal_point[1]) / f,
+        ];
+        let k1 = self.params.k1;
+        if k1 == 0.0 {
+            return d;
+        }
+        let mut u = d;
+        for _ in 0..6 {
+            let k = 1.0 + k1 * (u[0] * u[0] + u[1] * u[1]);
+            if k <= 0.1 {
+                break;
+            }
+            u = [d[0] / k, d[1] / k];
+        }
+        u
+    }
+
+    /// The ground point seen at a pixel; `None` when the ray does not hit the ground in front
+    /// of the camera (at or above the horizon).
+    #[inline]
+    pub fn pixel_to_ground(&self, p: [f64; 2]) -> Option<[f64; 2]> {
+        let u = self.undistort_normalised(p);
+        let d = self.rt * Vector3::new(u[0], u[1], 1.0);
+        // Ground is z = 0; the camera is at c.z < 0 (above), so the ray must go down (+z).
+        if d.z <= 1e-9 {
+            return None;
+        }
+        let t = -self.c.z / d.z;
+        if t <= 0.0 {
+            return None;
+        }
+        Some([self.c.x + t * d.x, self.c.y + t * d.y])
+    }
+
+    /// Camera centre.
+    pub fn position(&self) -> Vector3<f64> {
+        self.c
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geom::WorldPoint;
+
+    fn params() -> CameraParams {
+        let mut p =
+            CameraParams::looking_at([2.0, 57.0, -16.0], [20.0, 0.0], 1400.0, [960.0, 540.0]);
+        p.roll_deg = 0.4;
+        p.k1 = -0.05;
+        p
+    }
+
+    #[test]
+    fn projection_matches_the_soccernet_camera() {
+        let p = params();
+        let cam = p.to_camera();
+        let v = View::new(p);
+        for (x, y, z) in [(20.0, 0.0, 0.0), (40.0, -20.0, 0.0), (52.5, 3.66, -2.44)] {
+            let a = cam.project(WorldPoint::new(x, y, z)).unwrap();
+            let b = v.project(&Vector3::new(x, y, z)).unwrap();
+            assert!((a.x_px - b[0]).abs() < 1e-9 && (a.y_px - b[1]).abs() < 1e-9);
+        }
+        let centre = v.project_ground([20.0, 0.0]).unwrap();
+        assert!((centre[0] - 960.0).abs() < 1e-6 && (centre[1] - 540.0).abs() < 1e-6);
+        let back = CameraParams::from_camera(&cam);
+        assert!((back.pan_deg - p.pan_deg).abs() < 1e-12 && back.k1 == p.k1);
+    }
+
+    #[test]
+    fn pixel_to_ground_inverts_projection_with_distortion() {
+        let v = View::new(params());
+        for q in [[20.0, 0.0], [35.0, -25.0], [0.0, 10.0]] {
+            let px = v.project_ground(q).unwrap();
+            let back = v.pixel_to_ground(px).unwrap();
+            assert!(
+                (back[0] - q[0]).abs() < 1e-6 && (back[1] - q[1]).abs() < 1e-6,
+                "{q:?} {back:?}"
+            );
+        }
+        // Straight up in the image (far above the horizon) hits no ground.
+        assert!(v.pixel_to_ground([960.0, -5000.0]).is_none());
+    }
+}

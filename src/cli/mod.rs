@@ -1,6 +1,7 @@
 //! The `gsr` commands, one file each.
 
 mod eval;
+mod eval_calib;
 mod gen_eval_cases;
 mod realism;
 mod synth;
@@ -21,6 +22,8 @@ struct Cli {
 enum Command {
     /// Score predictions against SoccerNet-GSR ground truth with GS-HOTA (official semantics).
     Eval(eval::EvalArgs),
+    /// SoccerNet calibration accuracy of cameras fitted to line annotations or frames.
+    EvalCalib(eval_calib::EvalCalibArgs),
     /// Write random ground-truth / prediction cases for cross-checking evaluators.
     GenEvalCases(gen_eval_cases::GenArgs),
     /// Render a synthetic broadcast clip with complete ground truth.
@@ -48,6 +51,7 @@ pub fn run() -> ExitCode {
     };
     let result = match cli.command {
         Command::Eval(a) => eval::run(a),
+        Command::EvalCalib(a) => eval_calib::run(a),
         Command::GenEvalCases(a) => gen_eval_cases::run(a),
         Command::Synth(a) => synth::run(a),
         Command::Realism(a) => realism::run(a),

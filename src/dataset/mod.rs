@@ -8,6 +8,7 @@ mod error;
 mod image_id;
 mod json;
 mod labels;
+mod lines;
 mod predictions;
 mod records;
 mod root;
@@ -19,6 +20,7 @@ pub use labels::{
     frame_order_key, read_labels, write_labels, CameraAnnotation, Category, ImageInfo, Labels,
     PitchAnnotation, SequenceInfo,
 };
+pub use lines::{read_line_annotations, LineAnnotations};
 pub use predictions::{read_predictions, write_predictions, Predictions};
 pub use records::{
     game_state_records, records_game_state, BboxImage, BboxPitch, JsonScalar, NormalizedPoint,

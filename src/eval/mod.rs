@@ -4,6 +4,7 @@
 //! This module reads the dataset formats and never imports the stages it measures.
 
 pub mod assignment;
+pub mod calibration;
 pub mod gs_hota;
 pub mod hota;
 pub mod realism;

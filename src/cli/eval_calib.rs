@@ -1,0 +1,148 @@
+//! `gsr eval-calib`: SoccerNet calibration accuracy@5/10/20 px, completeness and final score,
+//! for line-annotation folders (the solver alone, or with the classes removed), for synthetic
+//! or SoccerNet sequences (the full calibration), and the ground error in metres where a true
+//! camera or homography is known.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::Context;
+use clap::Args;
+use rayon::prelude::*;
+
+use super::Failure;
+use gsr::calib::{fit_camera, FitParams, Model, Observation};
+use gsr::dataset::{read_line_annotations, write_atomic, LineAnnotations};
+use gsr::eval::calibration::{
+    mean_median, quantile, scale_points, CalibScores, EVAL_HEIGHT, EVAL_WIDTH,
+};
+use gsr::pitch::PitchClass;
+
+#[derive(Args, Debug)]
+pub struct EvalCalibArgs {
+    /// A folder of SoccerNet line-annotation JSONs: fit a camera to each from its points.
+    #[arg(long)]
+    lines: Option<PathBuf>,
+    /// With --lines: remove the class names first (classification + solver).
+    #[arg(long)]
+    unlabelled: bool,
+    /// Evaluate at most this many files (in name order).
+    #[arg(long)]
+    limit: Option<usize>,
+    /// Write the figures to this JSON file (keys acc@5, acc@10, acc@20, completeness, final,
+    /// and ground_error_mean_m / ground_error_median_m where known).
+    #[arg(long)]
+    json: Option<PathBuf>,
+}
+
+pub fn run(a: EvalCalibArgs) -> Result<(), Failure> {
+    let Some(dir) = &a.lines else {
+        return Err(Failure::Input(anyhow::anyhow!("give --lines DIR")));
+    };
+    let scores = eval_lines(dir, a.unlabelled, a.limit)?;
+    print_and_write(
+        &scores,
+        &format!(
+            "{} ({})",
+            dir.display(),
+            if a.unlabelled {
+                "unlabelled"
+            } else {
+                "labelled"
+            }
+        ),
+        a.json.as_deref(),
+    )
+}
+
+fn json_files(dir: &Path) -> Result<Vec<PathBuf>, Failure> {
+    let rd = std::fs::read_dir(dir)
+        .with_context(|| format!("{}: cannot read folder", dir.display()))
+        .map_err(Failure::Input)?;
+    let mut files: Vec<PathBuf> = rd
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|e| e == "json"))
+        .collect();
+    files.sort();
+    if files.is_empty() {
+        return Err(Failure::Input(anyhow::anyhow!(
+            "{}: no .json files",
+            dir.display()
+        )));
+    }
+    Ok(files)
+}
+
+/// Observations (pixels at 960x540) from normalised annotations; names outside the 26 classes
+/// are not used for fitting.
+fn observations(lines: &LineAnnotations, labelled: bool) -> Vec<Observation> {
+    let px = scale_points(lines, EVAL_WIDTH, EVAL_HEIGHT);
+    px.iter()
+        .filter_map(|(name, pts)| {
+            let class = name.parse::<PitchClass>().ok()?;
+            Some(Observation {
+                points: pts.clone(),
+                class: labelled.then_some(class),
+            })
+        })
+        .collect()
+}
+
+fn eval_lines(dir: &Path, unlabelled: bool, limit: Option<usize>) -> Result<CalibScores, Failure> {
+    let mut files = json_files(dir)?;
+    if let Some(n) = limit {
+        files.truncate(n);
+    }
+    let model = Model::new();
+    let params = FitParams::default();
+    let per: Vec<CalibScores> = files
+        .par_iter()
+        .map(|f| -> Result<CalibScores, Failure> {
+            let lines = read_line_annotations(f).map_err(|e| Failure::Input(e.into()))?;
+            let obs = observations(&lines, !unlabelled);
+            let fit = fit_camera(&model, &obs, EVAL_WIDTH, EVAL_HEIGHT, &params);
+            let cam = fit.map(|f| f.params.to_camera());
+            let mut s = CalibScores::default();
+            s.add(&scale_points(&lines, EVAL_WIDTH, EVAL_HEIGHT), cam.as_ref());
+            Ok(s)
+        })
+        .collect::<Result<_, _>>()?;
+    let mut total = CalibScores::default();
+    for s in &per {
+        total.merge(s);
+    }
+    Ok(total)
+}
+
+fn print_and_write(s: &CalibScores, what: &str, json: Option<&Path>) -> Result<(), Failure> {
+    let acc = s.accuracy();
+    println!("calibration: {what}");
+    println!("  images        {}", s.images);
+    println!("  completeness  {:.2}%", 100.0 * s.completeness());
+    println!("  acc@5         {:.2}%", 100.0 * acc[0]);
+    println!("  acc@10        {:.2}%", 100.0 * acc[1]);
+    println!("  acc@20        {:.2}%", 100.0 * acc[2]);
+    println!("  final         {:.2}%", 100.0 * s.final_score());
+    let mut obj = serde_json::json!({
+        "images": s.images,
+        "acc@5": acc[0],
+        "acc@10": acc[1],
+        "acc@20": acc[2],
+        "completeness": s.completeness(),
+        "final": s.final_score(),
+    });
+    if let Some((mean, median)) = mean_median(&s.ground_errors_m) {
+        let p95 = quantile(&s.ground_errors_m, 0.95).unwrap_or(f64::NAN);
+        println!(
+            "  ground error  mean {mean:.3} m, median {median:.3} m, p95 {p95:.3} m ({} points)",
+            s.ground_errors_m.len()
+        );
+        obj["ground_error_mean_m"] = mean.into();
+        obj["ground_error_median_m"] = median.into();
+        obj["ground_error_p95_m"] = p95.into();
+    }
+    if let Some(path) = json {
+        let bytes = serde_json::to_vec_pretty(&obj).map_err(|e| Failure::Internal(e.into()))?;
+        write_atomic(path, &bytes).map_err(|e| Failure::Input(e.into()))?;
+    }
+    Ok(())
+}

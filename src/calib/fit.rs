@@ -18,7 +18,7 @@ use nalgebra::Vector3;
 use super::lm::{huber_cost, minimise, LmParams};
 use super::model::{elements, Element};
 use super::view::{CameraParams, View};
-use crate::pitch::PitchClass;
+use crate::pitch::{PitchClass, HALF_LENGTH_M, HALF_WIDTH_M};
 
 /// One observed marking: image points on a single class.
 #[derive(Debug, Clone, PartialEq)]
@@ -33,15 +33,21 @@ pub struct Observation {
 /// width relative to 960 px (the SoccerNet evaluation width).
 #[derive(Debug, Clone)]
 pub struct FitParams {
-    /// Prior camera positions tried by the coarse search (metres). Default: three main-stand
-    /// positions around (0, 57, -17).
+    /// Prior camera positions tried by the coarse search (metres). Default: one main-stand
+    /// position, (0, 57, -17); the refinement moves it.
     pub positions_m: Vec<[f64; 3]>,
-    /// Look-at targets: x from -57.5 to 57.5 and y from -34 to 34 in this step (metres).
-    /// Default 5 m in x, 8.5 m in y.
-    pub target_step_m: [f64; 2],
-    /// Horizontal fields of view tried, degrees, log-spaced. Default 6 to 80 in 11 steps.
+    /// Pan and tilt steps of the coarse search as a fraction of the horizontal field of view.
+    /// Default 0.15.
+    pub angle_step_fov: f64,
+    /// The coarse search keeps cameras whose optical axis meets the ground within this margin
+    /// of the pitch (metres). Default 20.
+    pub aim_margin_m: f64,
+    /// Horizontal fields of view tried, degrees, log-spaced. Default 8 to 70 in 10 steps.
     pub fov_range_deg: (f64, f64),
     pub fov_steps: usize,
+    /// Every observation is a different class (true of SoccerNet line annotations, not of
+    /// detected segments). Default false.
+    pub distinct_classes: bool,
     /// Residual cap of the coarse score (px at 960 wide). Default 24.
     pub cap_px: f64,
     /// Huber threshold of the refinement (px at 960 wide). Default 3.
@@ -53,8 +59,10 @@ pub struct FitParams {
     pub quick_k: usize,
     /// Of those, hypotheses given the full refinement. Default 4.
     pub top_k: usize,
-    /// The coarse search caps residuals at this multiple of `cap_px`. Default 3.
+    /// The last search level caps residuals at this multiple of `cap_px`. Default 3.
     pub search_cap_factor: f64,
+    /// Hypotheses kept after the grid and after the first beam level. Default [150, 60].
+    pub beam: [usize; 2],
     /// Points per group used by the coarse search. Default 5.
     pub search_points: usize,
     /// Prior standard deviations of the refinement: position (m), roll (deg), k1. They only
@@ -69,16 +77,19 @@ pub struct FitParams {
 impl Default for FitParams {
     fn default() -> Self {
         FitParams {
-            positions_m: vec![[0.0, 57.0, -17.0], [0.0, 45.0, -10.0], [0.0, 75.0, -30.0]],
-            target_step_m: [5.0, 8.5],
-            fov_range_deg: (6.0, 80.0),
-            fov_steps: 11,
+            positions_m: vec![[0.0, 57.0, -17.0]],
+            angle_step_fov: 0.15,
+            aim_margin_m: 20.0,
+            fov_range_deg: (8.0, 70.0),
+            fov_steps: 10,
+            distinct_classes: false,
             cap_px: 24.0,
             huber_px: 3.0,
             unobserved_penalty: 0.35,
-            quick_k: 24,
+            quick_k: 40,
             top_k: 4,
             search_cap_factor: 3.0,
+            beam: [200, 60],
             search_points: 5,
             prior_position_m: 20.0,
             prior_roll_deg: 3.0,
@@ -192,64 +203,125 @@ fn subsample(points: &[[f64; 2]], n: usize) -> Vec<[f64; 2]> {
 }
 
 impl Problem<'_> {
-    fn candidates(&self, o: &Observation) -> Vec<usize> {
-        match o.class {
-            Some(c) => vec![super::model::class_index(c)],
-            None => (0..26).collect(),
-        }
-    }
-
-    /// Mean capped squared residual (in [0, 1]) of `points` against class k.
-    fn group_cost(
-        &self,
-        view: &View,
-        k: usize,
-        points: &[[f64; 2]],
-        grounds: &[Option<[f64; 2]>],
-        cap: f64,
-    ) -> f64 {
-        let mut s = 0.0;
-        for (p, g) in points.iter().zip(grounds) {
-            let d2 = match self.model.residual(view, k, *p, *g) {
-                Some(r) => (r[0] * r[0] + r[1] * r[1]).min(cap * cap),
-                None => cap * cap,
-            };
-            s += d2;
-        }
-        s / (cap * cap * points.len().max(1) as f64)
-    }
-
     /// Coarse score and the best class per observation.
     fn score(&self, view: &View, sparse: bool) -> (f64, Vec<Option<usize>>) {
         self.score_with_cap(view, sparse, self.p.cap_px * self.scale)
     }
 
     fn score_with_cap(&self, view: &View, sparse: bool, cap: f64) -> (f64, Vec<Option<usize>>) {
-        let mut total = 0.0;
-        let mut assign = Vec::with_capacity(self.obs.len());
-        let mut used = [false; 26];
-        let mut grounds = Vec::new();
+        let cap2 = cap * cap;
+        // Raised classes: projected end points, once per view.
+        let raised: Vec<Option<([f64; 2], [f64; 2])>> = self
+            .model
+            .elems
+            .iter()
+            .map(|e| match e {
+                Element::Raised { a, b } => Some((view.project(a)?, view.project(b)?)),
+                _ => None,
+            })
+            .collect();
+        let n = self.obs.len();
+        // Cost of every observation against every candidate class, in [0, 1].
+        let mut costs = vec![[1.0f64; 26]; n];
         for (i, o) in self.obs.iter().enumerate() {
             let pts: &[[f64; 2]] = if sparse { &self.sparse[i] } else { &o.points };
-            grounds.clear();
-            grounds.extend(pts.iter().map(|p| view.pixel_to_ground(*p)));
-            let mut best = (1.0, None);
-            for k in self.candidates(o) {
-                let c = self.group_cost(view, k, pts, &grounds, cap);
-                if c < best.0 {
-                    best = (c, Some(k));
+            let cand: &[usize] = match o.class {
+                Some(c) => &[super::model::class_index(c)][..],
+                None => &ALL_CLASSES,
+            };
+            let mut sums = [0.0f64; 26];
+            for p in pts {
+                let g = view.pixel_to_ground(*p);
+                // Local Jacobian ground -> image for the sparse (search) score.
+                let jac = if sparse {
+                    g.and_then(|g| {
+                        let m0 = view.project_ground(g)?;
+                        let mx = view.project_ground([g[0] + 0.5, g[1]])?;
+                        let my = view.project_ground([g[0], g[1] + 0.5])?;
+                        Some([
+                            [(mx[0] - m0[0]) * 2.0, (my[0] - m0[0]) * 2.0],
+                            [(mx[1] - m0[1]) * 2.0, (my[1] - m0[1]) * 2.0],
+                        ])
+                    })
+                } else {
+                    None
+                };
+                for &k in cand {
+                    let d2 = match (&self.model.elems[k], g) {
+                        (Element::Raised { .. }, _) => match raised[k] {
+                            Some((a, b)) => {
+                                let c = super::model::closest_on_segment(a, b, *p);
+                                (p[0] - c[0]).powi(2) + (p[1] - c[1]).powi(2)
+                            }
+                            None => cap2,
+                        },
+                        (e, Some(g)) => {
+                            let m = e.closest_ground(g).expect("ground element");
+                            if let Some(j) = jac {
+                                let (dx, dy) = (m[0] - g[0], m[1] - g[1]);
+                                let (u, v) = (j[0][0] * dx + j[0][1] * dy, j[1][0] * dx + j[1][1] * dy);
+                                u * u + v * v
+                            } else {
+                                match view.project_ground(m) {
+                                    Some(mp) => (p[0] - mp[0]).powi(2) + (p[1] - mp[1]).powi(2),
+                                    None => cap2,
+                                }
+                            }
+                        }
+                        (_, None) => cap2,
+                    };
+                    sums[k] += d2.min(cap2);
                 }
             }
-            // A group that fits nothing is an outlier (cost 1, no class).
-            if best.0 > 0.5 && o.class.is_none() {
-                best.1 = None;
+            let denom = cap2 * pts.len().max(1) as f64;
+            for &k in cand {
+                costs[i][k] = sums[k] / denom;
             }
-            if let Some(k) = best.1 {
-                used[k] = true;
-            }
-            total += best.0;
-            assign.push(best.1);
         }
+        // Assignment: each observation its cheapest class (distinct classes: greedy by cost).
+        let mut assign: Vec<Option<usize>> = vec![None; n];
+        let mut group_cost = vec![1.0f64; n];
+        let mut used = [false; 26];
+        if self.p.distinct_classes {
+            let mut pairs: Vec<(f64, usize, usize)> = Vec::with_capacity(n * 26);
+            for (i, c) in costs.iter().enumerate() {
+                for (k, v) in c.iter().enumerate() {
+                    if *v < 1.0 {
+                        pairs.push((*v, i, k));
+                    }
+                }
+            }
+            pairs.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap_or(Ordering::Equal));
+            for (v, i, k) in pairs {
+                if assign[i].is_none() && !used[k] {
+                    assign[i] = Some(k);
+                    group_cost[i] = v;
+                    used[k] = true;
+                }
+            }
+        } else {
+            for (i, c) in costs.iter().enumerate() {
+                let (k, v) = c
+                    .iter()
+                    .enumerate()
+                    .fold((0, f64::INFINITY), |b, (k, v)| if *v < b.1 { (k, *v) } else { b });
+                if v < 1.0 {
+                    assign[i] = Some(k);
+                    group_cost[i] = v;
+                    used[k] = true;
+                }
+            }
+        }
+        // A group that fits nothing well is an outlier (no class), unless its class is given.
+        for (i, o) in self.obs.iter().enumerate() {
+            if o.class.is_none() && group_cost[i] > 0.5 {
+                if let Some(k) = assign[i].take() {
+                    used[k] = self.obs.iter().zip(&assign).any(|(_, a)| *a == Some(k));
+                }
+                group_cost[i] = group_cost[i].max(0.5);
+            }
+        }
+        let mut total: f64 = group_cost.iter().sum();
         for k in 0..26 {
             if !used[k] && self.model.visible_samples(view, k, self.width, self.height) >= 3 {
                 total += self.p.unobserved_penalty;
@@ -258,6 +330,10 @@ impl Problem<'_> {
         (total, assign)
     }
 }
+
+const ALL_CLASSES: [usize; 26] = [
+    0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25,
+];
 
 /// Parameter vector: pan, tilt, roll (deg), ln focal, x, y, z (m), k1.
 fn to_vec(c: &CameraParams) -> [f64; 8] {
@@ -481,29 +557,80 @@ pub fn fit_camera(
         p,
     };
     let pp = [w / 2.0, h / 2.0];
-    // Coarse search.
-    let search_cap = p.cap_px * p.search_cap_factor * pr.scale;
-    let mut hyps: Vec<(f64, CameraParams)> = Vec::new();
+    // Coarse search on a grid of pan, tilt and field of view, scored with a wide residual cap.
     let nf = p.fov_steps.max(2);
     let (lo, hi) = (p.fov_range_deg.0.ln(), p.fov_range_deg.1.ln());
+    let fov_ratio = ((hi - lo) / (nf - 1) as f64).exp();
+    let caps = [0.25 * w, 0.12 * w];
+    let aim_ok = |view: &View| {
+        view.pixel_to_ground(pp).is_some_and(|g| {
+            g[0].abs() <= HALF_LENGTH_M + p.aim_margin_m && g[1].abs() <= HALF_WIDTH_M + p.aim_margin_m
+        })
+    };
+    // (score, camera, angle step in degrees, focal step ratio)
+    let mut hyps: Vec<(f64, CameraParams, f64, f64)> = Vec::new();
     for pos in &p.positions_m {
-        let mut tx = -57.5;
-        while tx <= 57.5 + 1e-9 {
-            let mut ty = -34.0;
-            while ty <= 34.0 + 1e-9 {
-                for i in 0..nf {
-                    let fov = (lo + (hi - lo) * i as f64 / (nf - 1) as f64).exp();
-                    let f = w / 2.0 / (fov.to_radians() / 2.0).tan();
-                    let c = CameraParams::looking_at(*pos, [tx, ty], f, pp);
-                    let (s, _) = pr.score_with_cap(&View::new(c), true, search_cap);
-                    hyps.push((s, c));
+        for i in 0..nf {
+            let fov = (lo + (hi - lo) * i as f64 / (nf - 1) as f64).exp();
+            let f = w / 2.0 / (fov.to_radians() / 2.0).tan();
+            let step = (fov * p.angle_step_fov).max(0.05);
+            let mut tilt = 40.0;
+            while tilt < 89.5 {
+                let mut pan = -90.0;
+                while pan <= 90.0 {
+                    let c = CameraParams {
+                        pan_deg: pan,
+                        tilt_deg: tilt,
+                        roll_deg: 0.0,
+                        focal_px: f,
+                        position_m: *pos,
+                        k1: 0.0,
+                        principal_point: pp,
+                    };
+                    let view = View::new(c);
+                    if aim_ok(&view) {
+                        let (s, _) = pr.score_with_cap(&view, true, caps[0]);
+                        hyps.push((s, c, step, fov_ratio));
+                    }
+                    pan += step;
                 }
-                ty += p.target_step_m[1];
+                tilt += step;
             }
-            tx += p.target_step_m[0];
         }
     }
+    // Beam refinement: the best hypotheses' neighbours at half the step, with a tighter cap.
+    for (level, cap) in caps.iter().enumerate().skip(1) {
+        hyps.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap_or(Ordering::Equal));
+        // Keep the best distinct hypotheses (neighbours of neighbours repeat).
+        let mut seen = std::collections::HashSet::new();
+        hyps.retain(|h| {
+            let q = |v: f64| (v / (h.2 * 0.5)).round() as i64;
+            seen.insert((q(h.1.pan_deg), q(h.1.tilt_deg), (h.1.focal_px.ln() / (h.3.ln() * 0.5)).round() as i64))
+        });
+        hyps.truncate(p.beam[level - 1]);
+            let mut next = Vec::with_capacity(hyps.len() * 27);
+        for (_, c, step, ratio) in &hyps {
+            let (h, r) = (step / 2.0, ratio.sqrt());
+            for dp in [-h, 0.0, h] {
+                for dt in [-h, 0.0, h] {
+                    for df in [1.0 / r, 1.0, r] {
+                        let n = CameraParams {
+                            pan_deg: c.pan_deg + dp,
+                            tilt_deg: c.tilt_deg + dt,
+                            focal_px: c.focal_px * df,
+                            ..*c
+                        };
+                        let view = View::new(n);
+                        let (s, _) = pr.score_with_cap(&view, true, *cap);
+                        next.push((s, n, h, r));
+                    }
+                }
+            }
+        }
+        hyps = next;
+    }
     hyps.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap_or(Ordering::Equal));
+    let hyps: Vec<(f64, CameraParams)> = hyps.into_iter().map(|h| (h.0, h.1)).collect();
     // Distinct starts: skip hypotheses too close to a kept one.
     let mut starts: Vec<CameraParams> = Vec::new();
     for (_, c) in &hyps {
@@ -593,6 +720,29 @@ pub fn refine_camera(
     };
     let (c, a) = refine_problem(&pr, start, free, start.position_m, 3, false);
     Some(finish(&pr, c, a))
+}
+
+/// The coarse score of a given camera and the class it gives each observation.
+pub fn score_camera(
+    model: &Model,
+    obs: &[Observation],
+    width: u32,
+    height: u32,
+    camera: &CameraParams,
+    p: &FitParams,
+) -> (f64, Vec<Option<PitchClass>>) {
+    let w = width as f64;
+    let pr = Problem {
+        model,
+        sparse: obs.iter().map(|o| subsample(&o.points, p.search_points)).collect(),
+        obs,
+        width: w,
+        height: height as f64,
+        scale: w / 960.0,
+        p,
+    };
+    let (s, a) = pr.score(&View::new(*camera), false);
+    (s, a.iter().map(|k| k.map(|k| PitchClass::ALL[k])).collect())
 }
 
 /// Robust cost helper re-exported for callers that score residuals the same way.

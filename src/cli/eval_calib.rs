@@ -93,7 +93,10 @@ fn eval_lines(dir: &Path, unlabelled: bool, limit: Option<usize>) -> Result<Cali
         files.truncate(n);
     }
     let model = Model::new();
-    let params = FitParams::default();
+    let params = FitParams {
+        distinct_classes: true,
+        ..FitParams::default()
+    };
     let per: Vec<CalibScores> = files
         .par_iter()
         .map(|f| -> Result<CalibScores, Failure> {

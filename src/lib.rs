@@ -8,6 +8,7 @@
 
 pub mod dataset;
 pub mod eval;
+pub mod field;
 pub mod geom;
 pub mod pitch;
 pub mod rng;

@@ -250,5 +250,27 @@ pub(crate) fn field_mask(
             bottom[x] = 0;
         }
     }
+    // The hull's top edge is block-coarse: per column, move it down to the first two grass
+    // pixels within two blocks, then take the median over a window of columns so that
+    // players and lines at the edge do not punch holes.
+    let mut refined = top.clone();
+    for x in 0..wi.width {
+        let t0 = top[x] as usize;
+        let end = (t0 + 2 * b).min(bottom[x] as usize);
+        if let Some(y) = (t0..end.saturating_sub(1))
+            .find(|&y| wi.grass[y * wi.width + x] == 1 && wi.grass[(y + 1) * wi.width + x] == 1)
+        {
+            refined[x] = y as u32;
+        }
+    }
+    let half = 2 * b;
+    let mut window = Vec::with_capacity(2 * half + 1);
+    for x in 0..wi.width {
+        window.clear();
+        window.extend_from_slice(&refined[x.saturating_sub(half)..(x + half + 1).min(wi.width)]);
+        window.sort_unstable();
+        let med = window[window.len() / 2];
+        top[x] = med.max(top[x]).min(bottom[x]);
+    }
     Some(FieldMask { top, bottom, hull })
 }

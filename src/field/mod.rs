@@ -87,6 +87,14 @@ pub struct FieldParams {
     pub min_curve_points: usize,
     /// Largest turn between consecutive Douglas-Peucker edges of a curved piece; default 40.
     pub max_turn_deg: f64,
+    /// Straight segments shorter than this ...; default 32 ...
+    pub min_upright_len_px: f64,
+    /// ... within this of vertical are dropped (legs and socks of players); default 25.
+    pub upright_within_deg: f64,
+    /// A straight segment with an end this close to the end of a curved piece, in the same
+    /// direction (within 25 degrees), is a flat stretch of the arc and becomes curved;
+    /// default 12.
+    pub arc_join_px: f64,
     /// Spacing of the points of a [`MarkingGroup`]; default 2 (4 px at 1080p).
     pub group_spacing_px: f64,
     /// At most this many [`FrameMarkings::marking_points`] (evenly thinned); default 4000.
@@ -122,6 +130,9 @@ impl Default for FieldParams {
             merge_tol_px: 2.0,
             min_curve_points: 15,
             max_turn_deg: 40.0,
+            min_upright_len_px: 32.0,
+            upright_within_deg: 25.0,
+            arc_join_px: 12.0,
             group_spacing_px: 2.0,
             max_marking_points: 4000,
             seed: 0,
@@ -212,6 +223,9 @@ pub fn analyse_frame(img: &image::RgbImage, grass: &GrassModel, p: &FieldParams)
         merge_tol_px: p.merge_tol_px,
         min_curve_points: p.min_curve_points,
         max_turn_deg: p.max_turn_deg,
+        min_upright_len_px: p.min_upright_len_px,
+        upright_within_deg: p.upright_within_deg,
+        arc_join_px: p.arc_join_px,
         seed: p.seed,
     };
     let groups = segments::group_points(&pts, wi.width, wi.height, &sp);

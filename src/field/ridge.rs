@@ -2,8 +2,9 @@
 //! Effelsberg, "Robust camera calibration for sport videos using court models" (SPIE 2004):
 //! a pixel is on a line when it is brighter by a margin than both pixels one line width away,
 //! horizontally or vertically, here on the min(R, G, B) channel (white is bright in all three
-//! channels, grass, yellow and coloured kits are not) and with grass required on at least one
-//! side (worn patches may be on the other), which rejects white kit details and text. A non-maximum suppression across the line keeps
+//! channels, grass, yellow and coloured kits are not) and with grass required at both sides,
+//! which rejects board edges, white kit details and text (and, a known loss, lines across
+//! worn, non-grass patches). A non-maximum suppression across the line keeps
 //! its centre, refined to sub-pixel precision by the centroid of the cross profile.
 
 use super::mask::{FieldMask, WorkImage};
@@ -74,7 +75,7 @@ pub(crate) fn ridge_points(wi: &WorkImage, mask: &FieldMask, p: &RidgeParams) ->
             let (u, d) = (m[k - t * w] as i16, m[k + t * w] as i16);
             let dv = (c - u).min(c - d);
             let pass_v = dv >= c_min
-                && (g[k - t * w] | g[k + t * w]) == 1
+                && (g[k - t * w] & g[k + t * w]) == 1
                 && m[k] > m[k - w]
                 && m[k] >= m[k + w];
             if !pass_h && !pass_v {

@@ -30,6 +30,9 @@ pub(crate) struct SegParams {
     pub merge_tol_px: f64,
     pub min_curve_points: usize,
     pub max_turn_deg: f64,
+    pub min_upright_len_px: f64,
+    pub upright_within_deg: f64,
+    pub arc_join_px: f64,
     pub seed: u64,
 }
 
@@ -497,7 +500,11 @@ pub(crate) fn group_points(pts: &[RidgePoint], w: usize, h: usize, p: &SegParams
         }
         segs.extend(ransac_component(pts, &cand, &comp, p, &mut rng, &mut pool));
     }
-    let segs = merge_segments(segs, p);
+    let upright_cos = p.upright_within_deg.to_radians().cos();
+    let segs: Vec<Seg> = merge_segments(segs, p)
+        .into_iter()
+        .filter(|s| s.t1 - s.t0 >= p.min_upright_len_px || s.line.dir.1.abs() < upright_cos)
+        .collect();
     let mut groups: Vec<Group> = segs
         .into_iter()
         .map(|s| Group {
@@ -543,5 +550,43 @@ pub(crate) fn group_points(pts: &[RidgePoint], w: usize, h: usize, p: &SegParams
             }
         }
     }
+    reclassify_arc_chords(&mut groups, p);
     groups
+}
+
+/// A straight group that continues a curved one at one of its ends, in about the same
+/// direction, is a flat stretch of that arc (the far side of a projected centre circle is
+/// nearly straight): it becomes curved too.
+fn reclassify_arc_chords(groups: &mut [Group], p: &SegParams) {
+    let cos_max = 25f64.to_radians().cos();
+    // End points and end directions of the curved groups.
+    let mut ends: Vec<((f64, f64), (f64, f64))> = Vec::new();
+    for g in groups.iter().filter(|g| matches!(g.kind, Kind::Curved)) {
+        let n = g.pts.len();
+        if n < 6 {
+            continue;
+        }
+        for (a, b) in [(g.pts[0], g.pts[5]), (g.pts[n - 1], g.pts[n - 6])] {
+            let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+            let l = (dx * dx + dy * dy).sqrt().max(1e-9);
+            ends.push((a, (dx / l, dy / l)));
+        }
+    }
+    for g in groups.iter_mut() {
+        let Kind::Straight { from, to } = g.kind else {
+            continue;
+        };
+        let (dx, dy) = (to.0 - from.0, to.1 - from.1);
+        let l = (dx * dx + dy * dy).sqrt().max(1e-9);
+        let dir = (dx / l, dy / l);
+        let joins = ends.iter().any(|&(e, d)| {
+            let near = [from, to]
+                .iter()
+                .any(|q| (q.0 - e.0).powi(2) + (q.1 - e.1).powi(2) <= p.arc_join_px.powi(2));
+            near && (d.0 * dir.0 + d.1 * dir.1).abs() >= cos_max
+        });
+        if joins {
+            g.kind = Kind::Curved;
+        }
+    }
 }

@@ -316,8 +316,8 @@ mod tests {
         // A 3 px wide line from (20, 30) to (280, 150) on grass.
         let img = RgbImage::from_fn(320, 200, |x, y| {
             let (x, y) = (x as f64, y as f64);
-            let (dx, dy) = (260.0, 120.0);
-            let l = (dx * dx + dy * dy as f64).sqrt();
+            let (dx, dy) = (260.0f64, 120.0f64);
+            let l = (dx * dx + dy * dy).sqrt();
             let t = ((x - 20.0) * dx + (y - 30.0) * dy) / l;
             let d = ((x - 20.0) * dy - (y - 30.0) * dx).abs() / l;
             if d <= 1.5 && (0.0..=l).contains(&t) {
@@ -356,10 +356,10 @@ mod tests {
         let img = RgbImage::from_fn(400, 200, |x, y| {
             if (140..170).contains(&x) && (60..130).contains(&y) {
                 Rgb([200, 30, 40]) // a red player over the line
-            } else if (300..340).contains(&x) && (20..80).contains(&y) {
-                WHITE // a white shirt: far too thick for a line
-            } else if (99..102).contains(&y) && (10..390).contains(&x) {
-                WHITE
+            } else if ((300..340).contains(&x) && (20..80).contains(&y))
+                || ((99..102).contains(&y) && (10..390).contains(&x))
+            {
+                WHITE // a white shirt (far too thick for a line) or the line
             } else {
                 GRASS
             }

@@ -9,6 +9,7 @@
 pub mod calib;
 pub mod dataset;
 pub mod eval;
+pub mod field;
 pub mod geom;
 pub mod pitch;
 pub mod rng;

@@ -259,7 +259,8 @@ impl Problem<'_> {
                             let m = e.closest_ground(g).expect("ground element");
                             if let Some(j) = jac {
                                 let (dx, dy) = (m[0] - g[0], m[1] - g[1]);
-                                let (u, v) = (j[0][0] * dx + j[0][1] * dy, j[1][0] * dx + j[1][1] * dy);
+                                let (u, v) =
+                                    (j[0][0] * dx + j[0][1] * dy, j[1][0] * dx + j[1][1] * dy);
                                 u * u + v * v
                             } else {
                                 match view.project_ground(m) {
@@ -301,10 +302,13 @@ impl Problem<'_> {
             }
         } else {
             for (i, c) in costs.iter().enumerate() {
-                let (k, v) = c
-                    .iter()
-                    .enumerate()
-                    .fold((0, f64::INFINITY), |b, (k, v)| if *v < b.1 { (k, *v) } else { b });
+                let (k, v) = c.iter().enumerate().fold((0, f64::INFINITY), |b, (k, v)| {
+                    if *v < b.1 {
+                        (k, *v)
+                    } else {
+                        b
+                    }
+                });
                 if v < 1.0 {
                     assign[i] = Some(k);
                     group_cost[i] = v;
@@ -564,7 +568,8 @@ pub fn fit_camera(
     let caps = [0.25 * w, 0.12 * w];
     let aim_ok = |view: &View| {
         view.pixel_to_ground(pp).is_some_and(|g| {
-            g[0].abs() <= HALF_LENGTH_M + p.aim_margin_m && g[1].abs() <= HALF_WIDTH_M + p.aim_margin_m
+            g[0].abs() <= HALF_LENGTH_M + p.aim_margin_m
+                && g[1].abs() <= HALF_WIDTH_M + p.aim_margin_m
         })
     };
     // (score, camera, angle step in degrees, focal step ratio)
@@ -605,10 +610,14 @@ pub fn fit_camera(
         let mut seen = std::collections::HashSet::new();
         hyps.retain(|h| {
             let q = |v: f64| (v / (h.2 * 0.5)).round() as i64;
-            seen.insert((q(h.1.pan_deg), q(h.1.tilt_deg), (h.1.focal_px.ln() / (h.3.ln() * 0.5)).round() as i64))
+            seen.insert((
+                q(h.1.pan_deg),
+                q(h.1.tilt_deg),
+                (h.1.focal_px.ln() / (h.3.ln() * 0.5)).round() as i64,
+            ))
         });
         hyps.truncate(p.beam[level - 1]);
-            let mut next = Vec::with_capacity(hyps.len() * 27);
+        let mut next = Vec::with_capacity(hyps.len() * 27);
         for (_, c, step, ratio) in &hyps {
             let (h, r) = (step / 2.0, ratio.sqrt());
             for dp in [-h, 0.0, h] {
@@ -734,7 +743,10 @@ pub fn score_camera(
     let w = width as f64;
     let pr = Problem {
         model,
-        sparse: obs.iter().map(|o| subsample(&o.points, p.search_points)).collect(),
+        sparse: obs
+            .iter()
+            .map(|o| subsample(&o.points, p.search_points))
+            .collect(),
         obs,
         width: w,
         height: height as f64,

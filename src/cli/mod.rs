@@ -1,5 +1,6 @@
 //! The `gsr` commands, one file each.
 
+mod calib;
 mod eval;
 mod eval_calib;
 mod gen_eval_cases;
@@ -20,6 +21,8 @@ struct Cli {
 
 #[derive(Subcommand, Debug)]
 enum Command {
+    /// Calibrate the camera of images, frame folders or SoccerNet sequences.
+    Calib(calib::CalibArgs),
     /// Score predictions against SoccerNet-GSR ground truth with GS-HOTA (official semantics).
     Eval(eval::EvalArgs),
     /// SoccerNet calibration accuracy of cameras fitted to line annotations or frames.
@@ -50,6 +53,7 @@ pub fn run() -> ExitCode {
         }
     };
     let result = match cli.command {
+        Command::Calib(a) => calib::run(a),
         Command::Eval(a) => eval::run(a),
         Command::EvalCalib(a) => eval_calib::run(a),
         Command::GenEvalCases(a) => gen_eval_cases::run(a),

@@ -5,6 +5,7 @@
 //! (temp file + rename).
 
 mod error;
+mod frames;
 mod image_id;
 mod json;
 mod labels;
@@ -14,6 +15,7 @@ mod records;
 mod root;
 
 pub use error::DatasetError;
+pub use frames::{list_frames, read_frame, FRAME_EXTENSIONS};
 pub use image_id::{ImageId, Split};
 pub use json::write_atomic;
 pub use labels::{

@@ -1,0 +1,476 @@
+//! Calibration of single frames and of clips (DESIGN.md section 1, steps 3 and 5).
+//!
+//! Per frame: marking groups from [`crate::field::analyse_frame`] are classified and a camera
+//! fitted ([`fit_camera`], or [`refine_camera`] from the previous frame's camera), then refined
+//! over the marking points themselves (each point snaps to its nearest class), then checked: a
+//! frame with too few classes, too few points on the model or an implausible camera is rejected
+//! rather than guessed.
+//!
+//! Per clip: the camera position is fixed once (median over the well-calibrated frames), every
+//! frame is re-fitted with only pan, tilt, roll, focal length and k1 free, the parameters are
+//! smoothed over time (local linear fit over a short window), and rejected frames between good
+//! neighbours get an interpolated camera. A frame that still has none says why.
+
+use image::RgbImage;
+
+use super::fit::{fit_camera, refine_camera, Fit, FitParams, FreeParams, Model, Observation};
+use super::view::CameraParams;
+use crate::field::{analyse_frame, FieldParams, FrameMarkings, GrassModel, MarkingKind};
+
+/// When a frame's calibration is accepted.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ValidityParams {
+    /// Fewest distinct classes explained. Default 3.
+    pub min_classes: usize,
+    /// Fewest marking points within 2 px (at 960 wide) of their class. Default 40.
+    pub min_inliers: usize,
+    /// Smallest share of marking points on the model. Default 0.55.
+    pub min_inlier_fraction: f64,
+    /// Largest RMS of the inliers, px at 960 wide. Default 1.6.
+    pub max_rms_px: f64,
+    /// Camera height range above the ground (m), default 4 to 80, and largest distance of the
+    /// camera from the centre spot (m), default 160.
+    pub height_range_m: (f64, f64),
+    pub max_distance_m: f64,
+}
+
+impl Default for ValidityParams {
+    fn default() -> Self {
+        ValidityParams {
+            min_classes: 3,
+            min_inliers: 40,
+            min_inlier_fraction: 0.55,
+            max_rms_px: 1.6,
+            height_range_m: (4.0, 80.0),
+            max_distance_m: 160.0,
+        }
+    }
+}
+
+/// Every setting of the calibration stage.
+#[derive(Debug, Clone, Default)]
+pub struct CalibParams {
+    pub field: FieldParams,
+    pub fit: FitParams,
+    pub validity: ValidityParams,
+    pub clip: ClipParams,
+}
+
+/// Per-clip settings.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ClipParams {
+    /// Half window of the temporal smoothing, frames. Default 2.
+    pub smooth_half_window: usize,
+    /// Longest run of rejected frames filled by interpolation between good neighbours. Default 12.
+    pub max_fill_gap: usize,
+    /// Marking points used by the per-frame refinement. Default 400.
+    pub refine_points: usize,
+    /// Points per marking group used by the class fit. Default 12.
+    pub group_points: usize,
+}
+
+impl Default for ClipParams {
+    fn default() -> Self {
+        ClipParams {
+            smooth_half_window: 2,
+            max_fill_gap: 12,
+            refine_points: 400,
+            group_points: 12,
+        }
+    }
+}
+
+/// The outcome for one frame.
+#[derive(Debug, Clone, PartialEq)]
+pub enum FrameStatus {
+    /// Calibrated from its own markings.
+    Ok,
+    /// No own calibration; camera interpolated from neighbours.
+    Interpolated,
+    Rejected {
+        reason: String,
+    },
+}
+
+/// One frame's calibration.
+#[derive(Debug, Clone)]
+pub struct FrameCalib {
+    pub width: u32,
+    pub height: u32,
+    pub status: FrameStatus,
+    /// The camera for this frame's pixels (None when rejected).
+    pub camera: Option<CameraParams>,
+    /// Fit statistics of the last fit tried (None when nothing was fitted).
+    pub rms_px: Option<f64>,
+    pub n_classes: usize,
+    pub inliers: usize,
+}
+
+impl FrameCalib {
+    fn rejected(width: u32, height: u32, reason: impl Into<String>) -> Self {
+        FrameCalib {
+            width,
+            height,
+            status: FrameStatus::Rejected {
+                reason: reason.into(),
+            },
+            camera: None,
+            rms_px: None,
+            n_classes: 0,
+            inliers: 0,
+        }
+    }
+}
+
+/// The marking evidence of a frame in solver form.
+#[derive(Debug, Clone, Default)]
+pub struct FrameEvidence {
+    pub width: u32,
+    pub height: u32,
+    /// One observation per marking group (class unknown), subsampled.
+    pub groups: Vec<Observation>,
+    /// Marking points, one observation each, subsampled.
+    pub points: Vec<Observation>,
+}
+
+fn every_nth<T: Clone>(v: &[T], n: usize) -> Vec<T> {
+    if v.len() <= n || n == 0 {
+        return v.to_vec();
+    }
+    (0..n).map(|i| v[i * v.len() / n].clone()).collect()
+}
+
+impl FrameEvidence {
+    pub fn from_markings(m: &FrameMarkings, p: &ClipParams) -> Self {
+        let groups = m
+            .groups
+            .iter()
+            .map(|g| {
+                let pts: Vec<[f64; 2]> = g.points.iter().map(|q| [q.x_px, q.y_px]).collect();
+                // Keep both ends of straight groups.
+                let mut s = every_nth(&pts, p.group_points);
+                if let (MarkingKind::Straight { .. }, Some(last)) = (&g.kind, pts.last()) {
+                    if s.last() != Some(last) {
+                        s.push(*last);
+                    }
+                }
+                Observation {
+                    points: s,
+                    class: None,
+                }
+            })
+            .collect();
+        let points = every_nth(&m.marking_points, p.refine_points)
+            .into_iter()
+            .map(|q| Observation {
+                points: vec![[q.x_px, q.y_px]],
+                class: None,
+            })
+            .collect();
+        FrameEvidence {
+            width: m.width,
+            height: m.height,
+            groups,
+            points,
+        }
+    }
+
+    pub fn of_image(img: &RgbImage, grass: &GrassModel, p: &CalibParams) -> Self {
+        Self::from_markings(&analyse_frame(img, grass, &p.field), &p.clip)
+    }
+}
+
+/// Checks a fit; `Err(reason)` when the frame must be rejected.
+fn check(fit: &Fit, width: u32, v: &ValidityParams) -> Result<(), String> {
+    let scale = width as f64 / 960.0;
+    let c = &fit.params;
+    let height_m = -c.position_m[2];
+    let dist = (c.position_m[0].powi(2) + c.position_m[1].powi(2)).sqrt();
+    if !c.is_finite() {
+        return Err("camera is not finite".into());
+    }
+    if height_m < v.height_range_m.0 || height_m > v.height_range_m.1 || dist > v.max_distance_m {
+        return Err(format!(
+            "implausible camera position ({:.1}, {:.1}, {:.1}) m",
+            c.position_m[0], c.position_m[1], c.position_m[2]
+        ));
+    }
+    if fit.n_classes < v.min_classes {
+        return Err(format!("only {} pitch classes identified", fit.n_classes));
+    }
+    if fit.rms_px > v.max_rms_px * scale {
+        return Err(format!(
+            "markings do not fit the pitch model (rms {:.2} px)",
+            fit.rms_px / scale
+        ));
+    }
+    Ok(())
+}
+
+/// Refines a group-level fit over the marking points and checks it.
+fn finish_frame(
+    model: &Model,
+    ev: &FrameEvidence,
+    fit: Fit,
+    free: FreeParams,
+    p: &CalibParams,
+) -> FrameCalib {
+    let mut fp = p.fit.clone();
+    fp.distinct_classes = false;
+    let refined = if ev.points.len() >= 8 {
+        refine_camera(
+            model, &ev.points, ev.width, ev.height, fit.params, free, &fp,
+        )
+    } else {
+        None
+    };
+    let (params, rms, inl_frac, n_pts) = match &refined {
+        Some(r) => (r.params, r.rms_px, r.inlier_fraction, ev.points.len()),
+        None => (fit.params, fit.rms_px, fit.inlier_fraction, 0),
+    };
+    let inliers = (inl_frac * n_pts as f64).round() as usize;
+    let mut calib = FrameCalib {
+        width: ev.width,
+        height: ev.height,
+        status: FrameStatus::Ok,
+        camera: Some(params),
+        rms_px: Some(rms),
+        n_classes: fit.n_classes,
+        inliers,
+    };
+    let checked = Fit {
+        params,
+        rms_px: rms,
+        ..fit
+    };
+    let mut verdict = check(&checked, ev.width, &p.validity);
+    if verdict.is_ok()
+        && (inliers < p.validity.min_inliers || inl_frac < p.validity.min_inlier_fraction)
+    {
+        verdict = Err(format!(
+            "too few marking points on the model ({inliers}, {:.0}%)",
+            100.0 * inl_frac
+        ));
+    }
+    if let Err(reason) = verdict {
+        calib.status = FrameStatus::Rejected { reason };
+        calib.camera = None;
+    }
+    calib
+}
+
+/// Calibrates one frame from its evidence: from `start` (a nearby camera) when given and it
+/// fits, else by the full search.
+pub fn calibrate_evidence(
+    model: &Model,
+    ev: &FrameEvidence,
+    start: Option<CameraParams>,
+    free: FreeParams,
+    p: &CalibParams,
+) -> FrameCalib {
+    if ev.groups.is_empty() {
+        return FrameCalib::rejected(ev.width, ev.height, "no pitch markings found");
+    }
+    if let Some(s) = start {
+        if let Some(fit) = refine_camera(model, &ev.groups, ev.width, ev.height, s, free, &p.fit) {
+            let c = finish_frame(model, ev, fit, free, p);
+            if c.status == FrameStatus::Ok {
+                return c;
+            }
+        }
+    }
+    match fit_camera(model, &ev.groups, ev.width, ev.height, &p.fit) {
+        Some(fit) => finish_frame(
+            model,
+            ev,
+            fit,
+            FreeParams {
+                position: free.position,
+                k1: free.k1,
+            },
+            p,
+        ),
+        None => FrameCalib::rejected(ev.width, ev.height, "no camera fits the markings"),
+    }
+}
+
+/// Calibrates a single image (grass model fitted on it).
+pub fn calibrate_image(img: &RgbImage, p: &CalibParams) -> FrameCalib {
+    let grass = match GrassModel::fit(&[img], &Default::default()) {
+        Ok(g) => g,
+        Err(e) => return FrameCalib::rejected(img.width(), img.height(), e.to_string()),
+    };
+    let ev = FrameEvidence::of_image(img, &grass, p);
+    calibrate_evidence(
+        &Model::new(),
+        &ev,
+        None,
+        FreeParams {
+            position: true,
+            k1: true,
+        },
+        p,
+    )
+}
+
+/// Median of a slice (NaN-free input).
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(|a, b| a.total_cmp(b));
+    let n = v.len();
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
+}
+
+/// Per-clip calibration from every frame's evidence (in frame order). Frames are tracked in
+/// two halves in parallel (each half starts with a full search and follows the previous frame).
+pub fn calibrate_clip(evidence: &[FrameEvidence], p: &CalibParams) -> Vec<FrameCalib> {
+    let model = Model::new();
+    let free_all = FreeParams {
+        position: true,
+        k1: true,
+    };
+    // Pass 1: free position, tracked.
+    let track = |frames: &[FrameEvidence]| -> Vec<FrameCalib> {
+        let mut out: Vec<FrameCalib> = Vec::with_capacity(frames.len());
+        let mut prev: Option<CameraParams> = None;
+        for ev in frames {
+            let c = calibrate_evidence(&model, ev, prev, free_all, p);
+            if c.camera.is_some() {
+                prev = c.camera;
+            }
+            out.push(c);
+        }
+        out
+    };
+    let mid = evidence.len() / 2;
+    let (a, b) = rayon::join(|| track(&evidence[..mid]), || track(&evidence[mid..]));
+    let mut first: Vec<FrameCalib> = a.into_iter().chain(b).collect();
+    let good: Vec<[f64; 3]> = first
+        .iter()
+        .filter(|c| c.status == FrameStatus::Ok && c.n_classes >= p.validity.min_classes + 1)
+        .filter_map(|c| c.camera.map(|k| k.position_m))
+        .collect();
+    if good.len() < 3 {
+        // Too little evidence for a clip position: keep the per-frame cameras.
+        fill_and_smooth(&mut first, p);
+        return first;
+    }
+    let position = [0, 1, 2].map(|i| median(good.iter().map(|g| g[i]).collect()));
+    // Pass 2: position fixed, every frame re-fitted from its own (or its neighbour's) camera.
+    let fixed = FreeParams {
+        position: false,
+        k1: true,
+    };
+    let refit = |range: std::ops::Range<usize>| -> Vec<FrameCalib> {
+        let mut out = Vec::with_capacity(range.len());
+        let mut prev: Option<CameraParams> = None;
+        for i in range {
+            let start = first[i].camera.or(prev).map(|mut c| {
+                c.position_m = position;
+                c
+            });
+            let mut c = match start {
+                Some(s) => calibrate_evidence(&model, &evidence[i], Some(s), fixed, p),
+                None => FrameCalib::rejected(
+                    evidence[i].width,
+                    evidence[i].height,
+                    "no pitch markings found",
+                ),
+            };
+            // A frame that only the free-position search could fit keeps that camera's
+            // pan and tilt but gets the clip position.
+            if c.camera.is_none() && first[i].status == FrameStatus::Ok {
+                c = first[i].clone();
+            }
+            if c.camera.is_some() {
+                prev = c.camera;
+            }
+            out.push(c);
+        }
+        out
+    };
+    let n = evidence.len();
+    let (a, b) = rayon::join(|| refit(0..mid), || refit(mid..n));
+    let mut second: Vec<FrameCalib> = a.into_iter().chain(b).collect();
+    fill_and_smooth(&mut second, p);
+    second
+}
+
+fn param_vec(c: &CameraParams) -> [f64; 5] {
+    [c.pan_deg, c.tilt_deg, c.roll_deg, c.focal_px.ln(), c.k1]
+}
+
+fn with_vec(c: &CameraParams, v: [f64; 5]) -> CameraParams {
+    CameraParams {
+        pan_deg: v[0],
+        tilt_deg: v[1],
+        roll_deg: v[2],
+        focal_px: v[3].exp(),
+        k1: v[4],
+        ..*c
+    }
+}
+
+/// Temporal smoothing (local linear fit over the good frames of a short window) and
+/// interpolation of short runs of rejected frames between good ones.
+fn fill_and_smooth(frames: &mut [FrameCalib], p: &CalibParams) {
+    let n = frames.len();
+    let good: Vec<usize> = (0..n)
+        .filter(|&i| frames[i].status == FrameStatus::Ok)
+        .collect();
+    let cams: Vec<Option<CameraParams>> = frames.iter().map(|f| f.camera).collect();
+    let h = p.clip.smooth_half_window;
+    if h > 0 {
+        for &i in &good {
+            let lo = i.saturating_sub(h);
+            let hi = (i + h).min(n - 1);
+            let pts: Vec<(f64, [f64; 5])> = (lo..=hi)
+                .filter(|&j| frames[j].status == FrameStatus::Ok)
+                .filter_map(|j| cams[j].map(|c| (j as f64 - i as f64, param_vec(&c))))
+                .collect();
+            if pts.len() < 3 {
+                continue;
+            }
+            // Least-squares line through (t, v) per parameter, evaluated at t = 0.
+            let m = pts.len() as f64;
+            let st: f64 = pts.iter().map(|p| p.0).sum();
+            let stt: f64 = pts.iter().map(|p| p.0 * p.0).sum();
+            let det = m * stt - st * st;
+            if det.abs() < 1e-9 {
+                continue;
+            }
+            let base = cams[i].expect("good frames have cameras");
+            let mut v = [0.0; 5];
+            for (k, vk) in v.iter_mut().enumerate() {
+                let sv: f64 = pts.iter().map(|p| p.1[k]).sum();
+                let stv: f64 = pts.iter().map(|p| p.0 * p.1[k]).sum();
+                *vk = (stt * sv - st * stv) / det;
+            }
+            frames[i].camera = Some(with_vec(&base, v));
+        }
+    }
+    // Interpolation across short gaps.
+    for w in good.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        if b - a <= 1 || b - a - 1 > p.clip.max_fill_gap {
+            continue;
+        }
+        let (ca, cb) = (
+            frames[a].camera.expect("good"),
+            frames[b].camera.expect("good"),
+        );
+        if ca.position_m != cb.position_m {
+            continue;
+        }
+        let (va, vb) = (param_vec(&ca), param_vec(&cb));
+        for i in a + 1..b {
+            let t = (i - a) as f64 / (b - a) as f64;
+            let v: [f64; 5] = std::array::from_fn(|k| va[k] + t * (vb[k] - va[k]));
+            frames[i].camera = Some(with_vec(&ca, v));
+            frames[i].status = FrameStatus::Interpolated;
+        }
+    }
+}

@@ -1,0 +1,168 @@
+//! `gsr calib`: camera calibration of images, frame folders or SoccerNet sequences, one JSON per
+//! image (and an overlay PNG with `--overlay`).
+
+use std::collections::BTreeMap;
+use std::io::Cursor;
+use std::path::{Path, PathBuf};
+
+use clap::Args;
+use indicatif::{ProgressBar, ProgressStyle};
+use rayon::prelude::*;
+use serde_json::json;
+
+use super::Failure;
+use gsr::calib::{CalibParams, FrameCalib, FrameStatus};
+use gsr::dataset::{list_frames, read_frame, write_atomic};
+use gsr::pipeline::calibration::calibrate_files;
+use gsr::render::overlay::{draw_border, draw_pitch_model};
+
+#[derive(Args, Debug)]
+pub struct CalibArgs {
+    /// Images, frame folders or SoccerNet sequence folders; each folder is one clip.
+    #[arg(required = true)]
+    inputs: Vec<PathBuf>,
+    /// Output folder: one <image stem>.json per image.
+    #[arg(long)]
+    out: PathBuf,
+    /// Also write <image stem>.png with the projected pitch model over the image.
+    #[arg(long)]
+    overlay: bool,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
+}
+
+/// The JSON written for one image.
+pub fn calib_json(image: &Path, c: &FrameCalib) -> serde_json::Value {
+    let mut v = json!({
+        "image": image.display().to_string(),
+        "width": c.width,
+        "height": c.height,
+    });
+    match c.camera {
+        None => {
+            v["status"] = "rejected".into();
+            v["reason"] = reason_of(&c.status).unwrap_or("no camera").into();
+        }
+        Some(cam) => {
+            let camera = cam.to_camera();
+            v["status"] = "ok".into();
+            v["method"] = if c.status == FrameStatus::Interpolated {
+                "interpolated"
+            } else {
+                "fitted"
+            }
+            .into();
+            match camera.ground_homography() {
+                Ok(h) => v["homography_pitch_to_image"] = json!(h.to_row_major()),
+                Err(e) => {
+                    v["status"] = "rejected".into();
+                    v["reason"] = format!("camera has no ground homography: {e}").into();
+                    return v;
+                }
+            }
+            v["camera"] = serde_json::to_value(&camera).expect("camera serialises");
+            if let Some(r) = c.rms_px {
+                v["fit_rms_px"] = r.into();
+            }
+        }
+    }
+    v
+}
+
+fn reason_of(s: &FrameStatus) -> Option<&str> {
+    match s {
+        FrameStatus::Rejected { reason } => Some(reason),
+        _ => None,
+    }
+}
+
+pub fn run(a: CalibArgs) -> Result<(), Failure> {
+    // Every input's frames; stems must be unique across inputs (one flat output folder).
+    let mut clips: Vec<Vec<PathBuf>> = Vec::new();
+    let mut stems: BTreeMap<String, PathBuf> = BTreeMap::new();
+    for input in &a.inputs {
+        let frames = list_frames(input).map_err(|e| Failure::Input(e.into()))?;
+        for f in &frames {
+            let stem = f
+                .file_stem()
+                .map(|s| s.to_string_lossy().to_string())
+                .unwrap_or_default();
+            if let Some(prev) = stems.insert(stem.clone(), f.clone()) {
+                return Err(Failure::Input(anyhow::anyhow!(
+                    "{} and {} share the image stem {stem:?}; calibrate them into separate --out folders",
+                    prev.display(),
+                    f.display()
+                )));
+            }
+        }
+        clips.push(frames);
+    }
+    let total: usize = clips.iter().map(|c| c.len()).sum();
+    let bar = if a.quiet {
+        ProgressBar::hidden()
+    } else {
+        ProgressBar::new(total as u64)
+    };
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{spinner} calibrating [{bar:40}] {pos}/{len} frames {per_sec} eta {eta}",
+        )
+        .expect("static template")
+        .progress_chars("=> "),
+    );
+    let p = CalibParams::default();
+    let (mut ok, mut rejected) = (0usize, 0usize);
+    let mut base = 0u64;
+    for frames in &clips {
+        let calibs = calibrate_files(frames, &p, &|n| bar.set_position(base + n))
+            .map_err(|e| Failure::Input(e.into()))?;
+        base += frames.len() as u64;
+        let results: Vec<Result<bool, Failure>> = frames
+            .par_iter()
+            .zip(calibs.par_iter())
+            .map(|(f, c)| {
+                let stem = f
+                    .file_stem()
+                    .map(|s| s.to_string_lossy().to_string())
+                    .unwrap_or_default();
+                let v = calib_json(f, c);
+                let good = v["status"] == "ok";
+                let bytes =
+                    serde_json::to_vec_pretty(&v).map_err(|e| Failure::Internal(e.into()))?;
+                write_atomic(&a.out.join(format!("{stem}.json")), &bytes)
+                    .map_err(|e| Failure::Input(e.into()))?;
+                if a.overlay {
+                    let mut img = read_frame(f).map_err(|e| Failure::Input(e.into()))?;
+                    if good {
+                        if let Some(cam) = c.camera {
+                            draw_pitch_model(&mut img, &cam.to_camera());
+                        }
+                        draw_border(&mut img, image::Rgb([0, 200, 0]));
+                    } else {
+                        draw_border(&mut img, image::Rgb([220, 0, 0]));
+                    }
+                    let mut png = Vec::new();
+                    img.write_to(&mut Cursor::new(&mut png), image::ImageFormat::Png)
+                        .map_err(|e| Failure::Internal(e.into()))?;
+                    write_atomic(&a.out.join(format!("{stem}.png")), &png)
+                        .map_err(|e| Failure::Input(e.into()))?;
+                }
+                Ok(good)
+            })
+            .collect();
+        for r in results {
+            if r? {
+                ok += 1;
+            } else {
+                rejected += 1;
+            }
+        }
+    }
+    bar.finish_and_clear();
+    println!(
+        "calibrated {ok} of {total} images ({rejected} rejected); output in {}",
+        a.out.display()
+    );
+    Ok(())
+}

@@ -1,0 +1,3 @@
+//! Running stages over real inputs: frame files in, typed stage outputs out.
+
+pub mod calibration;

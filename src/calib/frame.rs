@@ -100,6 +100,9 @@ pub struct FrameCalib {
     pub status: FrameStatus,
     /// The camera for this frame's pixels (None when rejected).
     pub camera: Option<CameraParams>,
+    /// For a rejected frame, the best camera that was found and refused (for overlays and
+    /// diagnosis only; never used downstream).
+    pub refused: Option<CameraParams>,
     /// Fit statistics of the last fit tried (None when nothing was fitted).
     pub rms_px: Option<f64>,
     pub n_classes: usize,
@@ -115,6 +118,7 @@ impl FrameCalib {
                 reason: reason.into(),
             },
             camera: None,
+            refused: None,
             rms_px: None,
             n_classes: 0,
             inliers: 0,
@@ -234,6 +238,7 @@ fn finish_frame(
         height: ev.height,
         status: FrameStatus::Ok,
         camera: Some(params),
+        refused: None,
         rms_px: Some(rms),
         n_classes: fit.n_classes,
         inliers,
@@ -254,7 +259,7 @@ fn finish_frame(
     }
     if let Err(reason) = verdict {
         calib.status = FrameStatus::Rejected { reason };
-        calib.camera = None;
+        calib.refused = calib.camera.take();
     }
     calib
 }

@@ -140,6 +140,10 @@ pub fn run(a: CalibArgs) -> Result<(), Failure> {
                         }
                         draw_border(&mut img, image::Rgb([0, 200, 0]));
                     } else {
+                        // The refused camera, drawn for diagnosis under a red border.
+                        if let Some(cam) = c.refused {
+                            draw_pitch_model(&mut img, &cam.to_camera());
+                        }
                         draw_border(&mut img, image::Rgb([220, 0, 0]));
                     }
                     let mut png = Vec::new();

@@ -10,12 +10,21 @@ use clap::Args;
 use rayon::prelude::*;
 
 use super::Failure;
-use gsr::calib::{fit_camera, FitParams, Model, Observation};
-use gsr::dataset::{read_line_annotations, write_atomic, LineAnnotations};
+use std::collections::HashMap;
+
+use indicatif::{ProgressBar, ProgressStyle};
+
+use gsr::calib::{fit_camera, CalibParams, FitParams, Model, Observation, View};
+use gsr::dataset::{
+    list_frames, read_labels, read_line_annotations, write_atomic, ImageInfo, LineAnnotations,
+    PersonRecord, PitchAnnotation, LABELS_FILE,
+};
 use gsr::eval::calibration::{
     mean_median, quantile, scale_points, CalibScores, EVAL_HEIGHT, EVAL_WIDTH,
 };
+use gsr::pipeline::calibration::calibrate_files;
 use gsr::pitch::PitchClass;
+use gsr::state::Role;
 
 #[derive(Args, Debug)]
 pub struct EvalCalibArgs {
@@ -25,6 +34,13 @@ pub struct EvalCalibArgs {
     /// With --lines: remove the class names first (classification + solver).
     #[arg(long)]
     unlabelled: bool,
+    /// SoccerNet-GSR sequence folders (synthetic or real): calibrate their frames and score
+    /// against their pitch annotations, plus the ground error at the athletes' feet.
+    #[arg(long, num_args = 1..)]
+    gt: Vec<PathBuf>,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
     /// Evaluate at most this many files (in name order).
     #[arg(long)]
     limit: Option<usize>,
@@ -35,8 +51,23 @@ pub struct EvalCalibArgs {
 }
 
 pub fn run(a: EvalCalibArgs) -> Result<(), Failure> {
+    if !a.gt.is_empty() {
+        let mut total = CalibScores::default();
+        for seq in &a.gt {
+            let s = eval_sequence(seq, a.quiet)?;
+            total.merge(&s);
+        }
+        let what =
+            a.gt.iter()
+                .map(|p| p.display().to_string())
+                .collect::<Vec<_>>()
+                .join(", ");
+        return print_and_write(&total, &what, a.json.as_deref());
+    }
     let Some(dir) = &a.lines else {
-        return Err(Failure::Input(anyhow::anyhow!("give --lines DIR")));
+        return Err(Failure::Input(anyhow::anyhow!(
+            "give --lines DIR or --gt SEQ..."
+        )));
     };
     let scores = eval_lines(dir, a.unlabelled, a.limit)?;
     print_and_write(
@@ -114,6 +145,89 @@ fn eval_lines(dir: &Path, unlabelled: bool, limit: Option<usize>) -> Result<Cali
         total.merge(s);
     }
     Ok(total)
+}
+
+/// Calibrates a SoccerNet-GSR sequence and scores it against its annotations.
+fn eval_sequence(seq: &Path, quiet: bool) -> Result<CalibScores, Failure> {
+    let labels = read_labels(&seq.join(LABELS_FILE)).map_err(|e| Failure::Input(e.into()))?;
+    let frames = list_frames(seq).map_err(|e| Failure::Input(e.into()))?;
+    let bar = if quiet {
+        ProgressBar::hidden()
+    } else {
+        ProgressBar::new(frames.len() as u64)
+    };
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{spinner} calibrating [{bar:40}] {pos}/{len} frames {per_sec} eta {eta}",
+        )
+        .expect("static template")
+        .progress_chars("=> "),
+    );
+    let calibs = calibrate_files(&frames, &CalibParams::default(), &|n| bar.set_position(n))
+        .map_err(|e| Failure::Input(e.into()))?;
+    bar.finish_and_clear();
+    let by_name: HashMap<&str, &ImageInfo> = labels
+        .images
+        .iter()
+        .map(|i| (i.file_name.as_str(), i))
+        .collect();
+    let pitch: HashMap<&str, &PitchAnnotation> = labels
+        .pitches
+        .iter()
+        .map(|p| (p.image_id.as_str(), p))
+        .collect();
+    let mut persons: HashMap<&str, Vec<&PersonRecord>> = HashMap::new();
+    for p in &labels.persons {
+        persons.entry(p.image_id.as_str()).or_default().push(p);
+    }
+    let mut scores = CalibScores::default();
+    for (f, c) in frames.iter().zip(&calibs) {
+        let name = f
+            .file_name()
+            .map(|n| n.to_string_lossy().to_string())
+            .unwrap_or_default();
+        let Some(info) = by_name.get(name.as_str()) else {
+            return Err(Failure::Input(anyhow::anyhow!(
+                "{}: frame {name} is not among the images of {}",
+                seq.display(),
+                LABELS_FILE
+            )));
+        };
+        if let Some(pa) = pitch.get(info.image_id.as_str()) {
+            let mut norm: LineAnnotations = pa
+                .lines
+                .iter()
+                .map(|(k, v)| (k.name().to_string(), v.iter().map(|p| [p.x, p.y]).collect()))
+                .collect();
+            for (k, v) in &pa.other_lines {
+                norm.insert(k.clone(), v.iter().map(|p| [p.x, p.y]).collect());
+            }
+            let cam = c
+                .camera
+                .map(|k| k.scaled(EVAL_WIDTH as f64 / info.width as f64).to_camera());
+            scores.add(&scale_points(&norm, EVAL_WIDTH, EVAL_HEIGHT), cam.as_ref());
+        }
+        if let Some(est) = c.camera {
+            let view = View::new(est);
+            for p in persons.get(info.image_id.as_str()).into_iter().flatten() {
+                let (Some(b), Some(truth)) = (&p.bbox_image, &p.bbox_pitch) else {
+                    continue;
+                };
+                if p.attributes.role == Role::Ball {
+                    continue;
+                }
+                let foot = [b.x + b.w / 2.0, b.y + b.h];
+                let err = match view.pixel_to_ground(foot) {
+                    Some(g) => ((g[0] - truth.x_bottom_middle).powi(2)
+                        + (g[1] - truth.y_bottom_middle).powi(2))
+                    .sqrt(),
+                    None => f64::INFINITY,
+                };
+                scores.ground_errors_m.push(err);
+            }
+        }
+    }
+    Ok(scores)
 }
 
 fn print_and_write(s: &CalibScores, what: &str, json: Option<&Path>) -> Result<(), Failure> {

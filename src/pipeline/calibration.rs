@@ -48,6 +48,7 @@ pub fn calibrate_files(
                         reason: reason.clone(),
                     },
                     camera: None,
+                    refused: None,
                     rms_px: None,
                     n_classes: 0,
                     inliers: 0,

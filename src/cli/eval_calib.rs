@@ -14,10 +14,12 @@ use std::collections::HashMap;
 
 use indicatif::{ProgressBar, ProgressStyle};
 
-use gsr::calib::{fit_camera, CalibParams, FitParams, Model, Observation, View};
+use gsr::calib::{
+    calibrate_image, fit_camera, CalibParams, FitParams, FrameStatus, Model, Observation, View,
+};
 use gsr::dataset::{
-    list_frames, read_labels, read_line_annotations, write_atomic, ImageInfo, LineAnnotations,
-    PersonRecord, PitchAnnotation, LABELS_FILE,
+    list_frames, read_frame, read_labels, read_line_annotations, write_atomic, ImageInfo,
+    LineAnnotations, PersonRecord, PitchAnnotation, LABELS_FILE,
 };
 use gsr::eval::calibration::{
     mean_median, quantile, scale_points, CalibScores, EVAL_HEIGHT, EVAL_WIDTH,
@@ -25,6 +27,8 @@ use gsr::eval::calibration::{
 use gsr::pipeline::calibration::calibrate_files;
 use gsr::pitch::PitchClass;
 use gsr::state::Role;
+use image::RgbImage;
+use nalgebra::{Matrix3, Vector3};
 
 #[derive(Args, Debug)]
 pub struct EvalCalibArgs {
@@ -38,6 +42,14 @@ pub struct EvalCalibArgs {
     /// against their pitch annotations, plus the ground error at the athletes' feet.
     #[arg(long, num_args = 1..)]
     gt: Vec<PathBuf>,
+    /// WorldCup 2014 ground-truth files (`16.gt.json`: image and exact homography): ground
+    /// error of the calibrated image over the visible pitch.
+    #[arg(long, num_args = 1..)]
+    wc14_gt: Vec<PathBuf>,
+    /// A DFL keypoint folder (`homographies_105x68.json` and `images/`): ground error of each
+    /// frame (stretched back to 1920x1080) over the visible pitch.
+    #[arg(long)]
+    dfl_keypoints: Option<PathBuf>,
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
@@ -51,6 +63,16 @@ pub struct EvalCalibArgs {
 }
 
 pub fn run(a: EvalCalibArgs) -> Result<(), Failure> {
+    if !a.wc14_gt.is_empty() || a.dfl_keypoints.is_some() {
+        let mut cases: Vec<KnownCase> = Vec::new();
+        for f in &a.wc14_gt {
+            cases.push(wc14_case(f)?);
+        }
+        if let Some(d) = &a.dfl_keypoints {
+            cases.extend(dfl_cases(d)?);
+        }
+        return eval_known(&cases, a.json.as_deref());
+    }
     if !a.gt.is_empty() {
         let mut total = CalibScores::default();
         for seq in &a.gt {
@@ -228,6 +250,199 @@ fn eval_sequence(seq: &Path, quiet: bool) -> Result<CalibScores, Failure> {
         }
     }
     Ok(scores)
+}
+
+/// A real image with a known homography (SoccerNet pitch metres -> pixels of `image`).
+struct KnownCase {
+    name: String,
+    image: RgbImage,
+    h: Matrix3<f64>,
+}
+
+fn read_json(path: &Path) -> Result<serde_json::Value, Failure> {
+    let bytes = std::fs::read(path)
+        .with_context(|| format!("{}: cannot read", path.display()))
+        .map_err(Failure::Input)?;
+    serde_json::from_slice(&bytes)
+        .with_context(|| format!("{}: invalid JSON", path.display()))
+        .map_err(Failure::Input)
+}
+
+fn matrix_field(v: &serde_json::Value, file: &Path, field: &str) -> Result<Matrix3<f64>, Failure> {
+    let bad = || {
+        Failure::Input(anyhow::anyhow!(
+            "{}: {field} must be a 3x3 array of numbers",
+            file.display()
+        ))
+    };
+    let rows = v.get(field).and_then(|r| r.as_array()).ok_or_else(bad)?;
+    if rows.len() != 3 {
+        return Err(bad());
+    }
+    let mut m = Matrix3::zeros();
+    for (i, r) in rows.iter().enumerate() {
+        let r = r.as_array().filter(|r| r.len() == 3).ok_or_else(bad)?;
+        for (j, x) in r.iter().enumerate() {
+            m[(i, j)] = x.as_f64().filter(|x| x.is_finite()).ok_or_else(bad)?;
+        }
+    }
+    Ok(m)
+}
+
+/// `16.gt.json`: `H_world_m_to_image_1280x720` in the WorldCup 2014 convention (x in [0, 105],
+/// y in [0, 68] growing away from the camera): x_sn = x - 52.5, y_sn = 34 - y.
+fn wc14_case(file: &Path) -> Result<KnownCase, Failure> {
+    let v = read_json(file)?;
+    let h_wc = matrix_field(&v, file, "H_world_m_to_image_1280x720")?;
+    let stem = file
+        .file_name()
+        .and_then(|n| n.to_str())
+        .unwrap_or("")
+        .trim_end_matches(".gt.json");
+    let dir = file.parent().unwrap_or(Path::new("."));
+    let image_path = [format!("{stem}.jpg"), format!("{stem}.png")]
+        .iter()
+        .map(|n| dir.join(n))
+        .find(|p| p.exists())
+        .ok_or_else(|| {
+            Failure::Input(anyhow::anyhow!(
+                "{}: no {stem}.jpg beside it",
+                file.display()
+            ))
+        })?;
+    let image = read_frame(&image_path).map_err(|e| Failure::Input(e.into()))?;
+    if (image.width(), image.height()) != (1280, 720) {
+        return Err(Failure::Input(anyhow::anyhow!(
+            "{}: expected a 1280x720 image",
+            image_path.display()
+        )));
+    }
+    let t = Matrix3::new(1.0, 0.0, 52.5, 0.0, -1.0, 34.0, 0.0, 0.0, 1.0);
+    Ok(KnownCase {
+        name: image_path.display().to_string(),
+        image,
+        h: h_wc * t,
+    })
+}
+
+/// DFL keypoint frames: `H_model_m_to_img1920x1080` with the origin at a corner of the left goal
+/// line and y towards the camera (x_sn = x - 52.5, y_sn = y - 34); the 640x640 images are
+/// stretched 1920x1080 frames and are stretched back.
+fn dfl_cases(dir: &Path) -> Result<Vec<KnownCase>, Failure> {
+    let file = dir.join("homographies_105x68.json");
+    let v = read_json(&file)?;
+    let frames = v
+        .get("frames")
+        .and_then(|f| f.as_object())
+        .ok_or_else(|| Failure::Input(anyhow::anyhow!("{}: no frames object", file.display())))?;
+    let t = Matrix3::new(1.0, 0.0, 52.5, 0.0, 1.0, 34.0, 0.0, 0.0, 1.0);
+    let mut out = Vec::new();
+    for (key, f) in frames {
+        let h = matrix_field(f, &file, "H_model_m_to_img1920x1080")?;
+        let path = dir.join("images").join(format!("{key}.jpg"));
+        let img = read_frame(&path).map_err(|e| Failure::Input(e.into()))?;
+        let image =
+            image::imageops::resize(&img, 1920, 1080, image::imageops::FilterType::Triangle);
+        out.push(KnownCase {
+            name: path.display().to_string(),
+            image,
+            h: h * t,
+        });
+    }
+    Ok(out)
+}
+
+/// Ground error over the visible pitch: pitch points every metre whose true image is inside the
+/// frame, mapped back to the pitch with the estimated camera.
+fn eval_known(cases: &[KnownCase], json: Option<&Path>) -> Result<(), Failure> {
+    let params = CalibParams::default();
+    let rows: Vec<serde_json::Value> = cases
+        .par_iter()
+        .map(|c| {
+            let calib = calibrate_image(&c.image, &params);
+            let (w, h) = (c.image.width() as f64, c.image.height() as f64);
+            let mut row = serde_json::json!({ "image": c.name });
+            match calib.camera {
+                None => {
+                    row["status"] = "rejected".into();
+                    if let FrameStatus::Rejected { reason } = &calib.status {
+                        row["reason"] = reason.clone().into();
+                    }
+                }
+                Some(cam) => {
+                    let view = View::new(cam);
+                    let mut errs = Vec::new();
+                    for xi in -52..=52 {
+                        for yi in -34..=34 {
+                            let (x, y) = (xi as f64, yi as f64);
+                            let p = c.h * Vector3::new(x, y, 1.0);
+                            if p.z <= 0.0 {
+                                continue;
+                            }
+                            let (u, v) = (p.x / p.z, p.y / p.z);
+                            if !(0.0..w).contains(&u) || !(0.0..h).contains(&v) {
+                                continue;
+                            }
+                            let e = view
+                                .pixel_to_ground([u, v])
+                                .map(|g| ((g[0] - x).powi(2) + (g[1] - y).powi(2)).sqrt())
+                                .unwrap_or(f64::INFINITY);
+                            errs.push(e);
+                        }
+                    }
+                    let (mean, median) = mean_median(&errs).unwrap_or((f64::NAN, f64::NAN));
+                    row["status"] = "ok".into();
+                    row["ground_error_mean_m"] = mean.into();
+                    row["ground_error_median_m"] = median.into();
+                    row["points"] = errs.len().into();
+                }
+            }
+            row
+        })
+        .collect();
+    println!("ground error over the visible pitch (true homography known)");
+    for r in &rows {
+        match r["status"].as_str() {
+            Some("ok") => println!(
+                "  {:<60} mean {:.3} m, median {:.3} m ({} points)",
+                r["image"].as_str().unwrap_or(""),
+                r["ground_error_mean_m"].as_f64().unwrap_or(f64::NAN),
+                r["ground_error_median_m"].as_f64().unwrap_or(f64::NAN),
+                r["points"]
+            ),
+            _ => println!(
+                "  {:<60} rejected: {}",
+                r["image"].as_str().unwrap_or(""),
+                r["reason"].as_str().unwrap_or("")
+            ),
+        }
+    }
+    let ok: Vec<&serde_json::Value> = rows.iter().filter(|r| r["status"] == "ok").collect();
+    let means: Vec<f64> = ok
+        .iter()
+        .filter_map(|r| r["ground_error_mean_m"].as_f64())
+        .collect();
+    let medians: Vec<f64> = ok
+        .iter()
+        .filter_map(|r| r["ground_error_median_m"].as_f64())
+        .collect();
+    let mut obj = serde_json::json!({
+        "images": rows.len(),
+        "completeness": if rows.is_empty() { 0.0 } else { ok.len() as f64 / rows.len() as f64 },
+        "per_image": rows,
+    });
+    if !means.is_empty() {
+        obj["ground_error_mean_m"] = (means.iter().sum::<f64>() / means.len() as f64).into();
+        obj["ground_error_median_m"] = mean_median(&medians)
+            .map(|m| m.1)
+            .unwrap_or(f64::NAN)
+            .into();
+    }
+    if let Some(path) = json {
+        let bytes = serde_json::to_vec_pretty(&obj).map_err(|e| Failure::Internal(e.into()))?;
+        write_atomic(path, &bytes).map_err(|e| Failure::Input(e.into()))?;
+    }
+    Ok(())
 }
 
 fn print_and_write(s: &CalibScores, what: &str, json: Option<&Path>) -> Result<(), Failure> {

@@ -45,6 +45,10 @@ pub struct FitParams {
     /// Horizontal fields of view tried, degrees, log-spaced. Default 8 to 70 in 10 steps.
     pub fov_range_deg: (f64, f64),
     pub fov_steps: usize,
+    /// Weight of the orientation term in the search score (per straight observation, at most
+    /// this much) and the angle at which it saturates. Default 0.5 and 8 degrees.
+    pub orientation_weight: f64,
+    pub orientation_cap_deg: f64,
     /// Every observation is a different class (true of SoccerNet line annotations, not of
     /// detected segments). Default false.
     pub distinct_classes: bool,
@@ -83,6 +87,8 @@ impl Default for FitParams {
             fov_range_deg: (8.0, 70.0),
             fov_steps: 10,
             distinct_classes: false,
+            orientation_weight: 0.5,
+            orientation_cap_deg: 8.0,
             cap_px: 24.0,
             huber_px: 3.0,
             unobserved_penalty: 0.35,
@@ -186,11 +192,45 @@ struct Problem<'a> {
     obs: &'a [Observation],
     /// Subsampled points per observation for the coarse score.
     sparse: Vec<Vec<[f64; 2]>>,
+    /// Midpoint and unit direction of each observation that is a long, straight run of points.
+    dirs: Vec<Option<([f64; 2], [f64; 2])>>,
     width: f64,
     height: f64,
     /// Pixel scale relative to 960 wide.
     scale: f64,
     p: &'a FitParams,
+}
+
+/// Midpoint and unit direction of a straight run of points at least `min_len` long (principal
+/// axis of the points; `None` when they are not collinear within 2% of their length).
+fn straight_direction(points: &[[f64; 2]], min_len: f64) -> Option<([f64; 2], [f64; 2])> {
+    if points.len() < 2 {
+        return None;
+    }
+    let n = points.len() as f64;
+    let (mx, my) = (
+        points.iter().map(|p| p[0]).sum::<f64>() / n,
+        points.iter().map(|p| p[1]).sum::<f64>() / n,
+    );
+    let (mut sxx, mut sxy, mut syy) = (0.0, 0.0, 0.0);
+    for p in points {
+        let (dx, dy) = (p[0] - mx, p[1] - my);
+        sxx += dx * dx;
+        sxy += dx * dy;
+        syy += dy * dy;
+    }
+    let theta = 0.5 * (2.0 * sxy).atan2(sxx - syy);
+    let d = [theta.cos(), theta.sin()];
+    let (mut lo, mut hi, mut off) = (f64::INFINITY, f64::NEG_INFINITY, 0.0f64);
+    for p in points {
+        let (dx, dy) = (p[0] - mx, p[1] - my);
+        let t = dx * d[0] + dy * d[1];
+        lo = lo.min(t);
+        hi = hi.max(t);
+        off = off.max((dx * -d[1] + dy * d[0]).abs());
+    }
+    let len = hi - lo;
+    (len >= min_len && off <= 0.02 * len + 1.0).then_some(([mx, my], d))
 }
 
 fn subsample(points: &[[f64; 2]], n: usize) -> Vec<[f64; 2]> {
@@ -202,7 +242,62 @@ fn subsample(points: &[[f64; 2]], n: usize) -> Vec<[f64; 2]> {
         .collect()
 }
 
-impl Problem<'_> {
+impl<'a> Problem<'a> {
+    fn new(
+        model: &'a Model,
+        obs: &'a [Observation],
+        width: f64,
+        height: f64,
+        p: &'a FitParams,
+    ) -> Self {
+        let scale = width / 960.0;
+        Problem {
+            model,
+            sparse: obs
+                .iter()
+                .map(|o| subsample(&o.points, p.search_points))
+                .collect(),
+            dirs: obs
+                .iter()
+                .map(|o| straight_direction(&o.points, 40.0 * scale))
+                .collect(),
+            obs,
+            width,
+            height,
+            scale,
+            p,
+        }
+    }
+
+    /// Orientation term of the search: every long straight observation should point at one of
+    /// the vanishing points of the pitch's three directions (lines along x, along y, posts).
+    /// Insensitive to where the lines are, so it ranks the camera rotation and zoom even when
+    /// the coarse grid leaves the lines far from their images.
+    fn orientation_cost(&self, view: &View) -> f64 {
+        let cap = self.p.orientation_cap_deg.to_radians().sin().powi(2);
+        let vps = [
+            view.vanishing_point(&Vector3::new(1.0, 0.0, 0.0)),
+            view.vanishing_point(&Vector3::new(0.0, 1.0, 0.0)),
+            view.vanishing_point(&Vector3::new(0.0, 0.0, 1.0)),
+        ];
+        let mut total = 0.0;
+        for (m, d) in self.dirs.iter().flatten() {
+            let mut best = cap;
+            for v in &vps {
+                let u = [v[0] - m[0] * v[2], v[1] - m[1] * v[2]];
+                let n2 = u[0] * u[0] + u[1] * u[1];
+                if n2 <= 1e-12 {
+                    continue;
+                }
+                let c = u[0] * d[0] + u[1] * d[1];
+                let sin2 = (1.0 - c * c / n2).max(0.0);
+                best = best.min(sin2);
+            }
+            total += best / cap;
+        }
+        self.p.orientation_weight * total
+    }
+
     /// Coarse score and the best class per observation.
     fn score(&self, view: &View, sparse: bool) -> (f64, Vec<Option<usize>>) {
         self.score_with_cap(view, sparse, self.p.cap_px * self.scale)
@@ -326,8 +421,11 @@ impl Problem<'_> {
             }
         }
         let mut total: f64 = group_cost.iter().sum();
-        for k in 0..26 {
-            if !used[k] && self.model.visible_samples(view, k, self.width, self.height) >= 3 {
+        if sparse && self.p.orientation_weight > 0.0 {
+            total += self.orientation_cost(view);
+        }
+        for (k, u) in used.iter().enumerate() {
+            if !u && self.model.visible_samples(view, k, self.width, self.height) >= 3 {
                 total += self.p.unobserved_penalty;
             }
         }
@@ -548,18 +646,7 @@ pub fn fit_camera(
         return None;
     }
     let (w, h) = (width as f64, height as f64);
-    let pr = Problem {
-        model,
-        sparse: obs
-            .iter()
-            .map(|o| subsample(&o.points, p.search_points))
-            .collect(),
-        obs: &obs,
-        width: w,
-        height: h,
-        scale: w / 960.0,
-        p,
-    };
+    let pr = Problem::new(model, &obs, w, h, p);
     let pp = [w / 2.0, h / 2.0];
     // Coarse search on a grid of pan, tilt and field of view, scored with a wide residual cap.
     let nf = p.fov_steps.max(2);
@@ -715,18 +802,7 @@ pub fn refine_camera(
         return None;
     }
     let w = width as f64;
-    let pr = Problem {
-        model,
-        sparse: obs
-            .iter()
-            .map(|o| subsample(&o.points, p.search_points))
-            .collect(),
-        obs: &obs,
-        width: w,
-        height: height as f64,
-        scale: w / 960.0,
-        p,
-    };
+    let pr = Problem::new(model, &obs, w, height as f64, p);
     let (c, a) = refine_problem(&pr, start, free, start.position_m, 3, false);
     Some(finish(&pr, c, a))
 }
@@ -741,18 +817,7 @@ pub fn score_camera(
     p: &FitParams,
 ) -> (f64, Vec<Option<PitchClass>>) {
     let w = width as f64;
-    let pr = Problem {
-        model,
-        sparse: obs
-            .iter()
-            .map(|o| subsample(&o.points, p.search_points))
-            .collect(),
-        obs,
-        width: w,
-        height: height as f64,
-        scale: w / 960.0,
-        p,
-    };
+    let pr = Problem::new(model, obs, w, height as f64, p);
     let (s, a) = pr.score(&View::new(*camera), false);
     (s, a.iter().map(|k| k.map(|k| PitchClass::ALL[k])).collect())
 }

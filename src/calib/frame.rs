@@ -355,7 +355,7 @@ pub fn calibrate_clip(evidence: &[FrameEvidence], p: &CalibParams) -> Vec<FrameC
     let mut first: Vec<FrameCalib> = a.into_iter().chain(b).collect();
     let good: Vec<[f64; 3]> = first
         .iter()
-        .filter(|c| c.status == FrameStatus::Ok && c.n_classes >= p.validity.min_classes + 1)
+        .filter(|c| c.status == FrameStatus::Ok && c.n_classes > p.validity.min_classes)
         .filter_map(|c| c.camera.map(|k| k.position_m))
         .collect();
     if good.len() < 3 {
@@ -471,11 +471,11 @@ fn fill_and_smooth(frames: &mut [FrameCalib], p: &CalibParams) {
             continue;
         }
         let (va, vb) = (param_vec(&ca), param_vec(&cb));
-        for i in a + 1..b {
+        for (i, f) in frames.iter_mut().enumerate().take(b).skip(a + 1) {
             let t = (i - a) as f64 / (b - a) as f64;
             let v: [f64; 5] = std::array::from_fn(|k| va[k] + t * (vb[k] - va[k]));
-            frames[i].camera = Some(with_vec(&ca, v));
-            frames[i].status = FrameStatus::Interpolated;
+            f.camera = Some(with_vec(&ca, v));
+            f.status = FrameStatus::Interpolated;
         }
     }
 }

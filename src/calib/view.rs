@@ -14,7 +14,12 @@ pub struct CameraParams {
     pub roll_deg: f64,
     pub focal_px: f64,
     pub position_m: [f64; 3],
-    /// First radial distortion coefficient (SoccerNet `radial_distortion[0]`).
+    /// Second-order radial distortion: the radial factor is 1 + k1 r^2 + O(r^4). Pincushion
+    /// (k1 >= 0) is written as SoccerNet `radial_distortion[0]`; barrel (k1 < 0) as the
+    /// rational factor (1 + a r^2) / (1 + b r^2) with a = |k1| / 2, b = 3 |k1| / 2
+    /// (`radial_distortion[0]` and `[3]`), which equals 1 + k1 r^2 to second order and, unlike
+    /// the polynomial, never folds far-off-axis points back into the image (see
+    /// [`radial_factor`]).
     pub k1: f64,
     /// Principal point, pixels.
     pub principal_point: [f64; 2],
@@ -57,12 +62,14 @@ impl CameraParams {
             self.principal_point,
             self.position_m,
         );
-        cam.radial_distortion[0] = self.k1;
+        let (a, b) = rational_coefficients(self.k1);
+        cam.radial_distortion[0] = a;
+        cam.radial_distortion[3] = b;
         cam
     }
 
-    /// The solver parameters of a SoccerNet camera (its mean focal length; distortion beyond
-    /// k1 is dropped).
+    /// The solver parameters of a SoccerNet camera (its mean focal length; the second-order
+    /// radial term k1 - k4 is kept, higher orders are dropped).
     pub fn from_camera(cam: &Camera) -> Self {
         CameraParams {
             pan_deg: cam.pan_degrees,
@@ -70,7 +77,7 @@ impl CameraParams {
             roll_deg: cam.roll_degrees,
             focal_px: 0.5 * (cam.x_focal_length + cam.y_focal_length),
             position_m: cam.position_meters,
-            k1: cam.radial_distortion[0],
+            k1: cam.radial_distortion[0] - cam.radial_distortion[3],
             principal_point: cam.principal_point,
         }
     }
@@ -97,6 +104,28 @@ impl CameraParams {
         ]
         .iter()
         .all(|v| v.is_finite())
+    }
+}
+
+/// SoccerNet radial coefficients (k1, k4) of the solver's second-order term.
+pub fn rational_coefficients(k1: f64) -> (f64, f64) {
+    if k1 >= 0.0 {
+        (k1, 0.0)
+    } else {
+        (0.5 * -k1, 1.5 * -k1)
+    }
+}
+
+/// The radial factor at squared normalised radius `r2`. With a = |k1| / 2 and b = 3 |k1| / 2,
+/// d/dr [r (1 + a r^2) / (1 + b r^2)] = (1 + (3a - b) r^2 + a b r^4) / (1 + b r^2)^2 > 0 for all
+/// r: the barrel model is monotonic out to infinity.
+#[inline]
+pub fn radial_factor(k1: f64, r2: f64) -> f64 {
+    if k1 >= 0.0 {
+        1.0 + k1 * r2
+    } else {
+        let (a, b) = rational_coefficients(k1);
+        (1.0 + a * r2) / (1.0 + b * r2)
     }
 }
 
@@ -143,7 +172,7 @@ impl View {
     #[inline]
     pub fn project(&self, x: &Vector3<f64>) -> Option<[f64; 2]> {
         let n = self.normalised(x)?;
-        let k = 1.0 + self.params.k1 * (n[0] * n[0] + n[1] * n[1]);
+        let k = radial_factor(self.params.k1, n[0] * n[0] + n[1] * n[1]);
         Some(self.to_pixels([n[0] * k, n[1] * k]))
     }
 
@@ -173,7 +202,7 @@ impl View {
         }
         let mut u = d;
         for _ in 0..6 {
-            let k = 1.0 + k1 * (u[0] * u[0] + u[1] * u[1]);
+            let k = radial_factor(k1, u[0] * u[0] + u[1] * u[1]);
             if k <= 0.1 {
                 break;
             }
@@ -197,6 +226,14 @@ impl View {
             return None;
         }
         Some([self.c.x + t * d.x, self.c.y + t * d.y])
+    }
+
+    /// Homogeneous image of the point at infinity in world direction `d` (no distortion).
+    pub fn vanishing_point(&self, d: &Vector3<f64>) -> [f64; 3] {
+        let c = self.r * d;
+        let f = self.params.focal_px;
+        let pp = self.params.principal_point;
+        [f * c.x + pp[0] * c.z, f * c.y + pp[1] * c.z, c.z]
     }
 
     /// Camera centre.
@@ -231,7 +268,10 @@ mod tests {
         let centre = v.project_ground([20.0, 0.0]).unwrap();
         assert!((centre[0] - 960.0).abs() < 1e-6 && (centre[1] - 540.0).abs() < 1e-6);
         let back = CameraParams::from_camera(&cam);
-        assert!((back.pan_deg - p.pan_deg).abs() < 1e-12 && back.k1 == p.k1);
+        assert!((back.pan_deg - p.pan_deg).abs() < 1e-12 && (back.k1 - p.k1).abs() < 1e-15);
+        // Far off the axis the barrel model keeps growing: nothing folds back.
+        let f = |r: f64| r * radial_factor(p.k1, r * r);
+        assert!((1..400).all(|i| f(i as f64 * 0.05) > f((i - 1) as f64 * 0.05)));
     }
 
     #[test]

@@ -53,6 +53,9 @@ pub struct EvalCalibArgs {
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
+    /// Also print true positives, false positives and false negatives per class at 5 px.
+    #[arg(long)]
+    per_class: bool,
     /// Evaluate at most this many files (in name order).
     #[arg(long)]
     limit: Option<usize>,
@@ -84,7 +87,7 @@ pub fn run(a: EvalCalibArgs) -> Result<(), Failure> {
                 .map(|p| p.display().to_string())
                 .collect::<Vec<_>>()
                 .join(", ");
-        return print_and_write(&total, &what, a.json.as_deref());
+        return print_and_write(&total, &what, a.json.as_deref(), a.per_class);
     }
     let Some(dir) = &a.lines else {
         return Err(Failure::Input(anyhow::anyhow!(
@@ -104,6 +107,7 @@ pub fn run(a: EvalCalibArgs) -> Result<(), Failure> {
             }
         ),
         a.json.as_deref(),
+        a.per_class,
     )
 }
 
@@ -445,7 +449,12 @@ fn eval_known(cases: &[KnownCase], json: Option<&Path>) -> Result<(), Failure> {
     Ok(())
 }
 
-fn print_and_write(s: &CalibScores, what: &str, json: Option<&Path>) -> Result<(), Failure> {
+fn print_and_write(
+    s: &CalibScores,
+    what: &str,
+    json: Option<&Path>,
+    per_class: bool,
+) -> Result<(), Failure> {
     let acc = s.accuracy();
     println!("calibration: {what}");
     println!("  images        {}", s.images);
@@ -454,6 +463,15 @@ fn print_and_write(s: &CalibScores, what: &str, json: Option<&Path>) -> Result<(
     println!("  acc@10        {:.2}%", 100.0 * acc[1]);
     println!("  acc@20        {:.2}%", 100.0 * acc[2]);
     println!("  final         {:.2}%", 100.0 * s.final_score());
+    if per_class {
+        println!(
+            "  {:<26} {:>6} {:>6} {:>6}",
+            "class (5 px)", "TP", "FP", "FN"
+        );
+        for (k, v) in &s.per_class {
+            println!("  {:<26} {:>6} {:>6} {:>6}", k, v[0], v[1], v[2]);
+        }
+    }
     let mut obj = serde_json::json!({
         "images": s.images,
         "acc@5": acc[0],

@@ -302,6 +302,26 @@ pub fn class_counts(
     c
 }
 
+/// Per-class outcome at `threshold_px` (as in `class_counts`): "tp", "fp" or "fn".
+pub fn class_outcomes(
+    projected: &Polylines,
+    annotated: &Polylines,
+    threshold_px: f64,
+) -> Vec<(String, &'static str)> {
+    let mut out = Vec::new();
+    for (k, proj) in projected {
+        let ok = annotated.get(k).is_some_and(|pts| {
+            pts.iter()
+                .all(|p| distance_to_polyline(*p, proj) < threshold_px)
+        });
+        out.push((k.clone(), if ok { "tp" } else { "fp" }));
+    }
+    for k in annotated.keys().filter(|k| !projected.contains_key(*k)) {
+        out.push((k.clone(), "fn"));
+    }
+    out
+}
+
 /// Accuracy of one image at `threshold_px`: the better of the labelling and its mirror.
 pub fn image_accuracy(projected: &Polylines, annotated: &Polylines, threshold_px: f64) -> f64 {
     let a = class_counts(projected, annotated, threshold_px).accuracy();
@@ -317,6 +337,8 @@ pub struct CalibScores {
     /// Sum of per-image accuracies at 5, 10, 20 px over predicted images.
     acc_sum: [f64; 3],
     pub ground_errors_m: Vec<f64>,
+    /// Per class name: [tp, fp, fn] at 5 px, in the labelling (or mirror) chosen per image.
+    pub per_class: BTreeMap<String, [usize; 3]>,
 }
 
 impl CalibScores {
@@ -329,6 +351,22 @@ impl CalibScores {
             let proj = projected_polylines(cam, EVAL_WIDTH, EVAL_HEIGHT, 0.9);
             for (i, t) in THRESHOLDS_PX.iter().enumerate() {
                 self.acc_sum[i] += image_accuracy(&proj, annotated, *t);
+            }
+            let t = THRESHOLDS_PX[0];
+            let mirrored = mirror_labels(annotated);
+            let direct = class_counts(&proj, annotated, t).accuracy();
+            let chosen = if direct > class_counts(&proj, &mirrored, t).accuracy() {
+                annotated
+            } else {
+                &mirrored
+            };
+            for (k, o) in class_outcomes(&proj, chosen, t) {
+                let e = self.per_class.entry(k).or_default();
+                e[match o {
+                    "tp" => 0,
+                    "fp" => 1,
+                    _ => 2,
+                }] += 1;
             }
         }
     }
@@ -361,6 +399,12 @@ impl CalibScores {
         }
         self.ground_errors_m
             .extend_from_slice(&other.ground_errors_m);
+        for (k, v) in &other.per_class {
+            let e = self.per_class.entry(k.clone()).or_default();
+            for i in 0..3 {
+                e[i] += v[i];
+            }
+        }
     }
 }
 

@@ -189,6 +189,33 @@ impl Camera {
         ))
     }
 
+    /// Like [`Camera::project`], but `None` also for points past the radius where the radial
+    /// distortion polynomial stops growing with the distance from the axis: the polynomial
+    /// folds such points (far outside the field of view) back into the image, where they are
+    /// artefacts of the model, not anything the lens shows.
+    pub fn project_in_view(&self, p: WorldPoint) -> Option<ImagePoint> {
+        let c = Vector3::from(self.position_meters);
+        let cam = self.rotation() * (Vector3::new(p.x_m, p.y_m, p.z_m) - c);
+        if cam.z <= 1e-3 {
+            return None;
+        }
+        let r2 = (cam.x * cam.x + cam.y * cam.y) / (cam.z * cam.z);
+        if self.radial_distortion.iter().any(|v| *v != 0.0) {
+            // d/dr [r g(r^2)] = g + 2 r^2 g' must stay positive, g the radial factor.
+            let g = |s: f64| {
+                let [k1, k2, k3, k4, k5, k6] = self.radial_distortion;
+                (1.0 + k1 * s + k2 * s * s + k3 * s * s * s)
+                    / (1.0 + k4 * s + k5 * s * s + k6 * s * s * s)
+            };
+            let ds = 1e-6 * (1.0 + r2);
+            let dg = (g(r2 + ds) - g(r2 - ds.min(r2))) / (ds + ds.min(r2));
+            if g(r2) + 2.0 * r2 * dg <= 0.0 || g(r2) <= 0.0 {
+                return None;
+            }
+        }
+        self.project(p)
+    }
+
     /// The ground-plane (z = 0) homography pitch -> image, ignoring lens distortion:
     /// H = K R [e1 e2 -C].
     pub fn ground_homography(&self) -> Result<Homography, CameraError> {
@@ -242,6 +269,19 @@ mod tests {
         let bar = cam.project(WorldPoint::new(52.5, 0.0, -2.44)).unwrap();
         let line = cam.project(WorldPoint::new(52.5, 0.0, 0.0)).unwrap();
         assert!(bar.y_px < line.y_px);
+    }
+
+    #[test]
+    fn points_past_the_distortion_fold_are_not_in_view() {
+        let mut cam = main_camera();
+        cam.radial_distortion[0] = -0.05;
+        // In front of the camera but about 80 degrees off its axis, where
+        // r (1 + k1 r^2) has turned back towards the centre.
+        let far_side = WorldPoint::new(-400.0, -30.0, 0.0);
+        assert!(cam.project(far_side).is_some());
+        assert!(cam.project_in_view(far_side).is_none());
+        let spot = WorldPoint::new(0.0, 0.0, 0.0);
+        assert_eq!(cam.project_in_view(spot), cam.project(spot));
     }
 
     #[test]

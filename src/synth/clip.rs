@@ -127,7 +127,7 @@ pub fn visible_lines(
         let pts: Vec<Option<(f64, f64)>> = class
             .sample(spacing)
             .into_iter()
-            .map(|p| cam.project(p).map(|q| (q.x_px, q.y_px)))
+            .map(|p| cam.project_in_view(p).map(|q| (q.x_px, q.y_px)))
             .collect();
         let mut kept: Vec<(f64, f64)> = Vec::new();
         for i in 0..pts.len() {

@@ -876,6 +876,24 @@ mod tests {
         worst
     }
 
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig { cases: 8, ..Default::default() })]
+        /// Any main-stand camera is recovered from its own projected, labelled markings.
+        #[test]
+        fn fitting_recovers_random_cameras(
+            tx in -45.0f64..45.0, ty in -25.0f64..15.0, fov in 20.0f64..60.0,
+            px in -5.0f64..5.0, py in 45.0f64..70.0, pz in -25.0f64..-10.0,
+        ) {
+            let f = 480.0 / (fov.to_radians() / 2.0).tan();
+            let t = CameraParams::looking_at([px, py, pz], [tx, ty], f, [480.0, 270.0]);
+            let obs = observe(&t, true);
+            proptest::prop_assume!(obs.len() >= 4);
+            let fit = fit_camera(&Model::new(), &obs, 960, 540, &FitParams::default()).unwrap();
+            proptest::prop_assert!(fit.rms_px < 0.5, "{:?}", fit);
+            proptest::prop_assert!(foot_error(&t, &fit.params) < 0.1, "{:?} vs {:?}", fit.params, t);
+        }
+    }
+
     #[test]
     fn labelled_fit_recovers_the_camera() {
         let t = truth();

@@ -55,7 +55,16 @@ fn clip() -> &'static Clip {
 fn calibrated_clip_meets_the_accuracy_targets() {
     let c = clip();
     let frames = list_frames(&c.seq).unwrap();
-    let calibs = calibrate_files(&frames, &CalibParams::default(), &|_| {}).unwrap();
+    let calibs: Vec<_> = calibrate_files(
+        &frames,
+        &CalibParams::default(),
+        Default::default(),
+        &|_| {},
+    )
+    .unwrap()
+    .into_iter()
+    .map(|c| c.calib)
+    .collect();
     assert_eq!(calibs.len(), frames.len());
     let mut scores = CalibScores::default();
     let mut feet = Vec::new();

@@ -11,9 +11,9 @@ use rayon::prelude::*;
 use serde_json::json;
 
 use super::Failure;
-use gsr::calib::{CalibParams, FrameCalib, FrameStatus};
+use gsr::calib::{CalibParams, FrameStatus};
 use gsr::dataset::{list_frames, read_frame, write_atomic};
-use gsr::pipeline::calibration::calibrate_files;
+use gsr::pipeline::calibration::{calibrate_files, CalibratedFrame, FrameOptions};
 use gsr::render::overlay::{draw_border, draw_pitch_model};
 
 #[derive(Args, Debug)]
@@ -27,25 +27,44 @@ pub struct CalibArgs {
     /// Also write <image stem>.png with the projected pitch model over the image.
     #[arg(long)]
     overlay: bool,
+    /// Display aspect of the frames (e.g. 16:9 or 1.778) when they are stored squashed; the
+    /// cameras written are for the stored pixels.
+    #[arg(long, value_parser = parse_aspect)]
+    display_aspect: Option<f64>,
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
 }
 
+/// "16:9" or a number.
+pub fn parse_aspect(s: &str) -> Result<f64, String> {
+    let v = match s.split_once(':') {
+        Some((a, b)) => a
+            .trim()
+            .parse::<f64>()
+            .ok()
+            .zip(b.trim().parse::<f64>().ok())
+            .map(|(a, b)| a / b),
+        None => s.trim().parse::<f64>().ok(),
+    };
+    v.filter(|v| v.is_finite() && *v > 0.0)
+        .ok_or_else(|| format!("{s:?} is not an aspect ratio (W:H or a positive number)"))
+}
+
 /// The JSON written for one image.
-pub fn calib_json(image: &Path, c: &FrameCalib) -> serde_json::Value {
+pub fn calib_json(image: &Path, f: &CalibratedFrame) -> serde_json::Value {
+    let c = &f.calib;
     let mut v = json!({
         "image": image.display().to_string(),
-        "width": c.width,
-        "height": c.height,
+        "width": f.source_width,
+        "height": f.source_height,
     });
-    match c.camera {
+    match f.camera() {
         None => {
             v["status"] = "rejected".into();
             v["reason"] = reason_of(&c.status).unwrap_or("no camera").into();
         }
-        Some(cam) => {
-            let camera = cam.to_camera();
+        Some(camera) => {
             v["status"] = "ok".into();
             v["method"] = if c.status == FrameStatus::Interpolated {
                 "interpolated"
@@ -115,7 +134,10 @@ pub fn run(a: CalibArgs) -> Result<(), Failure> {
     let (mut ok, mut rejected) = (0usize, 0usize);
     let mut base = 0u64;
     for frames in &clips {
-        let calibs = calibrate_files(frames, &p, &|n| bar.set_position(base + n))
+        let options = FrameOptions {
+            display_aspect: a.display_aspect,
+        };
+        let calibs = calibrate_files(frames, &p, options, &|n| bar.set_position(base + n))
             .map_err(|e| Failure::Input(e.into()))?;
         base += frames.len() as u64;
         let results: Vec<Result<bool, Failure>> = frames
@@ -135,14 +157,14 @@ pub fn run(a: CalibArgs) -> Result<(), Failure> {
                 if a.overlay {
                     let mut img = read_frame(f).map_err(|e| Failure::Input(e.into()))?;
                     if good {
-                        if let Some(cam) = c.camera {
-                            draw_pitch_model(&mut img, &cam.to_camera());
+                        if let Some(cam) = c.camera() {
+                            draw_pitch_model(&mut img, &cam);
                         }
                         draw_border(&mut img, image::Rgb([0, 200, 0]));
                     } else {
                         // The refused camera, drawn for diagnosis under a red border.
-                        if let Some(cam) = c.refused {
-                            draw_pitch_model(&mut img, &cam.to_camera());
+                        if let Some(cam) = c.refused_camera() {
+                            draw_pitch_model(&mut img, &cam);
                         }
                         draw_border(&mut img, image::Rgb([220, 0, 0]));
                     }

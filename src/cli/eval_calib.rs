@@ -24,7 +24,7 @@ use gsr::dataset::{
 use gsr::eval::calibration::{
     mean_median, quantile, scale_points, CalibScores, EVAL_HEIGHT, EVAL_WIDTH,
 };
-use gsr::pipeline::calibration::calibrate_files;
+use gsr::pipeline::calibration::{calibrate_files, FrameOptions};
 use gsr::pitch::PitchClass;
 use gsr::state::Role;
 use image::RgbImage;
@@ -189,8 +189,13 @@ fn eval_sequence(seq: &Path, quiet: bool) -> Result<CalibScores, Failure> {
         .expect("static template")
         .progress_chars("=> "),
     );
-    let calibs = calibrate_files(&frames, &CalibParams::default(), &|n| bar.set_position(n))
-        .map_err(|e| Failure::Input(e.into()))?;
+    let calibs = calibrate_files(
+        &frames,
+        &CalibParams::default(),
+        FrameOptions::default(),
+        &|n| bar.set_position(n),
+    )
+    .map_err(|e| Failure::Input(e.into()))?;
     bar.finish_and_clear();
     let by_name: HashMap<&str, &ImageInfo> = labels
         .images
@@ -207,7 +212,7 @@ fn eval_sequence(seq: &Path, quiet: bool) -> Result<CalibScores, Failure> {
         persons.entry(p.image_id.as_str()).or_default().push(p);
     }
     let mut scores = CalibScores::default();
-    for (f, c) in frames.iter().zip(&calibs) {
+    for (f, c) in frames.iter().zip(calibs.iter().map(|c| &c.calib)) {
         let name = f
             .file_name()
             .map(|n| n.to_string_lossy().to_string())

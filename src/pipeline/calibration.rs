@@ -9,6 +9,69 @@ use rayon::prelude::*;
 use crate::calib::{calibrate_clip, CalibParams, FrameCalib, FrameEvidence};
 use crate::dataset::{read_frame, DatasetError};
 use crate::field::{GrassModel, GrassParams};
+use crate::geom::Camera;
+
+/// How the frames are read.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct FrameOptions {
+    /// The frames are resampled to this display aspect (width / height) before calibration,
+    /// for frames stored squashed (e.g. 16:9 broadcast stretched to 512x512); the cameras are
+    /// converted back to the stored pixels (then with unequal focal lengths). None: as stored.
+    pub display_aspect: Option<f64>,
+}
+
+/// One calibrated frame with the size of the stored image.
+#[derive(Debug, Clone)]
+pub struct CalibratedFrame {
+    /// Calibration of the (possibly resampled) frame that was analysed.
+    pub calib: FrameCalib,
+    pub source_width: u32,
+    pub source_height: u32,
+}
+
+impl CalibratedFrame {
+    /// The SoccerNet camera for the stored image's pixels (None when rejected).
+    pub fn camera(&self) -> Option<Camera> {
+        self.calib.camera.map(|c| self.to_source(c.to_camera()))
+    }
+
+    /// The refused camera of a rejected frame, for overlays.
+    pub fn refused_camera(&self) -> Option<Camera> {
+        self.calib.refused.map(|c| self.to_source(c.to_camera()))
+    }
+
+    fn to_source(&self, mut cam: Camera) -> Camera {
+        let sx = self.source_width as f64 / self.calib.width as f64;
+        let sy = self.source_height as f64 / self.calib.height as f64;
+        cam.x_focal_length *= sx;
+        cam.y_focal_length *= sy;
+        cam.principal_point = [cam.principal_point[0] * sx, cam.principal_point[1] * sy];
+        cam
+    }
+}
+
+/// Resamples to the display aspect, enlarging the short side (shrinking the long one loses
+/// the thin markings).
+fn to_display_aspect(img: image::RgbImage, aspect: Option<f64>) -> image::RgbImage {
+    let Some(a) = aspect.filter(|a| a.is_finite() && *a > 0.0) else {
+        return img;
+    };
+    let (w, h) = (img.width() as f64, img.height() as f64);
+    let (nw, nh) = if w / h < a {
+        ((h * a).round(), h)
+    } else {
+        (w, (w / a).round())
+    };
+    if (nw as u32, nh as u32) == (img.width(), img.height()) {
+        return img;
+    }
+    image::imageops::resize(
+        &img,
+        nw as u32,
+        nh as u32,
+        image::imageops::FilterType::Triangle,
+    )
+}
 
 /// Calibrates the frames of one clip (in order). `progress(n)` is called with the number of
 /// frames analysed so far. A frame that cannot be decoded is an error naming it; a clip without
@@ -16,8 +79,9 @@ use crate::field::{GrassModel, GrassParams};
 pub fn calibrate_files(
     frames: &[PathBuf],
     p: &CalibParams,
+    options: FrameOptions,
     progress: &(dyn Fn(u64) + Sync),
-) -> Result<Vec<FrameCalib>, DatasetError> {
+) -> Result<Vec<CalibratedFrame>, DatasetError> {
     if frames.is_empty() {
         return Ok(Vec::new());
     }
@@ -28,45 +92,68 @@ pub fn calibrate_files(
     };
     let samples: Vec<image::RgbImage> = picks
         .par_iter()
-        .map(|&i| read_frame(&frames[i]))
+        .map(|&i| read_frame(&frames[i]).map(|f| to_display_aspect(f, options.display_aspect)))
         .collect::<Result<_, _>>()?;
     let refs: Vec<&image::RgbImage> = samples.iter().collect();
     let grass = match GrassModel::fit(&refs, &GrassParams::default()) {
         Ok(g) => g,
         Err(e) => {
             let reason = format!("no pitch: {e}");
-            return Ok(samples
-                .first()
-                .map(|s| (s.width(), s.height()))
-                .into_iter()
-                .cycle()
-                .take(frames.len())
-                .map(|(w, h)| FrameCalib {
-                    width: w,
-                    height: h,
-                    status: crate::calib::FrameStatus::Rejected {
-                        reason: reason.clone(),
-                    },
-                    camera: None,
-                    refused: None,
-                    rms_px: None,
-                    n_classes: 0,
-                    inliers: 0,
+            return frames
+                .par_iter()
+                .map(|f| {
+                    let (sw, sh) =
+                        image::image_dimensions(f).map_err(|e| DatasetError::Invalid {
+                            file: f.clone(),
+                            path: "image".into(),
+                            reason: e.to_string(),
+                        })?;
+                    let (w, h) = samples
+                        .first()
+                        .map(|s| (s.width(), s.height()))
+                        .unwrap_or((sw, sh));
+                    Ok(CalibratedFrame {
+                        calib: FrameCalib {
+                            width: w,
+                            height: h,
+                            status: crate::calib::FrameStatus::Rejected {
+                                reason: reason.clone(),
+                            },
+                            camera: None,
+                            refused: None,
+                            rms_px: None,
+                            n_classes: 0,
+                            inliers: 0,
+                        },
+                        source_width: sw,
+                        source_height: sh,
+                    })
                 })
-                .collect());
+                .collect();
         }
     };
     drop(refs);
     drop(samples);
     let done = std::sync::atomic::AtomicU64::new(0);
-    let evidence: Vec<FrameEvidence> = frames
+    let evidence: Vec<(FrameEvidence, (u32, u32))> = frames
         .par_iter()
         .map(|f| {
-            let img = read_frame(f)?;
+            let stored = read_frame(f)?;
+            let size = (stored.width(), stored.height());
+            let img = to_display_aspect(stored, options.display_aspect);
             let ev = FrameEvidence::of_image(&img, &grass, p);
             progress(done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1);
-            Ok(ev)
+            Ok((ev, size))
         })
         .collect::<Result<_, DatasetError>>()?;
-    Ok(calibrate_clip(&evidence, p))
+    let (evidence, sizes): (Vec<FrameEvidence>, Vec<(u32, u32)>) = evidence.into_iter().unzip();
+    Ok(calibrate_clip(&evidence, p)
+        .into_iter()
+        .zip(sizes)
+        .map(|(calib, (w, h))| CalibratedFrame {
+            calib,
+            source_width: w,
+            source_height: h,
+        })
+        .collect())
 }

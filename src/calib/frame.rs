@@ -20,7 +20,7 @@ use crate::field::{analyse_frame, FieldParams, FrameMarkings, GrassModel, Markin
 /// When a frame's calibration is accepted.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ValidityParams {
-    /// Fewest distinct classes explained. Default 3.
+    /// Fewest distinct classes explained, an arc counting twice. Default 3.
     pub min_classes: usize,
     /// Fewest marking points within 2 px (at 960 wide) of their class. Default 40.
     pub min_inliers: usize,
@@ -67,6 +67,9 @@ pub struct ClipParams {
     pub refine_points: usize,
     /// Points per marking group used by the class fit. Default 12.
     pub group_points: usize,
+    /// While no frame can be tracked from, the full camera search runs at most every this
+    /// many frames (the frames between are recovered by tracking backwards). Default 5.
+    pub search_interval: usize,
 }
 
 impl Default for ClipParams {
@@ -76,6 +79,7 @@ impl Default for ClipParams {
             max_fill_gap: 12,
             refine_points: 400,
             group_points: 12,
+            search_interval: 5,
         }
     }
 }
@@ -199,7 +203,15 @@ fn check(fit: &Fit, width: u32, v: &ValidityParams) -> Result<(), String> {
             c.position_m[0], c.position_m[1], c.position_m[2]
         ));
     }
-    if fit.n_classes < v.min_classes {
+    // A visible arc constrains the camera like two lines.
+    let arcs = fit
+        .classes
+        .iter()
+        .flatten()
+        .filter(|c| c.is_arc())
+        .collect::<std::collections::BTreeSet<_>>()
+        .len();
+    if fit.n_classes + arcs < v.min_classes {
         return Err(format!("only {} pitch classes identified", fit.n_classes));
     }
     if fit.rms_px > v.max_rms_px * scale {
@@ -265,24 +277,32 @@ fn finish_frame(
 }
 
 /// Calibrates one frame from its evidence: from `start` (a nearby camera) when given and it
-/// fits, else by the full search.
+/// fits, else (when `search`) by the full search.
 pub fn calibrate_evidence(
     model: &Model,
     ev: &FrameEvidence,
     start: Option<CameraParams>,
     free: FreeParams,
+    search: bool,
     p: &CalibParams,
 ) -> FrameCalib {
     if ev.groups.is_empty() {
         return FrameCalib::rejected(ev.width, ev.height, "no pitch markings found");
     }
+    let mut tracked = None;
     if let Some(s) = start {
         if let Some(fit) = refine_camera(model, &ev.groups, ev.width, ev.height, s, free, &p.fit) {
             let c = finish_frame(model, ev, fit, free, p);
             if c.status == FrameStatus::Ok {
                 return c;
             }
+            tracked = Some(c);
         }
+    }
+    if !search {
+        return tracked.unwrap_or_else(|| {
+            FrameCalib::rejected(ev.width, ev.height, "no camera to track from")
+        });
     }
     match fit_camera(model, &ev.groups, ev.width, ev.height, &p.fit) {
         Some(fit) => finish_frame(
@@ -314,6 +334,7 @@ pub fn calibrate_image(img: &RgbImage, p: &CalibParams) -> FrameCalib {
             position: true,
             k1: true,
         },
+        true,
         p,
     )
 }
@@ -337,16 +358,31 @@ pub fn calibrate_clip(evidence: &[FrameEvidence], p: &CalibParams) -> Vec<FrameC
         position: true,
         k1: true,
     };
-    // Pass 1: free position, tracked.
+    // Pass 1: free position, tracked forwards (a full search when there is nothing to track
+    // from, at most every `search_interval` frames), then backwards into the frames before
+    // each recovery.
     let track = |frames: &[FrameEvidence]| -> Vec<FrameCalib> {
         let mut out: Vec<FrameCalib> = Vec::with_capacity(frames.len());
         let mut prev: Option<CameraParams> = None;
-        for ev in frames {
-            let c = calibrate_evidence(&model, ev, prev, free_all, p);
-            if c.camera.is_some() {
-                prev = c.camera;
+        let mut last_search: Option<usize> = None;
+        for (i, ev) in frames.iter().enumerate() {
+            let search = last_search.is_none_or(|l| i - l >= p.clip.search_interval);
+            let c = calibrate_evidence(&model, ev, prev, free_all, search, p);
+            if search && c.status != FrameStatus::Ok {
+                last_search = Some(i);
             }
+            prev = c.camera;
             out.push(c);
+        }
+        for i in (0..frames.len().saturating_sub(1)).rev() {
+            if out[i].camera.is_none() {
+                if let Some(next) = out[i + 1].camera {
+                    let c = calibrate_evidence(&model, &frames[i], Some(next), free_all, false, p);
+                    if c.camera.is_some() {
+                        out[i] = c;
+                    }
+                }
+            }
         }
         out
     };
@@ -378,16 +414,12 @@ pub fn calibrate_clip(evidence: &[FrameEvidence], p: &CalibParams) -> Vec<FrameC
                 c
             });
             let mut c = match start {
-                Some(s) => calibrate_evidence(&model, &evidence[i], Some(s), fixed, p),
-                None => FrameCalib::rejected(
-                    evidence[i].width,
-                    evidence[i].height,
-                    "no pitch markings found",
-                ),
+                Some(s) => calibrate_evidence(&model, &evidence[i], Some(s), fixed, false, p),
+                None => first[i].clone(),
             };
             // A frame that only the free-position search could fit keeps that camera's
             // pan and tilt but gets the clip position.
-            if c.camera.is_none() && first[i].status == FrameStatus::Ok {
+            if c.camera.is_none() && first[i].camera.is_some() {
                 c = first[i].clone();
             }
             if c.camera.is_some() {

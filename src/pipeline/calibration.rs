@@ -1,6 +1,6 @@
 //! Calibration of a clip given as frame files: frames decoded and analysed in parallel (each
-//! image dropped once its marking evidence is taken), the grass model fitted on the first,
-//! middle and last frames, then the per-clip calibration.
+//! image dropped once its marking evidence is taken), the grass model fitted on nine frames
+//! spread over the clip, then the per-clip calibration.
 
 use std::path::PathBuf;
 
@@ -86,7 +86,9 @@ pub fn calibrate_files(
         return Ok(Vec::new());
     }
     let picks: Vec<usize> = {
-        let mut v = vec![0, frames.len() / 2, frames.len() - 1];
+        // Nine frames spread over the clip (fewer for short clips).
+        let n = frames.len();
+        let mut v: Vec<usize> = (0..9).map(|i| i * (n - 1) / 8).collect();
         v.dedup();
         v
     };

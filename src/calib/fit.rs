@@ -49,6 +49,10 @@ pub struct FitParams {
     /// this much) and the angle at which it saturates. Default 0.5 and 8 degrees.
     pub orientation_weight: f64,
     pub orientation_cap_deg: f64,
+    /// Assign-and-solve rounds and iterations of the last round when refining from a nearby
+    /// camera (tracking). Default 2 and 12.
+    pub track_rounds: usize,
+    pub track_iterations: usize,
     /// Every observation is a different class (true of SoccerNet line annotations, not of
     /// detected segments). Default false.
     pub distinct_classes: bool,
@@ -87,6 +91,8 @@ impl Default for FitParams {
             fov_range_deg: (8.0, 70.0),
             fov_steps: 10,
             distinct_classes: false,
+            track_rounds: 2,
+            track_iterations: 12,
             orientation_weight: 0.5,
             orientation_cap_deg: 8.0,
             cap_px: 24.0,
@@ -327,22 +333,22 @@ impl<'a> Problem<'a> {
             let mut sums = [0.0f64; 26];
             for p in pts {
                 let g = view.pixel_to_ground(*p);
-                // Local Jacobian ground -> image for the sparse (search) score.
-                let jac = if sparse {
-                    g.and_then(|g| {
-                        let m0 = view.project_ground(g)?;
-                        let mx = view.project_ground([g[0] + 0.5, g[1]])?;
-                        let my = view.project_ground([g[0], g[1] + 0.5])?;
-                        Some([
-                            [(mx[0] - m0[0]) * 2.0, (my[0] - m0[0]) * 2.0],
-                            [(mx[1] - m0[1]) * 2.0, (my[1] - m0[1]) * 2.0],
-                        ])
-                    })
-                } else {
-                    None
-                };
+                // Local Jacobian ground -> image: the sparse (search) score uses the linearised
+                // distance for every class; the full score computes it exactly for the three
+                // classes nearest by that measure (the others are far enough for it to do).
+                let jac = g.and_then(|g| {
+                    let m0 = view.project_ground(g)?;
+                    let mx = view.project_ground([g[0] + 0.5, g[1]])?;
+                    let my = view.project_ground([g[0], g[1] + 0.5])?;
+                    Some([
+                        [(mx[0] - m0[0]) * 2.0, (my[0] - m0[0]) * 2.0],
+                        [(mx[1] - m0[1]) * 2.0, (my[1] - m0[1]) * 2.0],
+                    ])
+                });
+                let mut d2s = [cap2; 26];
+                let mut nearest: [(f64, usize, [f64; 2]); 3] = [(f64::INFINITY, 0, [0.0; 2]); 3];
                 for &k in cand {
-                    let d2 = match (&self.model.elems[k], g) {
+                    d2s[k] = match (&self.model.elems[k], g) {
                         (Element::Raised { .. }, _) => match raised[k] {
                             Some((a, b)) => {
                                 let c = super::model::closest_on_segment(a, b, *p);
@@ -352,21 +358,36 @@ impl<'a> Problem<'a> {
                         },
                         (e, Some(g)) => {
                             let m = e.closest_ground(g).expect("ground element");
-                            if let Some(j) = jac {
-                                let (dx, dy) = (m[0] - g[0], m[1] - g[1]);
-                                let (u, v) =
-                                    (j[0][0] * dx + j[0][1] * dy, j[1][0] * dx + j[1][1] * dy);
-                                u * u + v * v
-                            } else {
-                                match view.project_ground(m) {
-                                    Some(mp) => (p[0] - mp[0]).powi(2) + (p[1] - mp[1]).powi(2),
-                                    None => cap2,
+                            match jac {
+                                Some(j) => {
+                                    let (dx, dy) = (m[0] - g[0], m[1] - g[1]);
+                                    let (u, v) =
+                                        (j[0][0] * dx + j[0][1] * dy, j[1][0] * dx + j[1][1] * dy);
+                                    let d2 = u * u + v * v;
+                                    if !sparse && d2 < nearest[2].0 {
+                                        nearest[2] = (d2, k, m);
+                                        nearest.sort_by(|a, b| a.0.total_cmp(&b.0));
+                                    }
+                                    d2
                                 }
+                                None => cap2,
                             }
                         }
                         (_, None) => cap2,
                     };
-                    sums[k] += d2.min(cap2);
+                }
+                if !sparse {
+                    for (d2, k, m) in nearest {
+                        if d2.is_finite() {
+                            d2s[k] = match view.project_ground(m) {
+                                Some(mp) => (p[0] - mp[0]).powi(2) + (p[1] - mp[1]).powi(2),
+                                None => cap2,
+                            };
+                        }
+                    }
+                }
+                for &k in cand {
+                    sums[k] += d2s[k].min(cap2);
                 }
             }
             let denom = cap2 * pts.len().max(1) as f64;
@@ -425,7 +446,10 @@ impl<'a> Problem<'a> {
             total += self.orientation_cost(view);
         }
         for (k, u) in used.iter().enumerate() {
-            if !u && self.model.visible_samples(view, k, self.width, self.height) >= 3 {
+            if self.p.unobserved_penalty > 0.0
+                && !u
+                && self.model.visible_samples(view, k, self.width, self.height) >= 3
+            {
                 total += self.p.unobserved_penalty;
             }
         }
@@ -479,6 +503,7 @@ fn refine_problem(
     prior_position: [f64; 3],
     rounds: usize,
     sparse: bool,
+    last_iterations: usize,
 ) -> (CameraParams, Vec<Option<usize>>) {
     let mut cur = start;
     let mut assign = pr.score(&View::new(cur), sparse).1;
@@ -516,9 +541,9 @@ fn refine_problem(
             max_iterations: if sparse {
                 10
             } else if round + 1 == rounds {
-                40
+                last_iterations
             } else {
-                15
+                last_iterations.min(15)
             },
             ..LmParams::default()
         };
@@ -750,14 +775,14 @@ pub fn fit_camera(
     let mut quick: Vec<(f64, CameraParams)> = starts
         .iter()
         .map(|s| {
-            let (c, _) = refine_problem(&pr, *s, free, s.position_m, 2, true);
+            let (c, _) = refine_problem(&pr, *s, free, s.position_m, 2, true, 10);
             (pr.score(&View::new(c), true).0, c)
         })
         .collect();
     quick.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap_or(Ordering::Equal));
     let mut best: Option<(f64, CameraParams, Vec<Option<usize>>)> = None;
     for (_, s) in quick.iter().take(p.top_k.max(1)) {
-        let (c, a) = refine_problem(&pr, *s, free, s.position_m, 4, false);
+        let (c, a) = refine_problem(&pr, *s, free, s.position_m, 4, false, 40);
         let (score, _) = pr.score(&View::new(c), false);
         if best.as_ref().is_none_or(|b| score < b.0) {
             best = Some((score, c, a));
@@ -775,6 +800,7 @@ pub fn fit_camera(
             c.position_m,
             2,
             false,
+            40,
         );
         c = c2;
         a = a2;
@@ -803,7 +829,15 @@ pub fn refine_camera(
     }
     let w = width as f64;
     let pr = Problem::new(model, &obs, w, height as f64, p);
-    let (c, a) = refine_problem(&pr, start, free, start.position_m, 3, false);
+    let (c, a) = refine_problem(
+        &pr,
+        start,
+        free,
+        start.position_m,
+        p.track_rounds,
+        false,
+        p.track_iterations,
+    );
     Some(finish(&pr, c, a))
 }
 

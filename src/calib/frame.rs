@@ -233,6 +233,8 @@ fn finish_frame(
 ) -> FrameCalib {
     let mut fp = p.fit.clone();
     fp.distinct_classes = false;
+    // Single marking points say nothing about unobserved classes.
+    fp.unobserved_penalty = 0.0;
     let refined = if ev.points.len() >= 8 {
         refine_camera(
             model, &ev.points, ev.width, ev.height, fit.params, free, &fp,

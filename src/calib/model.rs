@@ -12,12 +12,16 @@ use crate::pitch::{ClassGeometry, PitchClass};
 pub enum Element {
     /// A segment on the ground, pitch metres.
     Ground { a: [f64; 2], b: [f64; 2] },
-    /// A circular arc on the ground: centre, radius, middle angle and half span (radians).
+    /// A circular arc on the ground: centre, radius, the unit direction of its middle, the
+    /// cosine of its half span, whether it is the full circle, and its two ends (clockwise,
+    /// counter-clockwise of the middle).
     Arc {
         c: [f64; 2],
         r: f64,
-        mid_rad: f64,
-        half_span_rad: f64,
+        mid: [f64; 2],
+        cos_half: f64,
+        full: bool,
+        ends: [[f64; 2]; 2],
     },
     /// A segment off the ground (world metres, z down).
     Raised { a: Vector3<f64>, b: Vector3<f64> },
@@ -45,12 +49,19 @@ impl Element {
                 radius_m,
                 start_rad,
                 end_rad,
-            } => Element::Arc {
-                c: [cx_m, cy_m],
-                r: radius_m,
-                mid_rad: 0.5 * (start_rad + end_rad),
-                half_span_rad: 0.5 * (end_rad - start_rad),
-            },
+            } => {
+                let mid_rad = 0.5 * (start_rad + end_rad);
+                let half = 0.5 * (end_rad - start_rad);
+                let at = |a: f64| [cx_m + radius_m * a.cos(), cy_m + radius_m * a.sin()];
+                Element::Arc {
+                    c: [cx_m, cy_m],
+                    r: radius_m,
+                    mid: [mid_rad.cos(), mid_rad.sin()],
+                    cos_half: half.cos(),
+                    full: half >= PI - 1e-12,
+                    ends: [at(mid_rad - half), at(mid_rad + half)],
+                }
+            }
         }
     }
 
@@ -66,17 +77,24 @@ impl Element {
             Element::Arc {
                 c,
                 r,
-                mid_rad,
-                half_span_rad,
+                mid,
+                cos_half,
+                full,
+                ends,
             } => {
                 let (dx, dy) = (q[0] - c[0], q[1] - c[1]);
-                let ang = if dx == 0.0 && dy == 0.0 {
-                    mid_rad
-                } else {
-                    let d = wrap_pi(dy.atan2(dx) - mid_rad).clamp(-half_span_rad, half_span_rad);
-                    mid_rad + d
-                };
-                Some([c[0] + r * ang.cos(), c[1] + r * ang.sin()])
+                let n = (dx * dx + dy * dy).sqrt();
+                if n == 0.0 {
+                    return Some([c[0] + r * mid[0], c[1] + r * mid[1]]);
+                }
+                // On the arc when the angle from its middle is within the half span (compared
+                // as cosines, no trigonometry); else the nearer end.
+                let (ux, uy) = (dx / n, dy / n);
+                if full || ux * mid[0] + uy * mid[1] >= cos_half {
+                    return Some([c[0] + r * ux, c[1] + r * uy]);
+                }
+                let ccw = mid[0] * uy - mid[1] * ux >= 0.0;
+                Some(ends[usize::from(ccw)])
             }
             Element::Raised { .. } => None,
         }
@@ -94,17 +112,6 @@ pub fn class_index(class: PitchClass) -> usize {
         .iter()
         .position(|c| *c == class)
         .expect("every class is in ALL")
-}
-
-/// Angle wrapped to (-pi, pi].
-pub fn wrap_pi(a: f64) -> f64 {
-    let mut a = a % (2.0 * PI);
-    if a > PI {
-        a -= 2.0 * PI;
-    } else if a <= -PI {
-        a += 2.0 * PI;
-    }
-    a
 }
 
 /// Closest point to `q` on the segment a-b (2-D).

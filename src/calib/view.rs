@@ -201,12 +201,17 @@ impl View {
             return d;
         }
         let mut u = d;
-        for _ in 0..6 {
+        for _ in 0..8 {
             let k = radial_factor(k1, u[0] * u[0] + u[1] * u[1]);
             if k <= 0.1 {
                 break;
             }
-            u = [d[0] / k, d[1] / k];
+            let next = [d[0] / k, d[1] / k];
+            let change = (next[0] - u[0]).abs() + (next[1] - u[1]).abs();
+            u = next;
+            if change < 1e-10 {
+                break;
+            }
         }
         u
     }

@@ -43,6 +43,13 @@ impl WorkImage {
                     for (s, &v) in sums.iter_mut().zip(row) {
                         *s += v as u32;
                     }
+                } else if scale == 2 {
+                    // The common 1080p case, in a form the compiler vectorises.
+                    for (s, px) in sums.chunks_exact_mut(3).zip(row.chunks_exact(6)) {
+                        s[0] += px[0] as u32 + px[3] as u32;
+                        s[1] += px[1] as u32 + px[4] as u32;
+                        s[2] += px[2] as u32 + px[5] as u32;
+                    }
                 } else {
                     for (i, chunk) in row.chunks_exact(3 * scale).enumerate() {
                         let (mut r, mut g, mut b) = (0u32, 0u32, 0u32);
@@ -58,10 +65,17 @@ impl WorkImage {
                 }
             }
             let base = j * ww;
+            // Integer division per channel dominated this loop: shift when the block area is a
+            // power of two (scale 1, 2, 4: the usual case), divide otherwise.
+            let shift = area.is_power_of_two().then(|| area.trailing_zeros());
+            let avg = |v: u32| match shift {
+                Some(s) => (v >> s) as u8,
+                None => (v / area) as u8,
+            };
             for i in 0..ww {
-                let r = (sums[3 * i] / area) as u8;
-                let g = (sums[3 * i + 1] / area) as u8;
-                let b = (sums[3 * i + 2] / area) as u8;
+                let r = avg(sums[3 * i]);
+                let g = avg(sums[3 * i + 1]);
+                let b = avg(sums[3 * i + 2]);
                 min_c[base + i] = r.min(g).min(b);
                 max_c[base + i] = r.max(g).max(b);
                 let idx = ((r >> 3) as usize) << 10 | ((g >> 3) as usize) << 5 | (b >> 3) as usize;

@@ -1,0 +1,51 @@
+//! Speed of the calibration of one rendered 1920x1080 broadcast frame: the full camera search
+//! (a frame with nothing to track from) and the tracked refinement from the previous frame's
+//! camera (the common case inside a clip). The marking evidence is extracted once, outside the
+//! timed loops (its cost is in `benches/field.rs`).
+
+use criterion::{criterion_group, criterion_main, Criterion};
+
+use gsr::calib::{calibrate_evidence, CalibParams, FrameEvidence, FreeParams, Model};
+use gsr::field::{GrassModel, GrassParams};
+use gsr::synth::clip::{synth_clip, SynthParams};
+
+fn bench_calib(c: &mut Criterion) {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let p = SynthParams {
+        frames: 2,
+        seed: 5,
+        ..SynthParams::default()
+    };
+    synth_clip(dir.path(), &p, &|_| {}).expect("render");
+    let frame = |n: u32| {
+        image::open(dir.path().join(format!("valid/SNGS-001/img1/{n:06}.jpg")))
+            .expect("frame")
+            .to_rgb8()
+    };
+    let (a, b) = (frame(1), frame(2));
+    let grass = GrassModel::fit(&[&a], &GrassParams::default()).expect("grass");
+    let params = CalibParams::default();
+    let (ev_a, ev_b) = (
+        FrameEvidence::of_image(&a, &grass, &params),
+        FrameEvidence::of_image(&b, &grass, &params),
+    );
+    let model = Model::new();
+    let free = FreeParams {
+        position: true,
+        k1: true,
+    };
+    let first = calibrate_evidence(&model, &ev_a, None, free, true, &params);
+    let start = first.camera.expect("the first frame calibrates");
+    let mut g = c.benchmark_group("calib_1920x1080");
+    g.sample_size(10);
+    g.bench_function("full_search", |bch| {
+        bch.iter(|| calibrate_evidence(&model, &ev_a, None, free, true, &params))
+    });
+    g.bench_function("tracked", |bch| {
+        bch.iter(|| calibrate_evidence(&model, &ev_b, Some(start), free, false, &params))
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench_calib);
+criterion_main!(benches);

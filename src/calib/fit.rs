@@ -37,7 +37,8 @@ pub struct FitParams {
     /// position, (0, 57, -17); the refinement moves it.
     pub positions_m: Vec<[f64; 3]>,
     /// Pan and tilt steps of the coarse search as a fraction of the horizontal field of view.
-    /// Default 0.15.
+    /// Default 0.1 (0.15 is 2x faster and loses 4 points of unlabelled accuracy@5 on the
+    /// first 200 sn22 frames).
     pub angle_step_fov: f64,
     /// The coarse search keeps cameras whose optical axis meets the ground within this margin
     /// of the pitch (metres). Default 20.
@@ -46,13 +47,15 @@ pub struct FitParams {
     pub fov_range_deg: (f64, f64),
     pub fov_steps: usize,
     /// Weight of the orientation term in the search score (per straight observation, at most
-    /// this much) and the angle at which it saturates. Default 0.5 and 8 degrees.
+    /// this much) and the angle at which it saturates. Default 0.25 and 8 degrees.
     pub orientation_weight: f64,
     pub orientation_cap_deg: f64,
     /// Assign-and-solve rounds and iterations of the last round when refining from a nearby
     /// camera (tracking). Default 2 and 12.
     pub track_rounds: usize,
     pub track_iterations: usize,
+    /// The search uses at most this many observations, the longest. Default 14.
+    pub search_groups: usize,
     /// Every observation is a different class (true of SoccerNet line annotations, not of
     /// detected segments). Default false.
     pub distinct_classes: bool,
@@ -86,14 +89,15 @@ impl Default for FitParams {
     fn default() -> Self {
         FitParams {
             positions_m: vec![[0.0, 57.0, -17.0]],
-            angle_step_fov: 0.15,
+            angle_step_fov: 0.1,
             aim_margin_m: 20.0,
             fov_range_deg: (8.0, 70.0),
             fov_steps: 10,
             distinct_classes: false,
+            search_groups: 14,
             track_rounds: 2,
             track_iterations: 12,
-            orientation_weight: 0.5,
+            orientation_weight: 0.25,
             orientation_cap_deg: 8.0,
             cap_px: 24.0,
             huber_px: 3.0,
@@ -672,6 +676,25 @@ pub fn fit_camera(
     }
     let (w, h) = (width as f64, height as f64);
     let pr = Problem::new(model, &obs, w, h, p);
+    // The search looks at the longest observations only; the refinement at all of them.
+    let extent = |o: &Observation| {
+        let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+        for q in &o.points {
+            for a in 0..2 {
+                lo[a] = lo[a].min(q[a]);
+                hi[a] = hi[a].max(q[a]);
+            }
+        }
+        (hi[0] - lo[0]).hypot(hi[1] - lo[1])
+    };
+    let mut order: Vec<usize> = (0..obs.len()).collect();
+    order.sort_by(|&a, &b| extent(&obs[b]).total_cmp(&extent(&obs[a])));
+    let search_obs: Vec<Observation> = order
+        .iter()
+        .take(p.search_groups.max(1))
+        .map(|&i| obs[i].clone())
+        .collect();
+    let spr = Problem::new(model, &search_obs, w, h, p);
     let pp = [w / 2.0, h / 2.0];
     // Coarse search on a grid of pan, tilt and field of view, scored with a wide residual cap.
     let nf = p.fov_steps.max(2);
@@ -706,7 +729,7 @@ pub fn fit_camera(
                     };
                     let view = View::new(c);
                     if aim_ok(&view) {
-                        let (s, _) = pr.score_with_cap(&view, true, caps[0]);
+                        let (s, _) = spr.score_with_cap(&view, true, caps[0]);
                         hyps.push((s, c, step, fov_ratio));
                     }
                     pan += step;
@@ -742,7 +765,7 @@ pub fn fit_camera(
                             ..*c
                         };
                         let view = View::new(n);
-                        let (s, _) = pr.score_with_cap(&view, true, *cap);
+                        let (s, _) = spr.score_with_cap(&view, true, *cap);
                         next.push((s, n, h, r));
                     }
                 }
@@ -775,8 +798,8 @@ pub fn fit_camera(
     let mut quick: Vec<(f64, CameraParams)> = starts
         .iter()
         .map(|s| {
-            let (c, _) = refine_problem(&pr, *s, free, s.position_m, 2, true, 10);
-            (pr.score(&View::new(c), true).0, c)
+            let (c, _) = refine_problem(&spr, *s, free, s.position_m, 2, true, 10);
+            (spr.score(&View::new(c), true).0, c)
         })
         .collect();
     quick.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap_or(Ordering::Equal));

@@ -68,7 +68,7 @@ pub struct ClipParams {
     /// Points per marking group used by the class fit. Default 12.
     pub group_points: usize,
     /// While no frame can be tracked from, the full camera search runs at most every this
-    /// many frames (the frames between are recovered by tracking backwards). Default 5.
+    /// many frames (the frames between are recovered by tracking backwards). Default 10.
     pub search_interval: usize,
 }
 
@@ -79,7 +79,7 @@ impl Default for ClipParams {
             max_fill_gap: 12,
             refine_points: 400,
             group_points: 12,
-            search_interval: 5,
+            search_interval: 10,
         }
     }
 }

@@ -47,7 +47,7 @@ pub struct FitParams {
     pub fov_range_deg: (f64, f64),
     pub fov_steps: usize,
     /// Weight of the orientation term in the search score (per straight observation, at most
-    /// this much) and the angle at which it saturates. Default 0.25 and 8 degrees.
+    /// this much) and the angle at which it saturates. Default 0.5 and 8 degrees.
     pub orientation_weight: f64,
     pub orientation_cap_deg: f64,
     /// Assign-and-solve rounds and iterations of the last round when refining from a nearby
@@ -97,7 +97,7 @@ impl Default for FitParams {
             search_groups: 14,
             track_rounds: 2,
             track_iterations: 12,
-            orientation_weight: 0.25,
+            orientation_weight: 0.5,
             orientation_cap_deg: 8.0,
             cap_px: 24.0,
             huber_px: 3.0,

@@ -48,12 +48,28 @@ impl Default for ValidityParams {
 }
 
 /// Every setting of the calibration stage.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone)]
 pub struct CalibParams {
     pub field: FieldParams,
+    /// Default: [`FitParams::default`] with a coarser search grid (`angle_step_fov` 0.15):
+    /// inside a clip most frames are tracked, and the search runs only to start or recover.
     pub fit: FitParams,
     pub validity: ValidityParams,
     pub clip: ClipParams,
+}
+
+impl Default for CalibParams {
+    fn default() -> Self {
+        CalibParams {
+            field: FieldParams::default(),
+            fit: FitParams {
+                angle_step_fov: 0.15,
+                ..FitParams::default()
+            },
+            validity: ValidityParams::default(),
+            clip: ClipParams::default(),
+        }
+    }
 }
 
 /// Per-clip settings.
@@ -67,8 +83,9 @@ pub struct ClipParams {
     pub refine_points: usize,
     /// Points per marking group used by the class fit. Default 12.
     pub group_points: usize,
-    /// While no frame can be tracked from, the full camera search runs at most every this
-    /// many frames (the frames between are recovered by tracking backwards). Default 10.
+    /// While no frame can be tracked from, failed camera searches back off exponentially, to
+    /// at most one every this many frames (the frames between are recovered by tracking
+    /// backwards from the next calibrated frame). Default 10.
     pub search_interval: usize,
 }
 
@@ -366,12 +383,29 @@ pub fn calibrate_clip(evidence: &[FrameEvidence], p: &CalibParams) -> Vec<FrameC
     let track = |frames: &[FrameEvidence]| -> Vec<FrameCalib> {
         let mut out: Vec<FrameCalib> = Vec::with_capacity(frames.len());
         let mut prev: Option<CameraParams> = None;
-        let mut last_search: Option<usize> = None;
+        // Back-off: after k failed searches in a row, the next one waits 2^(k-1) - 1 frames
+        // (at most `search_interval`), so an isolated failure is retried at once and a long
+        // stretch without markings costs few searches.
+        let mut failed_in_row = 0u32;
+        let mut next_search = 0usize;
         for (i, ev) in frames.iter().enumerate() {
-            let search = last_search.is_none_or(|l| i - l >= p.clip.search_interval);
-            let c = calibrate_evidence(&model, ev, prev, free_all, search, p);
-            if search && c.status != FrameStatus::Ok {
-                last_search = Some(i);
+            let search = i >= next_search;
+            let mut c = calibrate_evidence(&model, ev, prev, free_all, search, p);
+            if search {
+                if c.status == FrameStatus::Ok {
+                    failed_in_row = 0;
+                } else {
+                    failed_in_row += 1;
+                    let wait =
+                        ((1usize << (failed_in_row - 1).min(16)) - 1).min(p.clip.search_interval);
+                    next_search = i + 1 + wait;
+                }
+            } else if c.camera.is_none() {
+                c = FrameCalib::rejected(
+                    ev.width,
+                    ev.height,
+                    format!("not tracked and not searched: the camera search failed on {failed_in_row} frames in a row before it (frames of one clip are assumed continuous; use --independent for unrelated images)"),
+                );
             }
             prev = c.camera;
             out.push(c);

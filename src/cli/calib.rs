@@ -31,6 +31,10 @@ pub struct CalibArgs {
     /// cameras written are for the stored pixels.
     #[arg(long, value_parser = parse_aspect)]
     display_aspect: Option<f64>,
+    /// Treat the frames of each folder as unrelated images (no tracking or clip stage).
+    /// Image files given one by one are always calibrated alone.
+    #[arg(long)]
+    independent: bool,
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
@@ -136,6 +140,7 @@ pub fn run(a: CalibArgs) -> Result<(), Failure> {
     for frames in &clips {
         let options = FrameOptions {
             display_aspect: a.display_aspect,
+            independent: a.independent,
         };
         let calibs = calibrate_files(frames, &p, options, &|n| bar.set_position(base + n))
             .map_err(|e| Failure::Input(e.into()))?;

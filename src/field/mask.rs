@@ -36,6 +36,29 @@ impl WorkImage {
         let mut sums = vec![0u32; 3 * ww];
         let area = (scale * scale) as u32;
         for j in 0..wh {
+            if scale == 2 {
+                // The common 1080p case: both rows of each 2x2 block read in one pass, the
+                // averages written straight out (no intermediate sums).
+                let r0 = &raw[3 * w * (2 * j)..][..6 * ww];
+                let r1 = &raw[3 * w * (2 * j + 1)..][..6 * ww];
+                let base = j * ww;
+                let outs = min_c[base..base + ww]
+                    .iter_mut()
+                    .zip(&mut max_c[base..base + ww])
+                    .zip(&mut grass[base..base + ww]);
+                for (((mn, mx), gr), (a, b)) in outs.zip(r0.chunks_exact(6).zip(r1.chunks_exact(6)))
+                {
+                    let r = ((a[0] as u16 + a[3] as u16 + b[0] as u16 + b[3] as u16) >> 2) as u8;
+                    let g = ((a[1] as u16 + a[4] as u16 + b[1] as u16 + b[4] as u16) >> 2) as u8;
+                    let bl = ((a[2] as u16 + a[5] as u16 + b[2] as u16 + b[5] as u16) >> 2) as u8;
+                    *mn = r.min(g).min(bl);
+                    *mx = r.max(g).max(bl);
+                    let idx =
+                        ((r >> 3) as usize) << 10 | ((g >> 3) as usize) << 5 | (bl >> 3) as usize;
+                    *gr = lut[idx] as u8;
+                }
+                continue;
+            }
             sums.iter_mut().for_each(|s| *s = 0);
             for dy in 0..scale {
                 let row = &raw[3 * w * (j * scale + dy)..][..3 * ww * scale];

@@ -18,6 +18,9 @@ pub struct FrameOptions {
     /// for frames stored squashed (e.g. 16:9 broadcast stretched to 512x512); the cameras are
     /// converted back to the stored pixels (then with unequal focal lengths). None: as stored.
     pub display_aspect: Option<f64>,
+    /// The frames are unrelated images, not a clip: each gets its own grass model and camera
+    /// search, with no tracking, clip position or smoothing.
+    pub independent: bool,
 }
 
 /// One calibrated frame with the size of the stored image.
@@ -84,6 +87,24 @@ pub fn calibrate_files(
 ) -> Result<Vec<CalibratedFrame>, DatasetError> {
     if frames.is_empty() {
         return Ok(Vec::new());
+    }
+    if options.independent {
+        let done = std::sync::atomic::AtomicU64::new(0);
+        return frames
+            .par_iter()
+            .map(|f| {
+                let stored = read_frame(f)?;
+                let (sw, sh) = (stored.width(), stored.height());
+                let img = to_display_aspect(stored, options.display_aspect);
+                let calib = crate::calib::calibrate_image(&img, p);
+                progress(done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1);
+                Ok(CalibratedFrame {
+                    calib,
+                    source_width: sw,
+                    source_height: sh,
+                })
+            })
+            .collect();
     }
     let picks: Vec<usize> = {
         // Nine frames spread over the clip (fewer for short clips).

@@ -68,7 +68,14 @@ fn calibrated_clip_meets_the_accuracy_targets() {
     assert_eq!(calibs.len(), frames.len());
     let mut scores = CalibScores::default();
     let mut feet = Vec::new();
-    for (img, cal) in c.labels.images.iter().zip(&calibs) {
+    for (f, cal) in frames.iter().zip(&calibs) {
+        let name = f.file_name().unwrap().to_str().unwrap();
+        let img = c
+            .labels
+            .images
+            .iter()
+            .find(|i| i.file_name == name)
+            .unwrap();
         let pitch = c
             .labels
             .pitches
@@ -211,8 +218,9 @@ fn eval_calib_scores_a_sequence_and_writes_json() {
     ] {
         assert!(v[k].is_number(), "{k} missing in {v}");
     }
-    assert!(v["acc@5"].as_f64().unwrap() >= 0.9);
-    assert!(v["acc@5"].as_f64().unwrap() <= v["acc@20"].as_f64().unwrap());
+    assert!(v["acc@5"].as_f64().unwrap() >= 0.9, "{v}");
+    assert!(v["completeness"].as_f64().unwrap() >= 0.95, "{v}");
+    assert!(v["ground_error_median_m"].as_f64().unwrap() <= 0.3, "{v}");
 }
 
 #[test]
@@ -338,5 +346,9 @@ fn eval_calib_lines_labelled_and_unlabelled() {
 fn rejected_frames_have_a_reason_in_the_library_too() {
     let img = image::RgbImage::from_pixel(200, 120, image::Rgb([30, 120, 40]));
     let c = gsr::calib::calibrate_image(&img, &CalibParams::default());
-    assert!(matches!(c.status, FrameStatus::Rejected { .. }) && c.camera.is_none());
+    assert!(c.camera.is_none());
+    match c.status {
+        FrameStatus::Rejected { reason } => assert!(!reason.is_empty()),
+        other => panic!("an all-grass image must be rejected, got {other:?}"),
+    }
 }

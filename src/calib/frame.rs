@@ -22,7 +22,8 @@ use crate::field::{analyse_frame, FieldParams, FrameMarkings, GrassModel, Markin
 pub struct ValidityParams {
     /// Fewest distinct classes explained, an arc counting twice. Default 3.
     pub min_classes: usize,
-    /// Fewest marking points within 2 px (at 960 wide) of their class. Default 40.
+    /// Fewest marking points within twice the fit's Huber threshold (6 px at 960 wide) of their
+    /// class. Default 40.
     pub min_inliers: usize,
     /// Smallest share of marking points on the model. Default 0.55.
     pub min_inlier_fraction: f64,
@@ -453,8 +454,8 @@ pub fn calibrate_clip(evidence: &[FrameEvidence], p: &CalibParams) -> Vec<FrameC
                 Some(s) => calibrate_evidence(&model, &evidence[i], Some(s), fixed, false, p),
                 None => first[i].clone(),
             };
-            // A frame that only the free-position search could fit keeps that camera's
-            // pan and tilt but gets the clip position.
+            // A frame that only the free-position pass could fit keeps that camera, with its
+            // own position (it is then smoothed and interpolated apart from the clip's).
             if c.camera.is_none() && first[i].camera.is_some() {
                 c = first[i].clone();
             }
@@ -500,9 +501,15 @@ fn fill_and_smooth(frames: &mut [FrameCalib], p: &CalibParams) {
         for &i in &good {
             let lo = i.saturating_sub(h);
             let hi = (i + h).min(n - 1);
+            // Only frames with the same camera position share a trajectory.
+            let here = cams[i].expect("good frames have cameras").position_m;
             let pts: Vec<(f64, [f64; 5])> = (lo..=hi)
                 .filter(|&j| frames[j].status == FrameStatus::Ok)
-                .filter_map(|j| cams[j].map(|c| (j as f64 - i as f64, param_vec(&c))))
+                .filter_map(|j| {
+                    cams[j]
+                        .filter(|c| c.position_m == here)
+                        .map(|c| (j as f64 - i as f64, param_vec(&c)))
+                })
                 .collect();
             if pts.len() < 3 {
                 continue;

@@ -173,6 +173,19 @@ fn eval_lines(dir: &Path, unlabelled: bool, limit: Option<usize>) -> Result<Cali
     Ok(total)
 }
 
+/// The camera of a `width` x `height` image for the 960x540 evaluation image (each axis scaled
+/// on its own, as the annotations are).
+fn to_eval_resolution(mut cam: gsr::geom::Camera, width: u32, height: u32) -> gsr::geom::Camera {
+    let (sx, sy) = (
+        EVAL_WIDTH as f64 / width as f64,
+        EVAL_HEIGHT as f64 / height as f64,
+    );
+    cam.x_focal_length *= sx;
+    cam.y_focal_length *= sy;
+    cam.principal_point = [cam.principal_point[0] * sx, cam.principal_point[1] * sy];
+    cam
+}
+
 /// Calibrates a SoccerNet-GSR sequence and scores it against its annotations.
 fn eval_sequence(seq: &Path, quiet: bool) -> Result<CalibScores, Failure> {
     let labels = read_labels(&seq.join(LABELS_FILE)).map_err(|e| Failure::Input(e.into()))?;
@@ -235,7 +248,7 @@ fn eval_sequence(seq: &Path, quiet: bool) -> Result<CalibScores, Failure> {
             }
             let cam = c
                 .camera
-                .map(|k| k.scaled(EVAL_WIDTH as f64 / info.width as f64).to_camera());
+                .map(|k| to_eval_resolution(k.to_camera(), c.width, c.height));
             scores.add(&scale_points(&norm, EVAL_WIDTH, EVAL_HEIGHT), cam.as_ref());
         }
         if let Some(est) = c.camera {

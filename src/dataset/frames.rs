@@ -14,7 +14,8 @@ fn is_frame(p: &Path) -> bool {
 }
 
 /// The frames of one input, in name order: the file itself, the images of a folder, or the
-/// images of `<sequence>/img1` when the folder holds a `Labels-GameState.json` or an `img1`.
+/// images of `<folder>/img1` when the folder has an `img1` (a SoccerNet sequence). Name order
+/// is frame order for zero-padded names such as SoccerNet's `000001.jpg`.
 pub fn list_frames(input: &Path) -> Result<Vec<PathBuf>, DatasetError> {
     let meta = std::fs::metadata(input).map_err(|e| DatasetError::io(input, e))?;
     if meta.is_file() {

@@ -39,18 +39,28 @@ pub fn scale_points(lines: &BTreeMap<String, Vec<[f64; 2]>>, width: u32, height:
         .collect()
 }
 
-/// The class names under the half-turn (left top <-> right bottom, ...); names outside the 26
-/// classes ("Line unknown", "Goal unknown") map to themselves.
+/// The mirrored class name exactly as sn-calibration's `SoccerPitch.symetric_classes` gives it.
+/// It is the half-turn (left top <-> right bottom, ...) except for the goal posts, whose names
+/// only swap sides: `Goal left post left ` <-> `Goal right post right` and `Goal left post
+/// right` <-> `Goal right post left` (the geometric half-turn, [`PitchClass::mirror`], pairs
+/// them the other way). Names outside the 26 classes map to themselves.
+pub fn sn_mirror_name(name: &str) -> String {
+    use PitchClass::*;
+    match name.parse::<PitchClass>() {
+        Ok(GoalLeftPostLeft) => GoalRightPostRight.name().to_string(),
+        Ok(GoalRightPostRight) => GoalLeftPostLeft.name().to_string(),
+        Ok(GoalLeftPostRight) => GoalRightPostLeft.name().to_string(),
+        Ok(GoalRightPostLeft) => GoalLeftPostRight.name().to_string(),
+        Ok(c) => c.mirror().name().to_string(),
+        Err(_) => name.to_string(),
+    }
+}
+
+/// The annotations with every class name mirrored by [`sn_mirror_name`].
 pub fn mirror_labels(lines: &Polylines) -> Polylines {
     lines
         .iter()
-        .map(|(k, v)| {
-            let name = k
-                .parse::<PitchClass>()
-                .map(|c| c.mirror().name().to_string())
-                .unwrap_or_else(|_| k.clone());
-            (name, v.clone())
-        })
+        .map(|(k, v)| (sn_mirror_name(k), v.clone()))
         .collect()
 }
 
@@ -489,8 +499,44 @@ mod tests {
         extra.insert("Circle left".into(), vec![[10.0, 10.0]]);
         let c = class_counts(&proj, &extra, 5.0);
         assert_eq!(c.fn_, usize::from(!proj.contains_key("Circle left")));
+        let mut missing = ann.clone();
+        let dropped = missing.keys().next().cloned().unwrap();
+        missing.remove(&dropped);
+        let c = class_counts(&proj, &missing, 5.0);
+        assert_eq!((c.tp, c.fp, c.fn_), (proj.len() - 1, 1, 0));
         // The mirror: the same annotation with half-turned names scores the same.
         assert_eq!(image_accuracy(&proj, &mirror_labels(&ann), 5.0), 1.0);
+    }
+
+    #[test]
+    fn mirror_names_follow_sn_calibration() {
+        // sn-calibration's symetric_classes, all 26 and the two unknown names.
+        let table = [
+            ("Side line top", "Side line bottom"),
+            ("Side line left", "Side line right"),
+            ("Middle line", "Middle line"),
+            ("Big rect. left top", "Big rect. right bottom"),
+            ("Big rect. left bottom", "Big rect. right top"),
+            ("Big rect. left main", "Big rect. right main"),
+            ("Small rect. left top", "Small rect. right bottom"),
+            ("Small rect. left bottom", "Small rect. right top"),
+            ("Small rect. left main", "Small rect. right main"),
+            ("Circle left", "Circle right"),
+            ("Circle central", "Circle central"),
+            ("Goal left crossbar", "Goal right crossbar"),
+            ("Goal left post left ", "Goal right post right"),
+            ("Goal left post right", "Goal right post left"),
+            ("Goal unknown", "Goal unknown"),
+            ("Line unknown", "Line unknown"),
+        ];
+        let mut seen = std::collections::BTreeSet::new();
+        for (a, b) in table {
+            assert_eq!(sn_mirror_name(a), b, "{a}");
+            assert_eq!(sn_mirror_name(b), a, "{b}");
+            seen.insert(a);
+            seen.insert(b);
+        }
+        assert!(PitchClass::ALL.iter().all(|c| seen.contains(c.name())));
     }
 
     #[test]

@@ -551,6 +551,9 @@ fn fill_and_smooth(frames: &mut [FrameCalib], p: &CalibParams) {
             let v: [f64; 5] = std::array::from_fn(|k| va[k] + t * (vb[k] - va[k]));
             f.camera = Some(with_vec(&ca, v));
             f.status = FrameStatus::Interpolated;
+            // The fit figures were those of the refused camera.
+            f.rms_px = None;
+            f.refused = None;
         }
     }
 }

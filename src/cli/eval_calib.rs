@@ -393,11 +393,17 @@ fn eval_known(cases: &[KnownCase], json: Option<&Path>) -> Result<(), Failure> {
                 }
                 Some(cam) => {
                     let view = View::new(cam);
+                    // The homography's overall sign is free: make the visible pitch positive.
+                    let hm = if (c.h * Vector3::new(0.0, 0.0, 1.0)).z < 0.0 {
+                        -c.h
+                    } else {
+                        c.h
+                    };
                     let mut errs = Vec::new();
                     for xi in -52..=52 {
                         for yi in -34..=34 {
                             let (x, y) = (xi as f64, yi as f64);
-                            let p = c.h * Vector3::new(x, y, 1.0);
+                            let p = hm * Vector3::new(x, y, 1.0);
                             if p.z <= 0.0 {
                                 continue;
                             }

@@ -657,6 +657,14 @@ fn finish(pr: &Problem, params: CameraParams, assign: Vec<Option<usize>>) -> Fit
     }
 }
 
+/// The observations that have points.
+fn non_empty(obs: &[Observation]) -> Vec<Observation> {
+    obs.iter()
+        .filter(|o| !o.points.is_empty())
+        .cloned()
+        .collect()
+}
+
 /// Fits a camera to the observations of one image of `width` x `height` pixels, with the
 /// principal point at the image centre. `None` when there is nothing to fit.
 pub fn fit_camera(
@@ -666,11 +674,7 @@ pub fn fit_camera(
     height: u32,
     p: &FitParams,
 ) -> Option<Fit> {
-    let obs: Vec<Observation> = obs
-        .iter()
-        .filter(|o| !o.points.is_empty())
-        .cloned()
-        .collect();
+    let obs = non_empty(obs);
     if obs.is_empty() || width == 0 || height == 0 {
         return None;
     }
@@ -842,11 +846,7 @@ pub fn refine_camera(
     free: FreeParams,
     p: &FitParams,
 ) -> Option<Fit> {
-    let obs: Vec<Observation> = obs
-        .iter()
-        .filter(|o| !o.points.is_empty())
-        .cloned()
-        .collect();
+    let obs = non_empty(obs);
     if obs.is_empty() {
         return None;
     }

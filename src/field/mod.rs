@@ -205,30 +205,7 @@ pub fn analyse_frame(img: &image::RgbImage, grass: &GrassModel, p: &FieldParams)
         .map(|&(x, y)| ImagePoint::new(x * s, y * s))
         .collect();
     let pts = ridge::ridge_points(&wi, &fm, &ridge_params(p));
-    let sp = segments::SegParams {
-        link_radius_px: p.link_radius_px,
-        min_component_points: p.min_component_points,
-        ransac_iterations: p.ransac_iterations,
-        inlier_tol_px: p.inlier_tol_px,
-        max_gap_px: p.max_gap_px,
-        min_segment_len_px: p.min_segment_len_px,
-        min_segment_points: p.min_segment_points,
-        min_density_per_px: p.min_density_per_px,
-        curve_band_px: p.curve_band_px,
-        curve_min_sagitta_px: p.curve_min_sagitta_px,
-        straight_min_radius_px: p.straight_min_radius_px,
-        merge_angle_deg: p.merge_angle_deg,
-        merge_offset_px: p.merge_offset_px,
-        merge_gap_px: p.merge_gap_px,
-        merge_tol_px: p.merge_tol_px,
-        min_curve_points: p.min_curve_points,
-        max_turn_deg: p.max_turn_deg,
-        min_upright_len_px: p.min_upright_len_px,
-        upright_within_deg: p.upright_within_deg,
-        arc_join_px: p.arc_join_px,
-        seed: p.seed,
-    };
-    let groups = segments::group_points(&pts, wi.width, wi.height, &sp);
+    let groups = segments::group_points(&pts, wi.width, wi.height, p);
     let mut all = Vec::new();
     for g in groups {
         all.extend(g.pts.iter().map(|&(x, y)| to_input(x, y)));

@@ -10,31 +10,8 @@
 //! its Douglas-Peucker polyline turns smoothly one way.
 
 use super::ridge::RidgePoint;
+use super::FieldParams;
 use crate::rng::Rng;
-
-pub(crate) struct SegParams {
-    pub link_radius_px: usize,
-    pub min_component_points: usize,
-    pub ransac_iterations: usize,
-    pub inlier_tol_px: f64,
-    pub max_gap_px: f64,
-    pub min_segment_len_px: f64,
-    pub min_segment_points: usize,
-    pub min_density_per_px: f64,
-    pub curve_band_px: f64,
-    pub curve_min_sagitta_px: f64,
-    pub straight_min_radius_px: f64,
-    pub merge_angle_deg: f64,
-    pub merge_offset_px: f64,
-    pub merge_gap_px: f64,
-    pub merge_tol_px: f64,
-    pub min_curve_points: usize,
-    pub max_turn_deg: f64,
-    pub min_upright_len_px: f64,
-    pub upright_within_deg: f64,
-    pub arc_join_px: f64,
-    pub seed: u64,
-}
 
 pub(crate) enum Kind {
     Straight { from: (f64, f64), to: (f64, f64) },
@@ -202,7 +179,7 @@ fn make_seg(pts: Vec<(f64, f64)>) -> Option<Seg> {
 /// line around the run (beyond gaps too: players cut arcs into short pieces), refitted once
 /// without its outliers, has a sagitta above `curve_min_sagitta_px` and a radius below
 /// `straight_min_radius_px`.
-fn run_is_curved(line: &Line, run_t: (f64, f64), cand: &[(f64, f64)], p: &SegParams) -> bool {
+fn run_is_curved(line: &Line, run_t: (f64, f64), cand: &[(f64, f64)], p: &FieldParams) -> bool {
     let ext = (run_t.1 - run_t.0).clamp(40.0, 120.0);
     let mut td: Vec<(f64, f64)> = cand
         .iter()
@@ -238,7 +215,7 @@ fn ransac_component(
     pts: &[RidgePoint],
     cand: &[(f64, f64)],
     comp: &[usize],
-    p: &SegParams,
+    p: &FieldParams,
     rng: &mut Rng,
     pool: &mut Vec<usize>,
 ) -> Vec<Seg> {
@@ -323,7 +300,7 @@ fn ransac_component(
 }
 
 /// Merges collinear segments separated by small gaps while the merged fit stays tight.
-fn merge_segments(mut segs: Vec<Seg>, p: &SegParams) -> Vec<Seg> {
+fn merge_segments(mut segs: Vec<Seg>, p: &FieldParams) -> Vec<Seg> {
     let cos_max = p.merge_angle_deg.to_radians().cos();
     loop {
         segs.sort_by(|a, b| (b.t1 - b.t0).total_cmp(&(a.t1 - a.t0)));
@@ -405,7 +382,7 @@ fn douglas_peucker(pts: &[(f64, f64)], tol: f64) -> Vec<usize> {
 /// The stretches of an ordered chain that turn smoothly one way (arcs): the chain is cut at
 /// the Douglas-Peucker vertices where it turns too sharply or changes the direction of turning;
 /// stretches that do not turn at all (straight) are left out. Returns index ranges.
-fn smooth_pieces(chain: &[(f64, f64)], p: &SegParams) -> Vec<std::ops::Range<usize>> {
+fn smooth_pieces(chain: &[(f64, f64)], p: &FieldParams) -> Vec<std::ops::Range<usize>> {
     let v = douglas_peucker(chain, 1.0);
     let mut out = Vec::new();
     if v.len() < 3 {
@@ -483,7 +460,7 @@ fn chains(pts: &[RidgePoint], comp: &[usize], in_pool: &[bool], grid: &Grid) -> 
 }
 
 /// Straight segments and curved pieces of the marking pixels, in working-image coordinates.
-pub(crate) fn group_points(pts: &[RidgePoint], w: usize, h: usize, p: &SegParams) -> Vec<Group> {
+pub(crate) fn group_points(pts: &[RidgePoint], w: usize, h: usize, p: &FieldParams) -> Vec<Group> {
     if pts.is_empty() || w == 0 || h == 0 {
         return vec![];
     }
@@ -557,7 +534,7 @@ pub(crate) fn group_points(pts: &[RidgePoint], w: usize, h: usize, p: &SegParams
 /// A straight group that continues a curved one at one of its ends, in about the same
 /// direction, is a flat stretch of that arc (the far side of a projected centre circle is
 /// nearly straight): it becomes curved too.
-fn reclassify_arc_chords(groups: &mut [Group], p: &SegParams) {
+fn reclassify_arc_chords(groups: &mut [Group], p: &FieldParams) {
     let cos_max = 25f64.to_radians().cos();
     // End points and end directions of the curved groups.
     let mut ends: Vec<((f64, f64), (f64, f64))> = Vec::new();

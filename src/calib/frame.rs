@@ -132,7 +132,8 @@ pub struct FrameCalib {
 }
 
 impl FrameCalib {
-    fn rejected(width: u32, height: u32, reason: impl Into<String>) -> Self {
+    /// A rejected frame with its reason.
+    pub fn rejected(width: u32, height: u32, reason: impl Into<String>) -> Self {
         FrameCalib {
             width,
             height,

@@ -4,7 +4,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use crate::geom::{rotation_from_angles, Camera};
+use crate::geom::{look_at_angles, rotation_from_angles, Camera};
 
 /// The solver's camera parameters.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -33,17 +33,10 @@ impl CameraParams {
         focal_px: f64,
         principal_point: [f64; 2],
     ) -> Self {
-        let (dx, dy, dz) = (
-            target[0] - position_m[0],
-            target[1] - position_m[1],
-            -position_m[2],
-        );
-        let n = (dx * dx + dy * dy + dz * dz).sqrt();
-        let tilt = (dz / n).clamp(-1.0, 1.0).acos();
-        let pan = (dx / n).atan2(-dy / n);
+        let (pan_deg, tilt_deg) = look_at_angles(position_m, target);
         CameraParams {
-            pan_deg: pan.to_degrees(),
-            tilt_deg: tilt.to_degrees(),
+            pan_deg,
+            tilt_deg,
             roll_deg: 0.0,
             focal_px,
             position_m,

@@ -173,19 +173,6 @@ fn eval_lines(dir: &Path, unlabelled: bool, limit: Option<usize>) -> Result<Cali
     Ok(total)
 }
 
-/// The camera of a `width` x `height` image for the 960x540 evaluation image (each axis scaled
-/// on its own, as the annotations are).
-fn to_eval_resolution(mut cam: gsr::geom::Camera, width: u32, height: u32) -> gsr::geom::Camera {
-    let (sx, sy) = (
-        EVAL_WIDTH as f64 / width as f64,
-        EVAL_HEIGHT as f64 / height as f64,
-    );
-    cam.x_focal_length *= sx;
-    cam.y_focal_length *= sy;
-    cam.principal_point = [cam.principal_point[0] * sx, cam.principal_point[1] * sy];
-    cam
-}
-
 /// Calibrates a SoccerNet-GSR sequence and scores it against its annotations.
 fn eval_sequence(seq: &Path, quiet: bool) -> Result<CalibScores, Failure> {
     let labels = read_labels(&seq.join(LABELS_FILE)).map_err(|e| Failure::Input(e.into()))?;
@@ -246,9 +233,13 @@ fn eval_sequence(seq: &Path, quiet: bool) -> Result<CalibScores, Failure> {
             for (k, v) in &pa.other_lines {
                 norm.insert(k.clone(), v.iter().map(|p| [p.x, p.y]).collect());
             }
-            let cam = c
-                .camera
-                .map(|k| to_eval_resolution(k.to_camera(), c.width, c.height));
+            // Each axis scaled to 960x540 on its own, as the annotations are.
+            let cam = c.camera.map(|k| {
+                k.to_camera().rescaled(
+                    EVAL_WIDTH as f64 / c.width as f64,
+                    EVAL_HEIGHT as f64 / c.height as f64,
+                )
+            });
             scores.add(&scale_points(&norm, EVAL_WIDTH, EVAL_HEIGHT), cam.as_ref());
         }
         if let Some(est) = c.camera {

@@ -283,53 +283,64 @@ impl ClassCounts {
     }
 }
 
-/// Class counts of a projection against annotations at `threshold_px`.
-pub fn class_counts(
-    projected: &Polylines,
-    annotated: &Polylines,
-    threshold_px: f64,
-) -> ClassCounts {
-    let mut c = ClassCounts::default();
-    for (k, proj) in projected {
-        match annotated.get(k) {
-            None => c.fp += 1,
-            Some(pts) => {
-                if pts
-                    .iter()
-                    .all(|p| distance_to_polyline(*p, proj) < threshold_px)
-                {
-                    c.tp += 1;
-                } else {
-                    c.fp += 1;
-                }
-            }
-        }
-    }
-    c.fn_ = annotated
-        .keys()
-        .filter(|k| !projected.contains_key(*k))
-        .count();
-    c
+/// The outcome of one class in one image.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ClassOutcome {
+    /// Projected and annotated, every annotated point within the threshold.
+    Tp,
+    /// Projected but not annotated, or annotated with a point beyond the threshold.
+    Fp,
+    /// Annotated but not projected.
+    Fn,
 }
 
-/// Per-class outcome at `threshold_px` (as in `class_counts`): "tp", "fp" or "fn".
+/// Per-class outcomes of a projection against annotations at `threshold_px`, as
+/// sn-calibration's `evaluate_camera_prediction` counts them.
 pub fn class_outcomes(
     projected: &Polylines,
     annotated: &Polylines,
     threshold_px: f64,
-) -> Vec<(String, &'static str)> {
+) -> Vec<(String, ClassOutcome)> {
     let mut out = Vec::new();
     for (k, proj) in projected {
         let ok = annotated.get(k).is_some_and(|pts| {
             pts.iter()
                 .all(|p| distance_to_polyline(*p, proj) < threshold_px)
         });
-        out.push((k.clone(), if ok { "tp" } else { "fp" }));
+        out.push((
+            k.clone(),
+            if ok {
+                ClassOutcome::Tp
+            } else {
+                ClassOutcome::Fp
+            },
+        ));
     }
     for k in annotated.keys().filter(|k| !projected.contains_key(*k)) {
-        out.push((k.clone(), "fn"));
+        out.push((k.clone(), ClassOutcome::Fn));
     }
     out
+}
+
+fn tally(outcomes: &[(String, ClassOutcome)]) -> ClassCounts {
+    let mut c = ClassCounts::default();
+    for (_, o) in outcomes {
+        match o {
+            ClassOutcome::Tp => c.tp += 1,
+            ClassOutcome::Fp => c.fp += 1,
+            ClassOutcome::Fn => c.fn_ += 1,
+        }
+    }
+    c
+}
+
+/// Class counts of a projection against annotations at `threshold_px`.
+pub fn class_counts(
+    projected: &Polylines,
+    annotated: &Polylines,
+    threshold_px: f64,
+) -> ClassCounts {
+    tally(&class_outcomes(projected, annotated, threshold_px))
 }
 
 /// Accuracy of one image at `threshold_px`: the better of the labelling and its mirror.
@@ -347,7 +358,8 @@ pub struct CalibScores {
     /// Sum of per-image accuracies at 5, 10, 20 px over predicted images.
     acc_sum: [f64; 3],
     pub ground_errors_m: Vec<f64>,
-    /// Per class name: [tp, fp, fn] at 5 px, in the labelling (or mirror) chosen per image.
+    /// Per class name: [tp, fp, fn] (indexed by [`ClassOutcome`]) at 5 px, in the labelling
+    /// (or mirror) chosen per image.
     pub per_class: BTreeMap<String, [usize; 3]>,
 }
 
@@ -359,24 +371,19 @@ impl CalibScores {
         if let Some(cam) = camera {
             self.predicted += 1;
             let proj = projected_polylines(cam, EVAL_WIDTH, EVAL_HEIGHT, 0.9);
-            for (i, t) in THRESHOLDS_PX.iter().enumerate() {
-                self.acc_sum[i] += image_accuracy(&proj, annotated, *t);
-            }
-            let t = THRESHOLDS_PX[0];
             let mirrored = mirror_labels(annotated);
-            let direct = class_counts(&proj, annotated, t).accuracy();
-            let chosen = if direct > class_counts(&proj, &mirrored, t).accuracy() {
-                annotated
-            } else {
-                &mirrored
-            };
-            for (k, o) in class_outcomes(&proj, chosen, t) {
-                let e = self.per_class.entry(k).or_default();
-                e[match o {
-                    "tp" => 0,
-                    "fp" => 1,
-                    _ => 2,
-                }] += 1;
+            for (i, t) in THRESHOLDS_PX.iter().enumerate() {
+                let direct = class_outcomes(&proj, annotated, *t);
+                let mirror = class_outcomes(&proj, &mirrored, *t);
+                let (a, b) = (tally(&direct).accuracy(), tally(&mirror).accuracy());
+                // As sn-calibration: the mirror is taken unless the labelling is strictly better.
+                let (accuracy, chosen) = if a > b { (a, direct) } else { (b, mirror) };
+                self.acc_sum[i] += accuracy;
+                if i == 0 {
+                    for (k, o) in chosen {
+                        self.per_class.entry(k).or_default()[o as usize] += 1;
+                    }
+                }
             }
         }
     }

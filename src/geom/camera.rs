@@ -61,7 +61,31 @@ pub fn rotation_from_angles(pan_deg: f64, tilt_deg: f64, roll_deg: f64) -> Matri
     (rz(pan_deg.to_radians()) * rx(tilt_deg.to_radians()) * rz(roll_deg.to_radians())).transpose()
 }
 
+/// Pan and tilt (degrees, SoccerNet convention) that point the optical axis from `position_m`
+/// at the ground point `target` (metres).
+pub fn look_at_angles(position_m: [f64; 3], target: [f64; 2]) -> (f64, f64) {
+    let (dx, dy, dz) = (
+        target[0] - position_m[0],
+        target[1] - position_m[1],
+        -position_m[2],
+    );
+    let n = (dx * dx + dy * dy + dz * dz).sqrt();
+    let (dx, dy, dz) = (dx / n, dy / n, dz / n);
+    let tilt = dz.clamp(-1.0, 1.0).acos();
+    let pan = dx.atan2(-dy);
+    (pan.to_degrees(), tilt.to_degrees())
+}
+
 impl Camera {
+    /// The same camera for the image resampled by `sx` horizontally and `sy` vertically
+    /// (focal lengths and principal point scale; normalised coordinates and distortion do not).
+    pub fn rescaled(mut self, sx: f64, sy: f64) -> Self {
+        self.x_focal_length *= sx;
+        self.y_focal_length *= sy;
+        self.principal_point = [self.principal_point[0] * sx, self.principal_point[1] * sy];
+        self
+    }
+
     /// A distortion-free camera whose `rotation_matrix` agrees with its angles.
     pub fn with_angles(
         pan_degrees: f64,

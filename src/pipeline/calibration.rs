@@ -43,13 +43,11 @@ impl CalibratedFrame {
         self.calib.refused.map(|c| self.to_source(c.to_camera()))
     }
 
-    fn to_source(&self, mut cam: Camera) -> Camera {
-        let sx = self.source_width as f64 / self.calib.width as f64;
-        let sy = self.source_height as f64 / self.calib.height as f64;
-        cam.x_focal_length *= sx;
-        cam.y_focal_length *= sy;
-        cam.principal_point = [cam.principal_point[0] * sx, cam.principal_point[1] * sy];
-        cam
+    fn to_source(&self, cam: Camera) -> Camera {
+        cam.rescaled(
+            self.source_width as f64 / self.calib.width as f64,
+            self.source_height as f64 / self.calib.height as f64,
+        )
     }
 }
 
@@ -136,18 +134,7 @@ pub fn calibrate_files(
                         .map(|s| (s.width(), s.height()))
                         .unwrap_or((sw, sh));
                     Ok(CalibratedFrame {
-                        calib: FrameCalib {
-                            width: w,
-                            height: h,
-                            status: crate::calib::FrameStatus::Rejected {
-                                reason: reason.clone(),
-                            },
-                            camera: None,
-                            refused: None,
-                            rms_px: None,
-                            n_classes: 0,
-                            inliers: 0,
-                        },
+                        calib: FrameCalib::rejected(w, h, reason.clone()),
                         source_width: sw,
                         source_height: sh,
                     })

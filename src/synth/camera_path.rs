@@ -3,18 +3,8 @@
 //! and then a fast re-framing.
 
 use super::scene::{Scene, SceneParams};
-use crate::geom::Camera;
+use crate::geom::{look_at_angles, Camera};
 use crate::rng::Rng;
-
-/// Pan and tilt (degrees) that point the optical axis from `pos` to the ground point (x, y).
-pub fn look_at(pos: [f64; 3], x_m: f64, y_m: f64) -> (f64, f64) {
-    let (dx, dy, dz) = (x_m - pos[0], y_m - pos[1], -pos[2]);
-    let n = (dx * dx + dy * dy + dz * dz).sqrt();
-    let (dx, dy, dz) = (dx / n, dy / n, dz / n);
-    let tilt = dz.clamp(-1.0, 1.0).acos();
-    let pan = dx.atan2(-dy);
-    (pan.to_degrees(), tilt.to_degrees())
-}
 
 /// Focal length in pixels for a horizontal field of view.
 pub fn focal_for_fov(width_px: u32, fov_deg: f64) -> f64 {
@@ -88,7 +78,7 @@ pub fn camera_path(
         aim.0 += (goal_x - aim.0) * k;
         aim.1 += (goal_y - aim.1) * k;
         fov += (fov_target - fov) * (1.0 - (-dt / 1.5f64).exp());
-        let (pan, tilt) = look_at(position, aim.0, aim.1);
+        let (pan, tilt) = look_at_angles(position, [aim.0, aim.1]);
         let mut cam = Camera::with_angles(
             pan,
             tilt,
@@ -112,7 +102,7 @@ mod tests {
     fn look_at_centres_the_target() {
         let pos = [1.0, 58.0, -16.0];
         for (x, y) in [(0.0, 0.0), (-40.0, 10.0), (30.0, -25.0)] {
-            let (pan, tilt) = look_at(pos, x, y);
+            let (pan, tilt) = look_at_angles(pos, [x, y]);
             let cam = Camera::with_angles(pan, tilt, 0.0, 1500.0, [960.0, 540.0], pos);
             let p = cam.project(WorldPoint::new(x, y, 0.0)).unwrap();
             assert!(

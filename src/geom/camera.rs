@@ -240,6 +240,21 @@ impl Camera {
         self.project(p)
     }
 
+    /// The ground point (z = 0) seen at pixel (u, v), through the lens (radial distortion
+    /// undone by [`undistort_radial`]); `None` at or above the horizon.
+    pub fn pixel_to_ground(&self, u: f64, v: f64) -> Option<(f64, f64)> {
+        let xd = (u - self.principal_point[0]) / self.x_focal_length;
+        let yd = (v - self.principal_point[1]) / self.y_focal_length;
+        let (xn, yn) = undistort_radial(xd, yd, &self.radial_distortion);
+        let d = self.rotation().transpose() * Vector3::new(xn, yn, 1.0);
+        if d.z <= 1e-9 {
+            return None;
+        }
+        let c = self.position_meters;
+        let t = -c[2] / d.z;
+        Some((c[0] + t * d.x, c[1] + t * d.y))
+    }
+
     /// The ground-plane (z = 0) homography pitch -> image, ignoring lens distortion:
     /// H = K R [e1 e2 -C].
     pub fn ground_homography(&self) -> Result<Homography, CameraError> {
@@ -253,6 +268,23 @@ impl Camera {
         rt.set_column(2, &t);
         Ok(Homography::from_pitch_to_image(self.intrinsics() * rt)?)
     }
+}
+
+/// Removes radial distortion (k1..k3 over k4..k6) from normalised coordinates by fixed-point
+/// iteration; exact for the small distortions of broadcast lenses.
+pub fn undistort_radial(xd: f64, yd: f64, k: &[f64; 6]) -> (f64, f64) {
+    if k.iter().all(|v| *v == 0.0) {
+        return (xd, yd);
+    }
+    let (mut x, mut y) = (xd, yd);
+    for _ in 0..8 {
+        let r2 = x * x + y * y;
+        let f = (1.0 + k[0] * r2 + k[1] * r2 * r2 + k[2] * r2 * r2 * r2)
+            / (1.0 + k[3] * r2 + k[4] * r2 * r2 + k[5] * r2 * r2 * r2);
+        x = xd / f;
+        y = yd / f;
+    }
+    (x, y)
 }
 
 #[cfg(test)]

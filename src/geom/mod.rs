@@ -7,6 +7,6 @@ mod homography;
 mod points;
 
 pub use boxes::ImageBox;
-pub use camera::{look_at_angles, rotation_from_angles, Camera, CameraError};
+pub use camera::{look_at_angles, rotation_from_angles, undistort_radial, Camera, CameraError};
 pub use homography::{Homography, HomographyError};
 pub use points::{ImagePoint, PitchBox, PitchPoint, WorldPoint};

@@ -17,7 +17,7 @@ use super::camera_path::camera_path;
 use super::figure::{draw_text, render_athlete, render_ball, render_goal, Fonts};
 use super::raster::{Canvas, Patch};
 use super::scene::{Preset, Scene, SceneParams};
-use super::stadium::{undistort_radial, Stadium};
+use super::stadium::Stadium;
 use crate::dataset::{
     self, BboxImage, BboxPitch, DatasetError, ImageId, ImageInfo, JsonScalar, Labels,
     NormalizedPoint, PersonRecord, PitchAnnotation, RecordAttributes, SequenceInfo, Split,
@@ -99,16 +99,7 @@ struct FrameOut {
 
 /// The ground point seen at pixel (u, v), through the lens; `None` above the horizon.
 pub fn pixel_to_ground(cam: &Camera, u: f64, v: f64) -> Option<(f64, f64)> {
-    let xd = (u - cam.principal_point[0]) / cam.x_focal_length;
-    let yd = (v - cam.principal_point[1]) / cam.y_focal_length;
-    let (xn, yn) = undistort_radial(xd, yd, &cam.radial_distortion);
-    let d = cam.rotation().transpose() * nalgebra::Vector3::new(xn, yn, 1.0);
-    if d.z <= 1e-9 {
-        return None;
-    }
-    let c = cam.position_meters;
-    let t = -c[2] / d.z;
-    Some((c[0] + t * d.x, c[1] + t * d.y))
+    cam.pixel_to_ground(u, v)
 }
 
 /// Visible polyline points of each pitch class, normalised by the image size; classes with

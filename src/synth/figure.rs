@@ -191,8 +191,10 @@ pub fn render_athlete(
     }
     let px_per_m = cam.x_focal_length / depth;
     let mut img: Vec<(&str, ImagePoint)> = Vec::with_capacity(joints.len());
+    // Past the lens polynomial's fold a joint would be drawn back into the image, far from
+    // where the lens shows it: such a figure is outside the view.
     for (name, w) in &joints {
-        img.push((name, cam.project(*w)?));
+        img.push((name, cam.project_in_view(*w)?));
     }
     let get = |n: &str| {
         img.iter()
@@ -558,7 +560,7 @@ pub fn render_goal(cam: &Camera, side: f64, width: usize, height: usize) -> Opti
     ];
     let proj: Vec<ImagePoint> = corners
         .iter()
-        .map(|c| cam.project(*c))
+        .map(|c| cam.project_in_view(*c))
         .collect::<Option<_>>()?;
     let (minx, maxx) = proj
         .iter()
@@ -589,7 +591,7 @@ pub fn render_goal(cam: &Camera, side: f64, width: usize, height: usize) -> Opti
     let net_r = (0.012 * scale).max(0.35);
     let white: Rgb = [0.9, 0.9, 0.9];
     let net_line = |a: WorldPoint, b: WorldPoint, p: &mut Patch| {
-        if let (Some(pa), Some(pb)) = (cam.project(a), cam.project(b)) {
+        if let (Some(pa), Some(pb)) = (cam.project_in_view(a), cam.project_in_view(b)) {
             p.capsule(
                 (pa.x_px, pa.y_px),
                 (pb.x_px, pb.y_px),
@@ -659,7 +661,7 @@ pub fn render_goal(cam: &Camera, side: f64, width: usize, height: usize) -> Opti
         (corners[1], corners[3]),
         (corners[2], corners[3]),
     ] {
-        let (pa, pb) = (cam.project(a)?, cam.project(b)?);
+        let (pa, pb) = (cam.project_in_view(a)?, cam.project_in_view(b)?);
         p.capsule(
             (pa.x_px, pa.y_px),
             (pb.x_px, pb.y_px),

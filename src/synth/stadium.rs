@@ -9,6 +9,7 @@
 use nalgebra::{Matrix3, Vector3};
 
 use super::scene::{Rgb, SceneParams};
+use crate::geom::undistort_radial;
 use crate::geom::Camera;
 use crate::pitch::{self, ClassGeometry, PitchClass};
 use crate::rng::Rng;
@@ -617,23 +618,6 @@ impl Stadium {
         // Roof and sky.
         [0.16, 0.17, 0.20]
     }
-}
-
-/// Removes radial distortion (k1..k3 over k4..k6) from normalised coordinates by fixed-point
-/// iteration; exact for the small distortions of broadcast lenses.
-pub fn undistort_radial(xd: f64, yd: f64, k: &[f64; 6]) -> (f64, f64) {
-    if k.iter().all(|v| *v == 0.0) {
-        return (xd, yd);
-    }
-    let (mut x, mut y) = (xd, yd);
-    for _ in 0..8 {
-        let r2 = x * x + y * y;
-        let f = (1.0 + k[0] * r2 + k[1] * r2 * r2 + k[2] * r2 * r2 * r2)
-            / (1.0 + k[3] * r2 + k[4] * r2 * r2 + k[5] * r2 * r2 * r2);
-        x = xd / f;
-        y = yd / f;
-    }
-    (x, y)
 }
 
 #[cfg(test)]

@@ -8,6 +8,7 @@
 
 pub mod calib;
 pub mod dataset;
+pub mod detect;
 pub mod eval;
 pub mod field;
 pub mod geom;

@@ -15,7 +15,7 @@
 //! every output coordinate is in input-image pixels.
 
 mod grass;
-mod mask;
+pub(crate) mod mask;
 mod ridge;
 mod segments;
 

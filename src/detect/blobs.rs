@@ -1,0 +1,318 @@
+//! Foreground on the working image and its connected components.
+//!
+//! Foreground is every working pixel inside the field mask that is not grass (the clip's grass
+//! colour model already covers the stadium's shadow levels, and athletes' cast shadows keep the
+//! grass hue, so they stay background). White markings are removed before the components are
+//! taken, so players standing on lines do not grow line arms: with a camera, whitish pixels in
+//! a band around the projected pitch markings ([`marking_band`]); with or without one, whitish
+//! pixels whose horizontal or vertical run of foreground is no wider than a far line (or the
+//! strands of a goal net).
+
+use crate::field::mask::{FieldMask, WorkImage};
+
+/// A connected component of the working foreground.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Blob {
+    pub label: u32,
+    /// Working-pixel box, [x0, x1) x [y0, y1).
+    pub x0: usize,
+    pub y0: usize,
+    pub x1: usize,
+    pub y1: usize,
+    pub pixels: usize,
+}
+
+impl Blob {
+    pub fn width(&self) -> usize {
+        self.x1 - self.x0
+    }
+    pub fn height(&self) -> usize {
+        self.y1 - self.y0
+    }
+}
+
+/// The labelled foreground of one frame.
+pub(crate) struct Labels {
+    pub width: usize,
+    pub height: usize,
+    /// 0 = background, else the blob label (1-based index into `blobs`).
+    pub label: Vec<u32>,
+    pub blobs: Vec<Blob>,
+}
+
+/// How white markings are told from athletes.
+pub(crate) struct LineTest<'a> {
+    /// With a camera: 1 on the working pixels near a projected pitch marking. Whitish pixels
+    /// there are markings.
+    pub band: Option<&'a [u8]>,
+    /// Whitish runs no wider than this (working pixels) are markings (or goal nets).
+    pub max_width_px: f32,
+    /// A pixel is whitish when max(R, G, B) >= this ...
+    pub white_min: u8,
+    /// ... and (max - min) / max <= this.
+    pub white_sat_max: f32,
+}
+
+/// Foreground mask (1 = athlete candidate) of the working image.
+pub(crate) fn foreground(
+    wi: &WorkImage,
+    fm: &FieldMask,
+    top_margin_px: u32,
+    lines: &LineTest,
+) -> Vec<u8> {
+    let (w, h) = (wi.width, wi.height);
+    let mut fg = vec![0u8; w * h];
+    for x in 0..w {
+        let top = fm.top[x].saturating_sub(top_margin_px) as usize;
+        let bottom = (fm.bottom[x] as usize).min(h);
+        for y in top..bottom {
+            let i = y * w + x;
+            fg[i] = (wi.grass[i] == 0) as u8;
+        }
+    }
+    // Run lengths through each pixel, horizontally and vertically.
+    let mut hrun = vec![0u16; w * h];
+    for y in 0..h {
+        let row = &fg[y * w..][..w];
+        let out = &mut hrun[y * w..][..w];
+        let mut x = 0;
+        while x < w {
+            if row[x] == 0 {
+                x += 1;
+                continue;
+            }
+            let start = x;
+            while x < w && row[x] != 0 {
+                x += 1;
+            }
+            let len = (x - start).min(u16::MAX as usize) as u16;
+            out[start..x].iter_mut().for_each(|v| *v = len);
+        }
+    }
+    let mut up = vec![0u16; w * h];
+    for y in 0..h {
+        for x in 0..w {
+            let i = y * w + x;
+            if fg[i] != 0 {
+                up[i] = if y > 0 { up[i - w] + 1 } else { 1 };
+            }
+        }
+    }
+    let mut vrun = vec![0u16; w * h];
+    for y in (0..h).rev() {
+        for x in 0..w {
+            let i = y * w + x;
+            if fg[i] != 0 {
+                // Run length = the up count at the run's last pixel.
+                vrun[i] = if y + 1 < h && fg[i + w] != 0 {
+                    vrun[i + w]
+                } else {
+                    up[i]
+                };
+            }
+        }
+    }
+    let sat = lines.white_sat_max.clamp(0.0, 1.0);
+    for y in 0..h {
+        for x in 0..w {
+            let i = y * w + x;
+            if fg[i] == 0 {
+                continue;
+            }
+            let (mn, mx) = (wi.min_c[i], wi.max_c[i]);
+            let white = mx >= lines.white_min && (mx - mn) as f32 <= sat * mx as f32;
+            if !white {
+                continue;
+            }
+            let t = lines.max_width_px;
+            let thin = (hrun[i] as f32) <= t || (vrun[i] as f32) <= t;
+            let marking = thin || lines.band.is_some_and(|b| b[i] != 0);
+            if marking {
+                fg[i] = 2; // marking: removed below (kept apart so runs above stay valid)
+            }
+        }
+    }
+    fg.iter_mut().for_each(|v| *v = (*v == 1) as u8);
+    fg
+}
+
+/// The working pixels within `tolerance_px` (plus half the projected line width) of a pitch
+/// marking projected with `cam` (input pixels divided by `scale`).
+pub(crate) fn marking_band(
+    cam: &crate::geom::Camera,
+    width: usize,
+    height: usize,
+    scale: f64,
+    line_width_px: &dyn Fn(f64, f64) -> f64,
+    tolerance_px: f64,
+) -> Vec<u8> {
+    let mut band = vec![0u8; width * height];
+    let (w, h) = (width as f64, height as f64);
+    for class in crate::pitch::PitchClass::ALL {
+        let pts: Vec<Option<(f64, f64)>> = class
+            .sample(0.3)
+            .into_iter()
+            .map(|p| {
+                cam.project_in_view(p)
+                    .map(|q| (q.x_px / scale, q.y_px / scale))
+                    .filter(|q| q.0 > -w && q.1 > -h && q.0 < 2.0 * w && q.1 < 2.0 * h)
+            })
+            .collect();
+        for pair in pts.windows(2) {
+            let (Some(a), Some(b)) = (pair[0], pair[1]) else {
+                continue;
+            };
+            let len = ((b.0 - a.0).powi(2) + (b.1 - a.1).powi(2)).sqrt();
+            let steps = len.ceil().max(1.0) as usize;
+            for k in 0..=steps {
+                let t = k as f64 / steps as f64;
+                let (x, y) = (a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1));
+                if x < -8.0 || y < -8.0 || x > w + 8.0 || y > h + 8.0 {
+                    continue;
+                }
+                let r = 0.5 * line_width_px(x, y) + tolerance_px;
+                let (x0, x1) = ((x - r).floor().max(0.0), (x + r).ceil().min(w - 1.0));
+                let (y0, y1) = ((y - r).floor().max(0.0), (y + r).ceil().min(h - 1.0));
+                if x0 > x1 || y0 > y1 {
+                    continue;
+                }
+                for yy in y0 as usize..=y1 as usize {
+                    band[yy * width + x0 as usize..=yy * width + x1 as usize].fill(1);
+                }
+            }
+        }
+    }
+    band
+}
+
+/// 8-connected components of `fg` with at least `min_pixels` pixels (smaller ones are cleared).
+pub(crate) fn components(fg: &[u8], width: usize, height: usize, min_pixels: usize) -> Labels {
+    let mut label = vec![0u32; width * height];
+    let mut blobs = Vec::new();
+    let mut stack = Vec::new();
+    let mut members = Vec::new();
+    for start in 0..width * height {
+        if fg[start] == 0 || label[start] != 0 {
+            continue;
+        }
+        let id = blobs.len() as u32 + 1;
+        label[start] = id;
+        stack.push(start);
+        members.clear();
+        let (mut x0, mut y0, mut x1, mut y1) = (usize::MAX, usize::MAX, 0, 0);
+        while let Some(k) = stack.pop() {
+            members.push(k);
+            let (x, y) = (k % width, k / width);
+            x0 = x0.min(x);
+            y0 = y0.min(y);
+            x1 = x1.max(x + 1);
+            y1 = y1.max(y + 1);
+            for dy in -1i64..=1 {
+                for dx in -1i64..=1 {
+                    let (nx, ny) = (x as i64 + dx, y as i64 + dy);
+                    if nx < 0 || ny < 0 || nx >= width as i64 || ny >= height as i64 {
+                        continue;
+                    }
+                    let n = ny as usize * width + nx as usize;
+                    if fg[n] != 0 && label[n] == 0 {
+                        label[n] = id;
+                        stack.push(n);
+                    }
+                }
+            }
+        }
+        if members.len() < min_pixels {
+            for &k in &members {
+                label[k] = u32::MAX; // visited, not a blob
+            }
+            continue;
+        }
+        blobs.push(Blob {
+            label: id,
+            x0,
+            y0,
+            x1,
+            y1,
+            pixels: members.len(),
+        });
+    }
+    label.iter_mut().for_each(|l| {
+        if *l == u32::MAX {
+            *l = 0
+        }
+    });
+    Labels {
+        width,
+        height,
+        label,
+        blobs,
+    }
+}
+
+impl Labels {
+    /// Pixels of blob `label` per column of [x0, x1) within rows [y0, y1).
+    pub fn column_counts(
+        &self,
+        label: u32,
+        x0: usize,
+        x1: usize,
+        y0: usize,
+        y1: usize,
+    ) -> Vec<u32> {
+        let mut c = vec![0u32; x1.saturating_sub(x0)];
+        for y in y0..y1 {
+            let row = &self.label[y * self.width..][x0..x1];
+            for (k, &l) in row.iter().enumerate() {
+                c[k] += (l == label) as u32;
+            }
+        }
+        c
+    }
+
+    /// Tight box of blob `label` within [x0, x1) x [y0, y1), or None if it has no pixel there.
+    pub fn tight(
+        &self,
+        label: u32,
+        x0: usize,
+        x1: usize,
+        y0: usize,
+        y1: usize,
+    ) -> Option<(usize, usize, usize, usize, usize)> {
+        let (mut bx0, mut by0, mut bx1, mut by1, mut n) = (usize::MAX, usize::MAX, 0, 0, 0);
+        for y in y0..y1 {
+            let row = &self.label[y * self.width..][x0..x1];
+            for (k, &l) in row.iter().enumerate() {
+                if l == label {
+                    let x = x0 + k;
+                    bx0 = bx0.min(x);
+                    bx1 = bx1.max(x + 1);
+                    by0 = by0.min(y);
+                    by1 = by1.max(y + 1);
+                    n += 1;
+                }
+            }
+        }
+        (n > 0).then_some((bx0, by0, bx1, by1, n))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn components_are_eight_connected_and_small_ones_dropped() {
+        let (w, h) = (8, 5);
+        let mut fg = vec![0u8; w * h];
+        for &(x, y) in &[(1, 1), (2, 2), (3, 3), (6, 0)] {
+            fg[y * w + x] = 1;
+        }
+        let l = components(&fg, w, h, 2);
+        assert_eq!(l.blobs.len(), 1);
+        let b = l.blobs[0];
+        assert_eq!((b.x0, b.y0, b.x1, b.y1, b.pixels), (1, 1, 4, 4, 3));
+        assert_eq!(l.label[6], 0, "the single pixel is cleared");
+        assert_eq!(l.column_counts(b.label, 0, 4, 0, 5), vec![0, 1, 1, 1]);
+        assert_eq!(l.tight(b.label, 2, 4, 0, 5), Some((2, 2, 4, 4, 2)));
+    }
+}

@@ -1,0 +1,619 @@
+//! Athlete detection, classical: non-grass blobs inside the field, sized by the camera.
+//!
+//! Per frame: the working image (box-downscaled to about 960 px wide) and the field mask of the
+//! field stage; foreground = not grass, inside the field, white markings removed
+//! ([`blobs`]); 8-connected components; pieces of one person stacked in a column joined;
+//! blobs wider than one person split at the valleys of their column profile, blobs taller than
+//! one person split into a near and a far person; each part refined to a tight box on the full
+//! image; parts scored by how well their height agrees with the expected person height at their
+//! feet ([`prior`]), their fill, and HOG-style shape evidence ([`shape`]), and the ones that are
+//! too small (the ball, line pieces), too flat (logos, worn patches) or too big rejected.
+//! Without a camera the expected height is regressed from the blobs themselves.
+
+mod blobs;
+pub mod prior;
+pub mod shape;
+
+use image::RgbImage;
+
+use crate::field::mask::{field_mask, WorkImage};
+use crate::field::{FieldParams, GrassModel};
+use crate::geom::{Camera, ImageBox, PitchPoint};
+
+pub use prior::HeightPrior;
+pub use shape::APPEARANCE_BINS;
+
+/// Detector settings, tuned on synthetic broadcast clips (see the README).
+#[derive(Debug, Clone, PartialEq)]
+pub struct DetectParams {
+    /// Height of a standing athlete's box, metres; default 1.85 (the box spans head to feet,
+    /// plus raised arms and the running stride).
+    pub person_height_m: f64,
+    /// Width of a pitch line, metres; default 0.12.
+    pub line_width_m: f64,
+    /// Half-width added to a projected marking's half-width for the band where whitish pixels
+    /// are markings, working pixels; default 2.
+    pub marking_tolerance_px: f64,
+    /// Field mask rows added above the grass edge, working pixels; default 0 (more lets the
+    /// heads of far players in front of the boards in, but glues the boards to them).
+    pub field_top_margin_px: u32,
+    /// Pieces of one person (a head cut at the neck) are joined across gaps up to this share
+    /// of the expected height; default 0.08.
+    pub join_gap_ratio: f64,
+    /// Components smaller than this are dropped, working pixels; default 4.
+    pub min_blob_pixels: usize,
+    /// Parts lower than this share of the expected height are rejected (the ball, line bits);
+    /// default 0.4 (0.25 for parts cut by the image border).
+    pub min_height_ratio: f64,
+    /// Parts taller than this multiple of the expected height are rejected; default 2.4.
+    pub max_height_ratio: f64,
+    /// A blob wider than this share of the expected height is split at a clear valley of its
+    /// column profile (one athlete's box is 0.25-0.5 of its height); default 0.5.
+    pub split_width_ratio: f64,
+    /// ... and wider than this share is split at its lowest column even without a valley;
+    /// default 0.7.
+    pub split_force_ratio: f64,
+    /// A blob taller than this multiple of the expected height is split in two (one athlete's box is
+    /// at most about 1.1 of it); default 1.15.
+    pub split_height_ratio: f64,
+    /// The athlete detector's grass is the clip's grass model widened: hue tolerance plus this,
+    /// degrees; default 14 (the marking model is kept narrow for line contrast, but grass
+    /// pixels left as foreground stick to athletes as false limbs).
+    pub grass_extra_hue_deg: f32,
+    /// ... saturation minimum times this; default 0.7.
+    pub grass_sat_share: f32,
+    /// ... value minimum times this (cast shadows); default 0.6.
+    pub grass_val_share: f32,
+    /// Detections below this score are not reported; default 0.25.
+    pub min_score: f64,
+    /// Without a prior, parts lower than this are rejected, input pixels; default 10.
+    pub min_height_px: f64,
+    /// Two detections overlapping by more than this IoU: the weaker is dropped; default 0.6.
+    pub nms_iou: f64,
+}
+
+impl Default for DetectParams {
+    fn default() -> Self {
+        DetectParams {
+            person_height_m: 1.85,
+            line_width_m: 0.12,
+            marking_tolerance_px: 2.0,
+            field_top_margin_px: 0,
+            join_gap_ratio: 0.08,
+            min_blob_pixels: 4,
+            min_height_ratio: 0.4,
+            max_height_ratio: 2.4,
+            split_width_ratio: 0.5,
+            split_force_ratio: 0.7,
+            split_height_ratio: 1.15,
+            grass_extra_hue_deg: 14.0,
+            grass_sat_share: 0.7,
+            grass_val_share: 0.6,
+            min_score: 0.25,
+            min_height_px: 10.0,
+            nms_iou: 0.6,
+        }
+    }
+}
+
+/// One detected athlete.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AthleteDetection {
+    /// Tight box, input-image pixels.
+    pub image_box: ImageBox,
+    /// Confidence in [0, 1].
+    pub score: f64,
+    /// Bottom-middle of the box on the pitch, metres (when the frame has a camera).
+    pub pitch: Option<PitchPoint>,
+    /// Torso colour histogram ([`APPEARANCE_BINS`] bins, L1-normalised), when it has pixels.
+    pub appearance: Option<Vec<f32>>,
+    /// Expected person height at the feet, pixels (when known).
+    pub expected_height_px: Option<f64>,
+}
+
+/// What the detector keeps across the frames of a clip.
+pub struct ClipDetector {
+    grass: GrassModel,
+    lut: Vec<bool>,
+    field: FieldParams,
+    params: DetectParams,
+}
+
+/// A part of a blob: working-pixel box and the blob's label.
+#[derive(Debug, Clone, Copy)]
+struct Part {
+    label: u32,
+    x0: usize,
+    y0: usize,
+    x1: usize,
+    y1: usize,
+}
+
+impl ClipDetector {
+    pub fn new(grass: GrassModel, params: DetectParams) -> Self {
+        let wide = GrassModel::new(
+            grass.hue_deg,
+            grass.hue_tol_deg + params.grass_extra_hue_deg,
+            grass.sat_min * params.grass_sat_share,
+            grass.val_min * params.grass_val_share,
+            grass.val_max,
+        );
+        let lut = wide.lookup_table();
+        ClipDetector {
+            grass,
+            lut,
+            field: FieldParams::default(),
+            params,
+        }
+    }
+
+    pub fn params(&self) -> &DetectParams {
+        &self.params
+    }
+
+    /// The athletes of one frame. `camera` (for this image's pixels) gives the size prior and
+    /// the pitch positions; without it the prior comes from the blobs.
+    pub fn detect(&self, img: &RgbImage, camera: Option<&Camera>) -> Vec<AthleteDetection> {
+        let p = &self.params;
+        let (width, height) = (img.width(), img.height());
+        if width < 8 || height < 8 {
+            return Vec::new();
+        }
+        let wi = WorkImage::new(img, &self.lut, self.field.work_width_px);
+        if wi.width < 4 || wi.height < 4 {
+            return Vec::new();
+        }
+        let fp = &self.field;
+        let blocks = (wi.width / fp.block_px.max(1)) * (wi.height / fp.block_px.max(1));
+        let min_blocks = (fp.min_field_share * blocks as f32).ceil() as usize;
+        let Some(fm) = field_mask(&wi, fp.block_px, fp.block_grass_share, min_blocks) else {
+            return Vec::new();
+        };
+        let s = wi.scale as f64;
+        let camera_prior =
+            camera.map(|c| HeightPrior::from_camera(c, width, height, p.person_height_m));
+        // Markings: whitish pixels near the projected lines (with a camera), else thin runs.
+        let line_share = p.line_width_m / p.person_height_m;
+        let band = match (camera, &camera_prior) {
+            (Some(cam), Some(pr)) => {
+                let line_width = |x: f64, y: f64| {
+                    pr.height_px(x * s, y * s)
+                        .map_or(1.0, |h| (h / s) * line_share)
+                        .min(12.0)
+                };
+                Some(blobs::marking_band(
+                    cam,
+                    wi.width,
+                    wi.height,
+                    s,
+                    &line_width,
+                    p.marking_tolerance_px,
+                ))
+            }
+            _ => None,
+        };
+        let white_min = grass_brightness(&wi).saturating_add(20);
+        let fg = blobs::foreground(
+            &wi,
+            &fm,
+            p.field_top_margin_px,
+            &blobs::LineTest {
+                band: band.as_deref(),
+                max_width_px: if band.is_some() { 1.0 } else { 2.0 },
+                white_min,
+                white_sat_max: 0.4,
+            },
+        );
+        let labels = blobs::components(&fg, wi.width, wi.height, p.min_blob_pixels);
+        let prior = match camera_prior {
+            Some(pr) => pr,
+            None => blob_prior(&labels, s),
+        };
+        // Expected height in work pixels at a work-pixel foot position.
+        let expect = |x: f64, y_bottom: f64| prior.height_px(x * s, y_bottom * s).map(|h| h / s);
+        let mut labels = labels;
+        let joined = join_pieces(&mut labels, &expect, p.join_gap_ratio);
+        let mut parts = Vec::new();
+        for g in &joined {
+            split(&labels, *g, &expect, p, &mut parts, 0);
+        }
+        let is_grass = |px: [u8; 3]| self.lut[lut_index(px)];
+        let mut out: Vec<AthleteDetection> = parts
+            .iter()
+            .filter_map(|part| self.finish(img, &labels, wi.scale, part, &prior, camera, &is_grass))
+            .collect();
+        nms(&mut out, p.nms_iou);
+        out
+    }
+
+    /// Refines a part to a tight box on the full image, scores it, and adds pitch position and
+    /// appearance; `None` when it is rejected.
+    #[allow(clippy::too_many_arguments)]
+    fn finish(
+        &self,
+        img: &RgbImage,
+        labels: &blobs::Labels,
+        scale: usize,
+        part: &Part,
+        prior: &HeightPrior,
+        camera: Option<&Camera>,
+        is_grass: &dyn Fn([u8; 3]) -> bool,
+    ) -> Option<AthleteDetection> {
+        let p = &self.params;
+        let (w, h) = (img.width() as usize, img.height() as usize);
+        let (lw, lh) = (labels.width, labels.height);
+        // Full-resolution window: the part's cells, one cell wider on every side.
+        let wx0 = part.x0.saturating_sub(1) * scale;
+        let wy0 = part.y0.saturating_sub(1) * scale;
+        let wx1 = ((part.x1 + 1).min(lw) * scale).min(w);
+        let wy1 = ((part.y1 + 1).min(lh) * scale).min(h);
+        let raw = img.as_raw();
+        let (mut bx0, mut by0, mut bx1, mut by1, mut n) = (usize::MAX, usize::MAX, 0, 0, 0usize);
+        for y in wy0..wy1 {
+            let cy = (y / scale).clamp(part.y0, part.y1 - 1);
+            for x in wx0..wx1 {
+                let cx = (x / scale).clamp(part.x0, part.x1 - 1);
+                if labels.label[cy * lw + cx] != part.label {
+                    continue;
+                }
+                let i = 3 * (y * w + x);
+                if is_grass([raw[i], raw[i + 1], raw[i + 2]]) {
+                    continue;
+                }
+                bx0 = bx0.min(x);
+                bx1 = bx1.max(x + 1);
+                by0 = by0.min(y);
+                by1 = by1.max(y + 1);
+                n += 1;
+            }
+        }
+        if n == 0 {
+            return None;
+        }
+        let (bw, bh) = ((bx1 - bx0) as f64, (by1 - by0) as f64);
+        let foot_u = 0.5 * (bx0 + bx1) as f64;
+        let foot_v = by1 as f64;
+        let expected = prior.height_px(foot_u, foot_v);
+        let cut = bx0 == 0 || by0 == 0 || bx1 >= w || by1 >= h;
+        let s_height = match expected {
+            Some(e) => {
+                let r = bh / e;
+                let min_r = if cut {
+                    0.6 * p.min_height_ratio
+                } else {
+                    p.min_height_ratio
+                };
+                if r < min_r || r > p.max_height_ratio {
+                    return None;
+                }
+                let l = r.ln();
+                // Within about 25% of the expected height scores near 1.
+                (-(l * l) / (2.0 * 0.3 * 0.3)).exp().max(0.05)
+            }
+            None => {
+                if bh < p.min_height_px {
+                    return None;
+                }
+                0.7
+            }
+        };
+        let aspect = bw / bh;
+        if !(0.1..=1.3).contains(&aspect) && !cut {
+            return None;
+        }
+        let s_aspect = if aspect > 0.95 {
+            ((1.3 - aspect) / 0.35).clamp(0.0, 1.0)
+        } else if aspect < 0.18 {
+            ((aspect - 0.1) / 0.08).clamp(0.0, 1.0)
+        } else {
+            1.0
+        };
+        let fill = n as f64 / (bw * bh);
+        let s_fill = ((fill - 0.12) / 0.15).clamp(0.0, 1.0);
+        let shares = shape::orientation_shares(img, bx0 as u32, by0 as u32, bx1 as u32, by1 as u32);
+        let s_shape = shape::shape_score(&shares);
+        let score = s_height * (0.35 + 0.65 * s_shape) * s_fill * s_aspect;
+        if score < p.min_score {
+            return None;
+        }
+        let image_box = ImageBox::new(bx0 as f64, by0 as f64, bw, bh);
+        let pitch = camera
+            .and_then(|c| c.pixel_to_ground(foot_u, foot_v))
+            .map(|(x, y)| PitchPoint::new(x, y));
+        let appearance = shape::torso_histogram(
+            img,
+            (bx0 as u32, by0 as u32, bx1 as u32, by1 as u32),
+            is_grass,
+        );
+        Some(AthleteDetection {
+            image_box,
+            score: score.clamp(0.0, 1.0),
+            pitch,
+            appearance,
+            expected_height_px: expected,
+        })
+    }
+
+    /// The grass model the detector uses.
+    pub fn grass(&self) -> &GrassModel {
+        &self.grass
+    }
+}
+
+fn lut_index(p: [u8; 3]) -> usize {
+    ((p[0] >> 3) as usize) << 10 | ((p[1] >> 3) as usize) << 5 | (p[2] >> 3) as usize
+}
+
+/// Median brightness (max channel) of the grass pixels of a working image (sampled).
+fn grass_brightness(wi: &WorkImage) -> u8 {
+    let mut hist = [0u32; 256];
+    let mut n = 0u32;
+    for i in (0..wi.grass.len()).step_by(7) {
+        if wi.grass[i] != 0 {
+            hist[wi.max_c[i] as usize] += 1;
+            n += 1;
+        }
+    }
+    let mut acc = 0;
+    for (v, c) in hist.iter().enumerate() {
+        acc += c;
+        if 2 * acc >= n && n > 0 {
+            return v as u8;
+        }
+    }
+    128
+}
+
+/// Height prior from the blobs that look like one upright person.
+fn blob_prior(labels: &blobs::Labels, scale: f64) -> HeightPrior {
+    let samples: Vec<(f64, f64)> = labels
+        .blobs
+        .iter()
+        .filter(|b| {
+            let (w, h) = (b.width() as f64, b.height() as f64);
+            h >= 6.0 && (0.22..=0.7).contains(&(w / h)) && b.pixels as f64 >= 0.25 * w * h
+        })
+        .map(|b| (b.y1 as f64 * scale, b.height() as f64 * scale))
+        .collect();
+    HeightPrior::from_samples(&samples, 5)
+}
+
+/// Joins pieces of one person into one blob (relabelling the image): a blob whose columns
+/// overlap another's by half the narrower, one above the other with a gap of at most
+/// `max_gap` of the expected height, and together no bigger than one person (a head cut from
+/// its body at the neck, legs cut at green shorts). Returns one part per blob left, in
+/// reading order.
+fn join_pieces(
+    labels: &mut blobs::Labels,
+    expect: &dyn Fn(f64, f64) -> Option<f64>,
+    max_gap: f64,
+) -> Vec<Part> {
+    let mut parts: Vec<Option<Part>> = labels
+        .blobs
+        .iter()
+        .map(|b| {
+            Some(Part {
+                label: b.label,
+                x0: b.x0,
+                y0: b.y0,
+                x1: b.x1,
+                y1: b.y1,
+            })
+        })
+        .collect();
+    let n = parts.len();
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_by_key(|&i| std::cmp::Reverse(labels.blobs[i].pixels));
+    for &i in &order {
+        let Some(a) = parts[i] else { continue };
+        let cx = 0.5 * (a.x0 + a.x1) as f64;
+        let Some(e) = expect(cx, a.y1 as f64) else {
+            continue;
+        };
+        let mut grown = a;
+        for j in 0..n {
+            if j == i {
+                continue;
+            }
+            let Some(b) = parts[j] else { continue };
+            if labels.blobs[j].pixels > labels.blobs[i].pixels {
+                continue;
+            }
+            let overlap = grown.x1.min(b.x1) as f64 - grown.x0.max(b.x0) as f64;
+            let narrower = (grown.x1 - grown.x0).min(b.x1 - b.x0) as f64;
+            if overlap < 0.5 * narrower {
+                continue;
+            }
+            let gap = (b.y0 as f64 - grown.y1 as f64).max(grown.y0 as f64 - b.y1 as f64);
+            if gap > (max_gap * e).max(1.0) {
+                continue;
+            }
+            let (x0, y0) = (grown.x0.min(b.x0), grown.y0.min(b.y0));
+            let (x1, y1) = (grown.x1.max(b.x1), grown.y1.max(b.y1));
+            let eh = expect(0.5 * (x0 + x1) as f64, y1 as f64).unwrap_or(e);
+            if (y1 - y0) as f64 > 1.2 * eh || (x1 - x0) as f64 > 0.7 * eh {
+                continue;
+            }
+            // Relabel b into a.
+            for y in b.y0..b.y1 {
+                for l in &mut labels.label[y * labels.width + b.x0..y * labels.width + b.x1] {
+                    if *l == b.label {
+                        *l = grown.label;
+                    }
+                }
+            }
+            grown = Part {
+                label: grown.label,
+                x0,
+                y0,
+                x1,
+                y1,
+            };
+            parts[j] = None;
+        }
+        parts[i] = Some(grown);
+    }
+    let mut out: Vec<Part> = parts.into_iter().flatten().collect();
+    out.sort_by_key(|p| (p.x0, p.y0));
+    out
+}
+
+/// Splits a blob part into single people (recursively, at most 4 levels).
+fn split(
+    labels: &blobs::Labels,
+    part: Part,
+    expect: &dyn Fn(f64, f64) -> Option<f64>,
+    p: &DetectParams,
+    out: &mut Vec<Part>,
+    depth: usize,
+) {
+    let (w, h) = ((part.x1 - part.x0) as f64, (part.y1 - part.y0) as f64);
+    let cx = 0.5 * (part.x0 + part.x1) as f64;
+    let Some(e) = expect(cx, part.y1 as f64) else {
+        out.push(part);
+        return;
+    };
+    if depth >= 4 || w < 4.0 {
+        out.push(part);
+        return;
+    }
+    if w > p.split_width_ratio * e {
+        let counts = labels.column_counts(part.label, part.x0, part.x1, part.y0, part.y1);
+        if let Some(cut) = best_cut(&counts, e, w > p.split_force_ratio * e) {
+            for (a, b) in [(part.x0, part.x0 + cut), (part.x0 + cut, part.x1)] {
+                if let Some((x0, y0, x1, y1, _)) = labels.tight(part.label, a, b, part.y0, part.y1)
+                {
+                    split(
+                        labels,
+                        Part {
+                            label: part.label,
+                            x0,
+                            y0,
+                            x1,
+                            y1,
+                        },
+                        expect,
+                        p,
+                        out,
+                        depth + 1,
+                    );
+                }
+            }
+            return;
+        }
+    }
+    if h > p.split_height_ratio * e {
+        // A near person (feet at the bottom) and a far one (head at the top).
+        let near_top = part.y1 as f64 - e;
+        let mut far_bottom = part.y0 as f64 + e;
+        for _ in 0..3 {
+            if let Some(ef) = expect(cx, far_bottom) {
+                far_bottom = part.y0 as f64 + ef;
+            }
+        }
+        let near_top = (near_top.max(part.y0 as f64) as usize).min(part.y1 - 1);
+        let far_bottom = (far_bottom.ceil() as usize).clamp(part.y0 + 1, part.y1);
+        let near = labels.tight(part.label, part.x0, part.x1, near_top, part.y1);
+        let far = labels.tight(part.label, part.x0, part.x1, part.y0, far_bottom);
+        for (x0, y0, x1, y1, _) in near.into_iter().chain(far) {
+            out.push(Part {
+                label: part.label,
+                x0,
+                y0,
+                x1,
+                y1,
+            });
+        }
+        return;
+    }
+    out.push(part);
+}
+
+/// Column at which to cut a merged blob: the deepest valley of the smoothed column profile
+/// with at least a third of a person's width on each side; `force` takes the lowest column
+/// of the middle when no valley is deep enough.
+fn best_cut(counts: &[u32], expected_h: f64, force: bool) -> Option<usize> {
+    let n = counts.len();
+    let margin = ((0.2 * expected_h).round() as usize).max(2);
+    if n < 2 * margin + 1 {
+        return None;
+    }
+    let sm: Vec<f64> = (0..n)
+        .map(|i| {
+            let a = i.saturating_sub(1);
+            let b = (i + 2).min(n);
+            counts[a..b].iter().map(|&c| c as f64).sum::<f64>() / (b - a) as f64
+        })
+        .collect();
+    let mut prefix_max = vec![0f64; n];
+    let mut suffix_max = vec![0f64; n];
+    for i in 0..n {
+        prefix_max[i] = if i == 0 {
+            sm[0]
+        } else {
+            prefix_max[i - 1].max(sm[i])
+        };
+    }
+    for i in (0..n).rev() {
+        suffix_max[i] = if i + 1 == n {
+            sm[i]
+        } else {
+            suffix_max[i + 1].max(sm[i])
+        };
+    }
+    let mut best: Option<(f64, usize)> = None;
+    for c in margin..n - margin {
+        let side = prefix_max[c].min(suffix_max[c]);
+        if side <= 0.0 {
+            continue;
+        }
+        let depth = sm[c] / side;
+        if best.is_none_or(|(d, _)| depth < d) {
+            best = Some((depth, c));
+        }
+    }
+    match best {
+        Some((d, c)) if d < 0.55 || force => Some(c),
+        _ => None,
+    }
+}
+
+/// Non-maximum suppression by score.
+fn nms(dets: &mut Vec<AthleteDetection>, iou: f64) {
+    dets.sort_by(|a, b| b.score.total_cmp(&a.score));
+    let mut kept: Vec<AthleteDetection> = Vec::with_capacity(dets.len());
+    for d in dets.drain(..) {
+        if kept.iter().all(|k| k.image_box.iou(&d.image_box) <= iou) {
+            kept.push(d);
+        }
+    }
+    kept.sort_by(|a, b| {
+        (a.image_box.x_px, a.image_box.y_px)
+            .partial_cmp(&(b.image_box.x_px, b.image_box.y_px))
+            .unwrap_or(std::cmp::Ordering::Equal)
+    });
+    *dets = kept;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cut_falls_in_the_valley_between_two_people() {
+        let mut c = vec![0u32; 30];
+        for (i, v) in c.iter_mut().enumerate() {
+            *v = if (4..12).contains(&i) || (17..26).contains(&i) {
+                20
+            } else {
+                1
+            };
+        }
+        let cut = best_cut(&c, 24.0, false).unwrap();
+        assert!((12..=16).contains(&cut), "{cut}");
+        // A flat profile has no valley unless forced.
+        let flat = vec![10u32; 30];
+        assert_eq!(best_cut(&flat, 24.0, false), None);
+        assert!(best_cut(&flat, 24.0, true).is_some());
+    }
+}

@@ -17,3 +17,4 @@ pub mod render;
 pub mod rng;
 pub mod state;
 pub mod synth;
+pub mod track;

@@ -293,3 +293,78 @@ fn relabel(mut tracklets: Vec<Tracklet>) -> Vec<Tracklet> {
     }
     tracklets
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn arb_clip() -> impl Strategy<Value = Vec<FrameDetections>> {
+        let det = (
+            0.0..400.0f64,
+            0.0..300.0f64,
+            5.0..40.0f64,
+            0.0..1.0f64,
+            proptest::option::of((-10.0..10.0f64, -10.0..10.0f64)),
+        )
+            .prop_map(|(x, y, h, score, pitch)| TrackDetection {
+                image_box: ImageBox::new(x, y, 0.4 * h, h),
+                score,
+                pitch_m: pitch.map(|(a, b)| [a, b]),
+                appearance: None,
+            });
+        let frame = (
+            proptest::collection::vec(det, 0..6),
+            proptest::bool::ANY,
+            1u32..3,
+        );
+        proptest::collection::vec(frame, 1..40).prop_map(|fs| {
+            let mut n = 0;
+            fs.into_iter()
+                .map(|(detections, calibrated, step)| {
+                    n += step;
+                    FrameDetections {
+                        frame: n,
+                        detections,
+                        pitch_to_image: calibrated.then_some([
+                            [20.0, 0.0, 200.0],
+                            [0.0, 15.0, 150.0],
+                            [0.0, 0.0, 1.0],
+                        ]),
+                    }
+                })
+                .collect()
+        })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+        #[test]
+        fn tracklets_are_well_formed(frames in arb_clip(), offline in proptest::bool::ANY) {
+            let params = TrackParams {
+                offline_enabled: offline,
+                offline: OfflineParams { min_detections: 2, ..OfflineParams::default() },
+                ..TrackParams::default()
+            };
+            let out = track_clip(&frames, &params);
+            let mut used = std::collections::HashSet::new();
+            for (k, t) in out.iter().enumerate() {
+                prop_assert_eq!(t.id, k as u64 + 1);
+                prop_assert!(!t.points.is_empty());
+                prop_assert!(t.points.windows(2).all(|w| w[0].frame < w[1].frame));
+                for p in &t.points {
+                    prop_assert!(frames.iter().any(|f| f.frame == p.frame));
+                    if let Some(d) = p.detection {
+                        let f = frames.iter().find(|f| f.frame == p.frame).unwrap();
+                        prop_assert!(d < f.detections.len());
+                        prop_assert!(used.insert((p.frame, d)), "detection used twice");
+                    }
+                    let b = p.image_box;
+                    prop_assert!(b.x_px.is_finite() && b.y_px.is_finite());
+                    prop_assert!(b.w_px.is_finite() && b.h_px.is_finite());
+                }
+            }
+            prop_assert_eq!(track_clip(&frames, &params), out);
+        }
+    }
+}

@@ -262,8 +262,8 @@ fn noisy_ground_truth_detections_track_well() {
         online.len(),
         gt_ids.len()
     );
-    // Measured (150 frames, seed 11, detection noise seed 1): HOTA 80.16 (DetA 80.81, AssA
-    // 79.53), online pass alone 70.33, 23 tracklets for 24 ground-truth ids. DetA is bounded by
+    // Measured (150 frames, seed 11, detection noise seed 1): HOTA 82.45 (DetA 83.20, AssA
+    // 81.72), online pass alone 71.54, 23 tracklets for 24 ground-truth ids. DetA is bounded by
     // the box jitter and the misses; the association errors left are short swaps when two
     // athletes of one kit cross.
     assert!(hota >= 75.0, "image HOTA {hota:.2}");

@@ -131,7 +131,7 @@ pub struct OnlineParams {
     /// Exponential moving average momentum of a track's appearance (DeepSORT / BoT-SORT
     /// style). Default 0.9.
     pub appearance_momentum: f64,
-    /// Pitch filter: white-noise acceleration standard deviation, m/s^2. Default 4.0.
+    /// Pitch filter: white-noise acceleration standard deviation, m/s^2. Default 8.0.
     pub pitch_accel_std_mps2: f64,
     /// Pitch measurement standard deviation, metres, before the box-size term. Default 0.2.
     pub pitch_meas_std_m: f64,
@@ -165,7 +165,7 @@ impl Default for OnlineParams {
             pitch_gate_max_m: 8.0,
             min_iou: 0.1,
             appearance_momentum: 0.9,
-            pitch_accel_std_mps2: 4.0,
+            pitch_accel_std_mps2: 8.0,
             pitch_meas_std_m: 0.2,
             pitch_meas_std_box_frac: 0.05,
             image_accel_std_rel: 10.0,
@@ -202,13 +202,14 @@ pub struct OfflineParams {
     /// (in box heights) are dropped (the athlete left the view). Default 0.0.
     pub interp_outside_margin_rel: f64,
     /// Pitch smoothing: half width of the local linear fit window, in frames (0 = off).
-    /// Default 4.
+    /// Default 2 (wider windows lose the body's own wobble, which annotated boxes follow: on
+    /// the synthetic test clip 8 frames cost 3 HOTA points).
     pub smooth_half_window: u32,
     /// Pitch smoothing: largest speed between consecutive frames after smoothing, m/s.
     /// Default 12.
     pub smooth_max_speed_mps: f64,
-    /// Move each box (keeping its size) so that its bottom-middle is the projection of the
-    /// smoothed pitch point, where the frame is calibrated. Default true.
+    /// Move each box (keeping its size) by the image displacement of its pitch smoothing
+    /// correction, where the frame is calibrated. Default true.
     pub snap_boxes_to_pitch: bool,
     /// Tracklets with fewer detected (not interpolated) points are dropped. Default 8.
     pub min_detections: usize,
@@ -228,7 +229,7 @@ impl Default for OfflineParams {
             link_cost_max: 1.5,
             interp_max_gap_frames: 50,
             interp_outside_margin_rel: 0.0,
-            smooth_half_window: 4,
+            smooth_half_window: 2,
             smooth_max_speed_mps: 12.0,
             snap_boxes_to_pitch: true,
             min_detections: 8,

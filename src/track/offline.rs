@@ -355,8 +355,9 @@ fn inside_frame(b: &ImageBox, params: &TrackParams) -> bool {
 
 /// Smooths the pitch positions with a local linear fit over `smooth_half_window` frames
 /// either side (Savitzky-Golay of order 1 on irregular samples), clamps the speed between
-/// consecutive points, and, where calibrated and `snap_boxes_to_pitch`, moves each box so
-/// that its bottom-middle is the projection of its smoothed pitch point.
+/// consecutive points, and, where calibrated and `snap_boxes_to_pitch`, moves each box by the
+/// image displacement (through the frame's homography) of its pitch correction, so that the
+/// box follows the smoothed point.
 pub fn smooth(mut t: Tracklet, cams: &FrameCameras, params: &TrackParams) -> Tracklet {
     let o = &params.offline;
     let w = o.smooth_half_window;
@@ -396,12 +397,18 @@ pub fn smooth(mut t: Tracklet, cams: &FrameCameras, params: &TrackParams) -> Tra
     }
     for (n, &k) in idx.iter().enumerate() {
         let p = &mut t.points[k];
-        p.pitch_m = Some(smoothed[n]);
         if o.snap_boxes_to_pitch {
-            if let Some(bottom) = cams.of_frame(p.frame).and_then(|h| project(h, smoothed[n])) {
-                p.image_box = box_at_bottom(bottom, p.image_box.w_px, p.image_box.h_px);
+            // Shift by the image displacement of the pitch correction, so that a detector
+            // whose pitch positions come through a lens model the homography lacks keeps its
+            // boxes where they were up to the correction.
+            if let Some(h) = cams.of_frame(p.frame) {
+                if let (Some(a), Some(b)) = (project(h, raw[n]), project(h, smoothed[n])) {
+                    p.image_box.x_px += b.x_px - a.x_px;
+                    p.image_box.y_px += b.y_px - a.y_px;
+                }
             }
         }
+        p.pitch_m = Some(smoothed[n]);
     }
     t
 }
@@ -534,7 +541,8 @@ mod tests {
     fn smoothing_keeps_a_straight_line_and_removes_a_spike() {
         let frames = clip(30);
         let cams = FrameCameras::new(&frames);
-        let params = TrackParams::default();
+        let mut params = TrackParams::default();
+        params.offline.smooth_half_window = 4;
         let mut pts: Vec<TrackletPoint> = (1..=30).map(|f| pt(f, 0.1 * f as f64, 0)).collect();
         let straight = smooth(
             Tracklet {
@@ -551,9 +559,10 @@ mod tests {
         let s = smooth(Tracklet { id: 1, points: pts }, &cams, &params);
         let x = s.points[15].pitch_m.unwrap()[0];
         assert!((x - 1.6).abs() < 0.5, "{x}");
-        // The box follows the smoothed point.
+        // The box (left where it was when the pitch point jumped) moves by the image
+        // displacement of the correction.
         let bm = s.points[15].image_box.bottom_middle();
-        assert!((bm.x_px - (960.0 + 20.0 * x)).abs() < 1e-9);
+        assert!((bm.x_px - (960.0 + 20.0 * 1.6 + 20.0 * (x - 4.6))).abs() < 1e-9);
     }
 
     #[test]

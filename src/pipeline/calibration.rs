@@ -74,6 +74,14 @@ fn to_display_aspect(img: image::RgbImage, aspect: Option<f64>) -> image::RgbIma
     )
 }
 
+/// A calibrated clip: its frames and the grass model fitted on it (None for independent
+/// frames, which each have their own, or a clip without grass).
+#[derive(Debug, Clone)]
+pub struct CalibratedClip {
+    pub frames: Vec<CalibratedFrame>,
+    pub grass: Option<GrassModel>,
+}
+
 /// Calibrates the frames of one clip (in order). `progress(n)` is called with the number of
 /// frames analysed so far. A frame that cannot be decoded is an error naming it; a clip without
 /// grass gives every frame a rejection.
@@ -83,8 +91,20 @@ pub fn calibrate_files(
     options: FrameOptions,
     progress: &(dyn Fn(u64) + Sync),
 ) -> Result<Vec<CalibratedFrame>, DatasetError> {
+    calibrate_clip_files(frames, p, options, progress).map(|c| c.frames)
+}
+
+/// [`calibrate_files`], also returning the clip's grass model.
+pub fn calibrate_clip_files(
+    frames: &[PathBuf],
+    p: &CalibParams,
+    options: FrameOptions,
+    progress: &(dyn Fn(u64) + Sync),
+) -> Result<CalibratedClip, DatasetError> {
+    let clip =
+        |frames: Vec<CalibratedFrame>, grass: Option<GrassModel>| CalibratedClip { frames, grass };
     if frames.is_empty() {
-        return Ok(Vec::new());
+        return Ok(clip(Vec::new(), None));
     }
     if options.independent {
         let done = std::sync::atomic::AtomicU64::new(0);
@@ -102,7 +122,8 @@ pub fn calibrate_files(
                     source_height: sh,
                 })
             })
-            .collect();
+            .collect::<Result<_, _>>()
+            .map(|f| clip(f, None));
     }
     let picks: Vec<usize> = {
         // Nine frames spread over the clip (fewer for short clips).
@@ -139,7 +160,8 @@ pub fn calibrate_files(
                         source_height: sh,
                     })
                 })
-                .collect();
+                .collect::<Result<_, _>>()
+                .map(|f| clip(f, None));
         }
     };
     drop(refs);
@@ -157,7 +179,7 @@ pub fn calibrate_files(
         })
         .collect::<Result<_, DatasetError>>()?;
     let (evidence, sizes): (Vec<FrameEvidence>, Vec<(u32, u32)>) = evidence.into_iter().unzip();
-    Ok(calibrate_clip(&evidence, p)
+    let frames = calibrate_clip(&evidence, p)
         .into_iter()
         .zip(sizes)
         .map(|(calib, (w, h))| CalibratedFrame {
@@ -165,5 +187,6 @@ pub fn calibrate_files(
             source_width: w,
             source_height: h,
         })
-        .collect())
+        .collect();
+    Ok(clip(frames, Some(grass)))
 }

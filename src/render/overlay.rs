@@ -1,5 +1,5 @@
 //! Overlays: the pitch model projected with a camera and drawn over the frame, marking points,
-//! and a coloured frame border for the status.
+//! a coloured frame border for the status, boxes with text labels (embedded DejaVu Sans Bold).
 
 use image::{Rgb, RgbImage};
 
@@ -107,9 +107,98 @@ pub fn draw_border(img: &mut RgbImage, c: Rgb<u8>) {
     }
 }
 
+/// The outline of a box, `width_px` thick.
+pub fn draw_box(img: &mut RgbImage, b: &crate::geom::ImageBox, width_px: f64, c: Rgb<u8>) {
+    let (x0, y0) = (b.x_px, b.y_px);
+    let (x1, y1) = (b.x_px + b.w_px, b.y_px + b.h_px);
+    for (a, e) in [
+        ([x0, y0], [x1, y0]),
+        ([x1, y0], [x1, y1]),
+        ([x1, y1], [x0, y1]),
+        ([x0, y1], [x0, y0]),
+    ] {
+        draw_line(img, a, e, width_px, c);
+    }
+}
+
+/// `text` with its top-left corner at (x, y), `height_px` tall, in `c` on a dark plate.
+pub fn draw_label(img: &mut RgbImage, text: &str, x: f64, y: f64, height_px: f64, c: Rgb<u8>) {
+    use ab_glyph::{point, Font, FontRef, PxScale, ScaleFont};
+    let Ok(font) = FontRef::try_from_slice(dejavu::sans::bold()) else {
+        return;
+    };
+    let scale = PxScale::from(height_px.max(4.0) as f32);
+    let scaled = font.as_scaled(scale);
+    let width: f32 = text
+        .chars()
+        .map(|ch| scaled.h_advance(font.glyph_id(ch)))
+        .sum();
+    let pad = (0.15 * height_px).ceil() as i64;
+    for py in (y as i64 - pad)..(y as i64 + height_px.ceil() as i64 + pad) {
+        for px in (x as i64 - pad)..(x as i64 + width.ceil() as i64 + pad) {
+            blend(img, px, py, Rgb([15, 15, 15]), 0.6);
+        }
+    }
+    let mut pen = x as f32;
+    let baseline = y as f32 + scaled.ascent();
+    for ch in text.chars() {
+        let id = font.glyph_id(ch);
+        let glyph = id.with_scale_and_position(scale, point(pen, baseline));
+        pen += scaled.h_advance(id);
+        if let Some(outlined) = font.outline_glyph(glyph) {
+            let bb = outlined.px_bounds();
+            outlined.draw(|gx, gy, cov| {
+                blend(
+                    img,
+                    bb.min.x as i64 + gx as i64,
+                    bb.min.y as i64 + gy as i64,
+                    c,
+                    cov.min(1.0),
+                );
+            });
+        }
+    }
+}
+
+/// A distinct colour for an id (golden-ratio hue steps).
+pub fn id_colour(id: u64) -> Rgb<u8> {
+    let h = (id as f64 * 0.618_033_988_749_895).fract() * 6.0;
+    let x = 1.0 - (h % 2.0 - 1.0).abs();
+    let (r, g, b) = match h as u32 {
+        0 => (1.0, x, 0.0),
+        1 => (x, 1.0, 0.0),
+        2 => (0.0, 1.0, x),
+        3 => (0.0, x, 1.0),
+        4 => (x, 0.0, 1.0),
+        _ => (1.0, 0.0, x),
+    };
+    let v = |c: f64| (60.0 + 195.0 * c) as u8;
+    Rgb([v(r), v(g), v(b)])
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn boxes_and_labels_paint_where_asked() {
+        let mut img = RgbImage::new(100, 60);
+        draw_box(
+            &mut img,
+            &crate::geom::ImageBox::new(10.0, 10.0, 30.0, 20.0),
+            1.0,
+            Rgb([255, 0, 0]),
+        );
+        assert_eq!(img.get_pixel(25, 10).0[0], 204);
+        assert_eq!(img.get_pixel(25, 20).0, [0, 0, 0], "inside stays");
+        draw_label(&mut img, "17", 50.0, 30.0, 14.0, Rgb([255, 255, 255]));
+        let lit = (50..80)
+            .flat_map(|x| (30..44).map(move |y| (x, y)))
+            .filter(|&(x, y)| img.get_pixel(x, y).0[0] > 128)
+            .count();
+        assert!(lit > 10, "{lit}");
+        assert_ne!(id_colour(1), id_colour(2));
+    }
 
     #[test]
     fn the_model_is_drawn_where_the_camera_projects_it() {

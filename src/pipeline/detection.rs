@@ -1,0 +1,137 @@
+//! Detection and tracking of a clip given as frame files: frames decoded and searched for
+//! athletes in parallel with the clip's cameras, then the tracker over the clip.
+
+use std::path::PathBuf;
+
+use rayon::prelude::*;
+
+use super::calibration::CalibratedClip;
+use crate::dataset::{read_frame, DatasetError};
+use crate::detect::{AthleteDetection, ClipDetector, DetectParams};
+use crate::field::{GrassModel, GrassParams};
+use crate::geom::{Camera, PitchBox, PitchPoint};
+use crate::state::{Attributes, Role, Track, TrackPoint};
+use crate::track::{track_clip, FrameDetections, TrackDetection, TrackParams};
+
+/// The detections of one frame with the camera they were made with.
+#[derive(Debug, Clone)]
+pub struct DetectedFrame {
+    pub width: u32,
+    pub height: u32,
+    /// The frame's camera for the stored pixels (None: not calibrated).
+    pub camera: Option<Camera>,
+    pub detections: Vec<AthleteDetection>,
+}
+
+/// Detects the athletes of every frame of a calibrated clip. Frames of a clip share its grass
+/// model; independent frames (or a clip without one) fit their own, and a frame without grass
+/// has no detections. `progress(n)` gets the number of frames done.
+pub fn detect_files(
+    frames: &[PathBuf],
+    clip: &CalibratedClip,
+    params: &DetectParams,
+    progress: &(dyn Fn(u64) + Sync),
+) -> Result<Vec<DetectedFrame>, DatasetError> {
+    let shared = clip
+        .grass
+        .clone()
+        .map(|g| ClipDetector::new(g, params.clone()));
+    let done = std::sync::atomic::AtomicU64::new(0);
+    frames
+        .par_iter()
+        .zip(clip.frames.par_iter())
+        .map(|(f, cf)| {
+            let img = read_frame(f)?;
+            let camera = cf.camera();
+            let detections = match &shared {
+                Some(d) => d.detect(&img, camera.as_ref()),
+                None => match GrassModel::fit(&[&img], &GrassParams::default()) {
+                    Ok(g) => ClipDetector::new(g, params.clone()).detect(&img, camera.as_ref()),
+                    Err(_) => Vec::new(),
+                },
+            };
+            progress(done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1);
+            Ok(DetectedFrame {
+                width: img.width(),
+                height: img.height(),
+                camera,
+                detections,
+            })
+        })
+        .collect()
+}
+
+/// The tracker's input for a clip: frame numbers 1, 2, ... in order.
+pub fn tracker_input(frames: &[DetectedFrame]) -> Vec<FrameDetections> {
+    frames
+        .iter()
+        .enumerate()
+        .map(|(i, f)| FrameDetections {
+            frame: i as u32 + 1,
+            detections: f
+                .detections
+                .iter()
+                .map(|d| TrackDetection {
+                    image_box: d.image_box,
+                    score: d.score,
+                    pitch_m: d.pitch.map(|p| [p.x_m, p.y_m]),
+                    appearance: d.appearance.clone(),
+                })
+                .collect(),
+            pitch_to_image: f
+                .camera
+                .as_ref()
+                .and_then(|c| c.ground_homography().ok())
+                .map(|h| h.to_row_major()),
+        })
+        .collect()
+}
+
+/// Tracks the athletes of a detected clip. Every track is a player with no team or number
+/// (identification is a later stage); points of frames without a camera have no pitch box.
+pub fn track_frames(frames: &[DetectedFrame], params: &TrackParams) -> Vec<Track> {
+    let mut p = params.clone();
+    if let Some(f) = frames.first() {
+        p.frame_size_px = [f.width as f64, f.height as f64];
+    }
+    let input = tracker_input(frames);
+    track_clip(&input, &p)
+        .into_iter()
+        .map(|t| Track {
+            track_id: t.id,
+            attributes: Attributes::new(Role::Player, None, None),
+            points: t
+                .points
+                .iter()
+                .map(|pt| {
+                    let cam = frames
+                        .get(pt.frame as usize - 1)
+                        .and_then(|f| f.camera.as_ref());
+                    let b = pt.image_box;
+                    let ground = |u: f64, v: f64| {
+                        cam.and_then(|c| c.pixel_to_ground(u, v))
+                            .map(|(x, y)| PitchPoint::new(x, y))
+                    };
+                    let pitch = cam.and_then(|_| {
+                        let middle = pt
+                            .pitch_m
+                            .map(|p| PitchPoint::new(p[0], p[1]))
+                            .or_else(|| ground(b.x_px + 0.5 * b.w_px, b.y_px + b.h_px))?;
+                        Some(PitchBox {
+                            bottom_left: ground(b.x_px, b.y_px + b.h_px).unwrap_or(middle),
+                            bottom_middle: middle,
+                            bottom_right: ground(b.x_px + b.w_px, b.y_px + b.h_px)
+                                .unwrap_or(middle),
+                        })
+                    });
+                    TrackPoint {
+                        frame: pt.frame,
+                        image_box: Some(b),
+                        pitch,
+                        confidence: Some(pt.score),
+                    }
+                })
+                .collect(),
+        })
+        .collect()
+}

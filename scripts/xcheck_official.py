@@ -8,8 +8,10 @@ Usage: xcheck_official.py GSR_BINARY CASES_DIR [--tolerance 1e-6]
 For every CASES_DIR/case-*/ (written by `gsr gen-eval-cases`), runs the official SoccerNetGS
 dataset + HOTA metric in this process and `gsr eval --json` as a subprocess with the same
 settings, and compares every figure (GS-HOTA, DetA, AssA, LocA, DetRe, DetPr, AssRe, AssPr in
-percent; TP, FN, FP per alpha) per sequence and combined. Exits 1 on any difference above the
-tolerance, or when a case whose predictions copy the ground truth does not score 100.
+percent; TP, FN, FP per alpha) per sequence and combined, and every field of the official CLEAR
+and Identity metrics (threshold 0.5: MOTA, MOTP, IDSW, MT/PT/ML, Frag, IDF1, IDP, IDR, ...),
+plus the percent headline figures `gsr eval` derives from them. Exits 1 on any difference
+above the tolerance, or when a case whose predictions copy the ground truth does not score 100.
 """
 import argparse
 import contextlib
@@ -22,6 +24,17 @@ import tempfile
 
 import numpy as np
 import trackeval
+
+CLEAR_FIELDS = ["MOTA", "MOTP", "MODA", "CLR_Re", "CLR_Pr", "MTR", "PTR", "MLR", "sMOTA", "CLR_F1",
+                "FP_per_frame", "MOTAL", "MOTP_sum", "CLR_TP", "CLR_FN", "CLR_FP", "IDSW", "MT",
+                "PT", "ML", "Frag", "CLR_Frames"]
+IDENTITY_FIELDS = ["IDF1", "IDR", "IDP", "IDTP", "IDFN", "IDFP"]
+# Headline figures of `gsr eval` (percent for ratios) and where they come from.
+HEADLINE = [("MOTA", "CLEAR", "MOTA", 100.0), ("MOTP", "CLEAR", "MOTP", 100.0),
+            ("IDF1", "Identity", "IDF1", 100.0), ("IDP", "Identity", "IDP", 100.0),
+            ("IDR", "Identity", "IDR", 100.0), ("IDSW", "CLEAR", "IDSW", 1.0),
+            ("MT", "CLEAR", "MT", 1.0), ("ML", "CLEAR", "ML", 1.0)]
+THRESHOLD = 0.5
 
 FIELDS = [("GS-HOTA", "HOTA"), ("DetA", "DetA"), ("AssA", "AssA"), ("LocA", "LocA"),
           ("DetRe", "DetRe"), ("DetPr", "DetPr"), ("AssRe", "AssRe"), ("AssPr", "AssPr")]
@@ -56,14 +69,25 @@ def official(case_dir, cfg, out_dir):
     with contextlib.redirect_stdout(io.StringIO()):
         evaluator = trackeval.Evaluator(eval_cfg)
         dataset = trackeval.datasets.SoccerNetGS(ds_cfg)
-        res, msg = evaluator.evaluate([dataset], [trackeval.metrics.HOTA()])
+        metric_cfg = {"THRESHOLD": THRESHOLD, "PRINT_CONFIG": False}
+        metrics = [trackeval.metrics.HOTA(), trackeval.metrics.CLEAR(metric_cfg),
+                   trackeval.metrics.Identity(metric_cfg)]
+        res, msg = evaluator.evaluate([dataset], metrics)
     r = res["SoccerNetGS"][cfg["tracker"]]
     if r is None:
         raise RuntimeError(f"official evaluator failed: {msg}")
+
+    def pick(x):
+        # HOTA figures at the top level (as before), CLEAR and Identity under their names.
+        d = dict(x["HOTA"])
+        d["CLEAR"] = x["CLEAR"]
+        d["Identity"] = x["Identity"]
+        return d
+
     out = {"sequences": {}, "combined": None}
     for seq in cfg["sequences"]:
-        out["sequences"][seq] = r[seq]["person"]["HOTA"]
-    out["combined"] = r["COMBINED_SEQ"]["person"]["HOTA"]
+        out["sequences"][seq] = pick(r[seq]["person"])
+    out["combined"] = pick(r["COMBINED_SEQ"]["person"])
     return out
 
 
@@ -97,7 +121,25 @@ def compare(label, ours, theirs, tol, problems):
             t = float(theirs[official_key][a])
             if row[key] != t:
                 problems.append(f"{label} alpha {row['alpha']:.2f} {key}: gsr {row[key]} official {t}")
+    for group, keys in (("CLEAR", CLEAR_FIELDS), ("Identity", IDENTITY_FIELDS)):
+        for key in keys:
+            o = float(ours[group][key])
+            t = float(theirs[group][key])
+            d = abs(o - t)
+            worst = max(worst, d)
+            if not d <= tol:
+                problems.append(f"{label} {group} {key}: gsr {o!r} official {t!r} (diff {d:.3g})")
+    for key, group, official_key, scale in HEADLINE:
+        o = float(ours[key])
+        t = scale * float(theirs[group][official_key])
+        d = abs(o - t)
+        worst = max(worst, d)
+        if not d <= tol:
+            problems.append(f"{label} {key}: gsr {o!r} official {t!r} (diff {d:.3g})")
     return worst
+
+
+FIGURES_PER_RESULT = len(FIELDS) + 3 * 19 + len(CLEAR_FIELDS) + len(IDENTITY_FIELDS) + len(HEADLINE)
 
 
 def official_only(case_dir):
@@ -118,6 +160,7 @@ def record(case_dir, out_file):
         res = official(case_dir, cfg, pathlib.Path(tmp))
 
     def figures(r):
+        # HOTA figures only: the recorded reference files stay as they were.
         out = {key: 100.0 * float(np.mean(r[official_key])) for key, official_key in FIELDS}
         for key, official_key in (("TP", "HOTA_TP"), ("FN", "HOTA_FN"), ("FP", "HOTA_FP")):
             out[key] = [int(v) for v in r[official_key]]
@@ -166,10 +209,10 @@ def main():
             for seq in cfg["sequences"]:
                 worst = max(worst, compare(f"{case_dir.name} {seq}", ours["sequences"][seq],
                                            theirs["sequences"][seq], args.tolerance, problems))
-                figures += 8 + 3 * 19
+                figures += FIGURES_PER_RESULT
             worst = max(worst, compare(f"{case_dir.name} COMBINED", ours["combined"],
                                        theirs["combined"], args.tolerance, problems))
-            figures += 8 + 3 * 19
+            figures += FIGURES_PER_RESULT
             if cfg["exact_copy"]:
                 for name, res in [("COMBINED", ours["combined"])] + list(ours["sequences"].items()):
                     gt_has_people = res["per_alpha"][0]["TP"] + res["per_alpha"][0]["FN"] > 0
@@ -184,7 +227,8 @@ def main():
     if problems:
         print(f"{len(problems)} problems", file=sys.stderr)
         return 1
-    print(f"cross-check passed: every figure within {args.tolerance:g} points of sn-trackeval 0.4.0")
+    print(f"cross-check passed: every figure (HOTA, CLEAR, Identity) within {args.tolerance:g} "
+          f"of sn-trackeval 0.4.0")
     return 0
 
 

@@ -373,3 +373,68 @@ fn a_sequence_named_twice_counts_once() {
     let twice = report(&f, &["--seqs", twice_arg.as_str()]);
     assert_eq!(once["combined"], twice["combined"]);
 }
+
+#[test]
+fn clear_and_identity_figures_are_reported_and_combine_by_summing_counts() {
+    // Ground truth as predictions: perfect in both spaces.
+    let f = Fixture::new(12, 8, 2, false);
+    for space in ["pitch", "image"] {
+        let rep = report(&f, &["--space", space]);
+        let c = &rep["combined"];
+        for key in ["MOTA", "MOTP", "IDF1", "IDP", "IDR"] {
+            assert_eq!(c[key].as_f64().unwrap(), 100.0, "{space} {key}");
+        }
+        assert_eq!(c["IDSW"], json!(0));
+        assert_eq!(c["ML"], json!(0));
+        assert_eq!(c["CLEAR"]["CLR_TP"], json!(192), "{space}");
+        assert_eq!(c["Identity"]["IDTP"], json!(192), "{space}");
+        assert_eq!(c["CLEAR"]["MT"], c["MT"]);
+        assert!(c["MT"].as_u64().unwrap() >= 8, "{space}: {}", c["MT"]);
+    }
+    let r = run_eval(&f.gt(), &f.pred(), &["--space", "image"]);
+    assert!(
+        r.stdout.contains("MOTA") && r.stdout.contains("IDF1"),
+        "{}",
+        r.stdout
+    );
+
+    // Noisy predictions: counts add up over sequences, ratios are recomputed from them.
+    let f = Fixture::new(20, 6, 3, true);
+    let rep = report(&f, &[]);
+    let seqs = rep["sequences"].as_object().unwrap();
+    let sum = |group: &str, key: &str| -> u64 {
+        seqs.values().map(|s| s[group][key].as_u64().unwrap()).sum()
+    };
+    let c = &rep["combined"];
+    for key in ["CLR_TP", "CLR_FN", "CLR_FP", "IDSW", "MT", "ML", "Frag"] {
+        assert_eq!(
+            c["CLEAR"][key].as_u64().unwrap(),
+            sum("CLEAR", key),
+            "{key}"
+        );
+    }
+    for key in ["IDTP", "IDFN", "IDFP"] {
+        assert_eq!(
+            c["Identity"][key].as_u64().unwrap(),
+            sum("Identity", key),
+            "{key}"
+        );
+    }
+    let (tp, fn_, fp, idsw) = (
+        sum("CLEAR", "CLR_TP") as f64,
+        sum("CLEAR", "CLR_FN") as f64,
+        sum("CLEAR", "CLR_FP") as f64,
+        sum("CLEAR", "IDSW") as f64,
+    );
+    let mota = 100.0 * (tp - fp - idsw) / (tp + fn_);
+    assert!((c["MOTA"].as_f64().unwrap() - mota).abs() < 1e-9);
+    assert!(c["IDF1"].as_f64().unwrap() < 100.0);
+    // A stricter match threshold cannot add matches.
+    let strict = report(&f, &["--match-threshold", "0.9"]);
+    assert!(
+        strict["combined"]["CLEAR"]["CLR_TP"].as_u64().unwrap()
+            <= c["CLEAR"]["CLR_TP"].as_u64().unwrap()
+    );
+    let r = run_eval(&f.gt(), &f.pred(), &["--match-threshold", "1.5"]);
+    assert_eq!(r.code, 2, "{}", r.stderr);
+}

@@ -1,4 +1,5 @@
-//! `gsr eval`: GS-HOTA of predictions in the official layout.
+//! `gsr eval`: GS-HOTA (or image-space HOTA), CLEAR MOT and Identity metrics of predictions in
+//! the official layout.
 
 use std::path::PathBuf;
 
@@ -48,6 +49,9 @@ pub struct EvalArgs {
     /// Similarity space.
     #[arg(long, value_enum, default_value = "pitch")]
     space: SpaceArg,
+    /// Similarity a CLEAR (MOTA) or Identity (IDF1) match needs.
+    #[arg(long, default_value_t = 0.5)]
+    match_threshold: f64,
     /// Also write every figure at full precision to this JSON file.
     #[arg(long)]
     json: Option<PathBuf>,
@@ -67,6 +71,7 @@ pub fn run(a: EvalArgs) -> Result<(), Failure> {
             SpaceArg::Pitch => EvalSpace::Pitch,
             SpaceArg::Image => EvalSpace::Image,
         },
+        match_threshold: a.match_threshold,
     };
     let rep = evaluate_dataset(
         &a.gt,

@@ -2,13 +2,18 @@
 //! Gaussian of the pitch distance between bottom-middle points (0.05 at `tau`), set to zero
 //! where role, team and jersey do not all agree (null equals null), after the evaluator's
 //! attribute normalisation. `EvalSpace::Image` is plain HOTA with box IoU on `bbox_image`.
+//! The same similarity matrices also give the CLEAR MOT ([`super::clear`]) and Identity
+//! ([`super::identity`]) metrics, as TrackEval computes them on whatever similarity the dataset
+//! provides.
 
 use std::collections::{BTreeSet, HashMap, HashSet};
 use std::path::{Path, PathBuf};
 
 use rayon::prelude::*;
 
+use super::clear::{self, ClearResult};
 use super::hota::{self, HotaFrame, HotaResult, HotaSequence};
+use super::identity::{self, IdentityResult};
 use crate::dataset::{
     self, frame_order_key, prediction_path, sequence_dirs, DatasetError, Labels, PersonRecord,
     Predictions, Split,
@@ -38,6 +43,8 @@ pub struct EvalParams {
     pub use_jerseys: bool,
     /// Similarity space (default pitch).
     pub space: EvalSpace,
+    /// Similarity a CLEAR or Identity match needs (TrackEval's `THRESHOLD`, default 0.5).
+    pub match_threshold: f64,
 }
 
 impl Default for EvalParams {
@@ -48,6 +55,7 @@ impl Default for EvalParams {
             use_teams: true,
             use_jerseys: true,
             space: EvalSpace::Pitch,
+            match_threshold: clear::DEFAULT_THRESHOLD,
         }
     }
 }
@@ -372,6 +380,8 @@ pub enum EvalError {
     MissingPredictions { file: PathBuf },
     #[error("tau must be a number of metres of at least 0.001, got {0}")]
     BadTau(f64),
+    #[error("the match threshold must be a similarity in [0, 1], got {0}")]
+    BadThreshold(f64),
 }
 
 /// The score of one sequence.
@@ -379,7 +389,12 @@ pub enum EvalError {
 pub struct SequenceScore {
     pub name: String,
     pub counts: SequenceCounts,
+    /// HOTA (GS-HOTA in pitch space).
     pub result: HotaResult,
+    /// CLEAR MOT at `EvalParams::match_threshold`.
+    pub clear: ClearResult,
+    /// IDF1 / IDP / IDR at `EvalParams::match_threshold`.
+    pub identity: IdentityResult,
 }
 
 /// Scores of every evaluated sequence and of their combination.
@@ -387,7 +402,12 @@ pub struct SequenceScore {
 pub struct EvalReport {
     pub tracker: String,
     pub sequences: Vec<SequenceScore>,
+    /// HOTA of all sequences combined.
     pub combined: HotaResult,
+    /// CLEAR of all sequences combined (counts summed).
+    pub combined_clear: ClearResult,
+    /// Identity of all sequences combined (counts summed).
+    pub combined_identity: IdentityResult,
 }
 
 /// Picks the tracker folder under `pred_root/SoccerNetGS-<split>`: the named one, or the only
@@ -434,6 +454,9 @@ pub fn evaluate_dataset(
     if !(params.tau_m.is_finite() && params.tau_m >= 1e-3) {
         return Err(EvalError::BadTau(params.tau_m));
     }
+    if !(0.0..=1.0).contains(&params.match_threshold) {
+        return Err(EvalError::BadThreshold(params.match_threshold));
+    }
     let tracker = resolve_tracker(pred_root, split, tracker)?;
     let mut dirs = sequence_dirs(gt_root, split)?;
     if let Some(wanted) = seqs {
@@ -478,18 +501,35 @@ pub fn evaluate_dataset(
             let (seq, counts) = build_sequence(
                 &labels, &preds, params, split, &d.name, &gt_file, &pred_file,
             )?;
+            let thr = params.match_threshold;
+            let (result, (clear, identity)) = rayon::join(
+                || hota::eval_sequence(&seq),
+                || {
+                    rayon::join(
+                        || clear::eval_sequence(&seq, thr),
+                        || identity::eval_sequence(&seq, thr),
+                    )
+                },
+            );
             Ok(SequenceScore {
                 name: d.name.clone(),
                 counts,
-                result: hota::eval_sequence(&seq),
+                result,
+                clear,
+                identity,
             })
         })
         .collect::<Result<_, _>>()?;
     let combined = hota::combine(&sequences.iter().map(|s| &s.result).collect::<Vec<_>>());
+    let combined_clear = clear::combine(&sequences.iter().map(|s| &s.clear).collect::<Vec<_>>());
+    let combined_identity =
+        identity::combine(&sequences.iter().map(|s| &s.identity).collect::<Vec<_>>());
     Ok(EvalReport {
         tracker,
         sequences,
         combined,
+        combined_clear,
+        combined_identity,
     })
 }
 

@@ -1,9 +1,16 @@
 //! Presenting evaluation results: the on-screen table and the JSON report.
+//!
+//! Each result object of the JSON report holds the HOTA summary (percent) and `per_alpha`
+//! figures, the CLEAR / Identity headline figures (`MOTA`, `MOTP`, `IDF1`, `IDP`, `IDR` in
+//! percent; `IDSW`, `MT`, `ML` counts), and every CLEAR and Identity field under TrackEval's own
+//! names and units (fractions and counts) in the `CLEAR` and `Identity` objects.
 
 use serde_json::{json, Map, Value};
 
+use super::clear::ClearResult;
 use super::gs_hota::EvalReport;
 use super::hota::{alphas, mean, HotaResult, NUM_ALPHAS};
+use super::identity::IdentityResult;
 
 /// The summary figures, in percent (mean over the 19 alphas x 100), in display order.
 pub fn summary(r: &HotaResult) -> [(&'static str, f64); 8] {
@@ -45,11 +52,66 @@ pub fn result_json(r: &HotaResult) -> Value {
     Value::Object(obj)
 }
 
+/// The tracking figures shown next to HOTA, in display order: ratios in percent, counts as
+/// numbers.
+pub fn tracking_summary(c: &ClearResult, i: &IdentityResult) -> [(&'static str, f64); 8] {
+    [
+        ("MOTA", 100.0 * c.mota),
+        ("MOTP", 100.0 * c.motp),
+        ("IDF1", 100.0 * i.idf1),
+        ("IDP", 100.0 * i.idp),
+        ("IDR", 100.0 * i.idr),
+        ("IDSW", c.counts.idsw as f64),
+        ("MT", c.counts.mt as f64),
+        ("ML", c.counts.ml as f64),
+    ]
+}
+
+/// Every CLEAR field under TrackEval's name, as TrackEval stores it (fractions and counts).
+pub fn clear_json(c: &ClearResult) -> Value {
+    let n = &c.counts;
+    json!({
+        "MOTA": c.mota, "MOTP": c.motp, "MODA": c.moda, "CLR_Re": c.recall,
+        "CLR_Pr": c.precision, "MTR": c.mtr, "PTR": c.ptr, "MLR": c.mlr, "sMOTA": c.smota,
+        "CLR_F1": c.f1, "FP_per_frame": c.fp_per_frame, "MOTAL": c.motal,
+        "MOTP_sum": n.motp_sum, "CLR_TP": n.tp, "CLR_FN": n.fn_, "CLR_FP": n.fp,
+        "IDSW": n.idsw, "MT": n.mt, "PT": n.pt, "ML": n.ml, "Frag": n.frag,
+        "CLR_Frames": n.frames,
+    })
+}
+
+/// Every Identity field under TrackEval's name (fractions and counts).
+pub fn identity_json(i: &IdentityResult) -> Value {
+    json!({
+        "IDF1": i.idf1, "IDR": i.idr, "IDP": i.idp,
+        "IDTP": i.counts.idtp, "IDFN": i.counts.idfn, "IDFP": i.counts.idfp,
+    })
+}
+
+/// A result object: [`result_json`] plus the tracking figures and the `CLEAR` and `Identity`
+/// objects.
+fn full_result_json(h: &HotaResult, c: &ClearResult, i: &IdentityResult) -> Value {
+    let mut v = result_json(h);
+    if let Value::Object(o) = &mut v {
+        for (k, x) in tracking_summary(c, i) {
+            let value = if matches!(k, "IDSW" | "MT" | "ML") {
+                json!(x as u64)
+            } else {
+                json!(x)
+            };
+            o.insert(k.to_string(), value);
+        }
+        o.insert("CLEAR".into(), clear_json(c));
+        o.insert("Identity".into(), identity_json(i));
+    }
+    v
+}
+
 /// The whole report: `{"tracker", "sequences": {name: {...}}, "combined": {...}}`.
 pub fn report_json(report: &EvalReport) -> Value {
     let mut seqs = Map::new();
     for s in &report.sequences {
-        let mut v = result_json(&s.result);
+        let mut v = full_result_json(&s.result, &s.clear, &s.identity);
         if let Value::Object(o) = &mut v {
             o.insert(
                 "counts".into(),
@@ -67,20 +129,65 @@ pub fn report_json(report: &EvalReport) -> Value {
     json!({
         "tracker": report.tracker,
         "sequences": Value::Object(seqs),
-        "combined": result_json(&report.combined),
+        "combined": full_result_json(
+            &report.combined,
+            &report.combined_clear,
+            &report.combined_identity,
+        ),
     })
 }
 
-/// The table printed by `gsr eval`: one row per sequence and COMBINED, percent, 2 decimals.
+/// The tables printed by `gsr eval`: one row per sequence and COMBINED, percent with 2
+/// decimals; first the HOTA figures, then the CLEAR / Identity ones (counts as integers).
 pub fn table(report: &EvalReport) -> String {
-    let headers = summary(&report.combined).map(|(k, _)| k);
-    let name_w = report
+    let mut out = hota_table(report);
+    out.push('\n');
+    out.push_str(&tracking_table(report));
+    out
+}
+
+fn name_width(report: &EvalReport) -> usize {
+    report
         .sequences
         .iter()
         .map(|s| s.name.len())
         .max()
         .unwrap_or(0)
-        .max("COMBINED".len());
+        .max("COMBINED".len())
+}
+
+fn tracking_table(report: &EvalReport) -> String {
+    let name_w = name_width(report);
+    let mut out = format!("{:<name_w$}", "sequence");
+    for (h, _) in tracking_summary(&report.combined_clear, &report.combined_identity) {
+        out.push_str(&format!(" {h:>8}"));
+    }
+    out.push('\n');
+    let mut row = |name: &str, c: &ClearResult, i: &IdentityResult| {
+        out.push_str(&format!("{name:<name_w$}"));
+        for (k, v) in tracking_summary(c, i) {
+            if matches!(k, "IDSW" | "MT" | "ML") {
+                out.push_str(&format!(" {:>8}", v as u64));
+            } else {
+                out.push_str(&format!(" {v:>8.2}"));
+            }
+        }
+        out.push('\n');
+    };
+    for s in &report.sequences {
+        row(&s.name, &s.clear, &s.identity);
+    }
+    row(
+        "COMBINED",
+        &report.combined_clear,
+        &report.combined_identity,
+    );
+    out
+}
+
+fn hota_table(report: &EvalReport) -> String {
+    let headers = summary(&report.combined).map(|(k, _)| k);
+    let name_w = name_width(report);
     let mut out = format!("{:<name_w$}", "sequence");
     for h in headers {
         out.push_str(&format!(" {h:>8}"));

@@ -1,9 +1,12 @@
 //! SoccerNet-GSR data: the `Labels-GameState.json` ground truth, the official prediction files,
-//! dataset roots (`SoccerNetGS/<split>/SNGS-XXX`) and image ids (DESIGN.md section 4).
+//! dataset roots (`SoccerNetGS/<split>/SNGS-XXX`) and image ids (DESIGN.md section 4); also the
+//! per-image detection files of `gsr detect` and YOLO label files ([`read_detection_file`],
+//! [`read_yolo_labels`]).
 //!
 //! Readers are strict and name the file and JSON path of anything malformed; writers are atomic
 //! (temp file + rename).
 
+mod detections;
 mod error;
 mod frames;
 mod image_id;
@@ -14,6 +17,10 @@ mod predictions;
 mod records;
 mod root;
 
+pub use detections::{
+    read_detection_file, read_yolo_labels, write_detection_file, DetectionFile, DetectionRecord,
+    PitchXY, YoloBox,
+};
 pub use error::DatasetError;
 pub use frames::{list_frames, read_frame, FRAME_EXTENSIONS};
 pub use image_id::{ImageId, Split};

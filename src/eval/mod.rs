@@ -1,12 +1,14 @@
 //! Evaluation: generic HOTA over similarity matrices ([`hota`]), CLEAR MOT ([`clear`]) and
 //! Identity ([`identity`]) metrics over the same matrices, GS-HOTA with the official SoccerNet
-//! semantics on top of them ([`gs_hota`]), and the reports ([`report`]).
+//! semantics on top of them ([`gs_hota`]), per-image detection precision / recall
+//! ([`detection`]), and the reports ([`report`]).
 //!
 //! This module reads the dataset formats and never imports the stages it measures.
 
 pub mod assignment;
 pub mod calibration;
 pub mod clear;
+pub mod detection;
 pub mod gs_hota;
 pub mod hota;
 pub mod identity;

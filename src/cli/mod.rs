@@ -3,6 +3,7 @@
 mod calib;
 mod eval;
 mod eval_calib;
+mod eval_det;
 mod gen_eval_cases;
 mod realism;
 mod synth;
@@ -27,6 +28,9 @@ enum Command {
     Eval(eval::EvalArgs),
     /// SoccerNet calibration accuracy of cameras fitted to line annotations or frames.
     EvalCalib(eval_calib::EvalCalibArgs),
+    /// Detection precision, recall and F1 of per-image detection files against SoccerNet-GSR
+    /// or YOLO ground truth.
+    EvalDet(eval_det::EvalDetArgs),
     /// Write random ground-truth / prediction cases for cross-checking evaluators.
     GenEvalCases(gen_eval_cases::GenArgs),
     /// Render a synthetic broadcast clip with complete ground truth.
@@ -56,6 +60,7 @@ pub fn run() -> ExitCode {
         Command::Calib(a) => calib::run(a),
         Command::Eval(a) => eval::run(a),
         Command::EvalCalib(a) => eval_calib::run(a),
+        Command::EvalDet(a) => eval_det::run(a),
         Command::GenEvalCases(a) => gen_eval_cases::run(a),
         Command::Synth(a) => synth::run(a),
         Command::Realism(a) => realism::run(a),

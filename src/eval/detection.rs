@@ -12,6 +12,7 @@
 //! [`ImageBox::iou`] (TrackEval's IoU arithmetic).
 
 use super::assignment::max_weight_assignment;
+use super::calibration::quantile;
 use crate::geom::{ImageBox, PitchPoint};
 
 /// TrackEval's and PASCAL VOC's usual IoU threshold.
@@ -129,16 +130,15 @@ impl DetectionCounts {
     /// The scores of these counts.
     pub fn scores(&self) -> DetectionScores {
         let (tp, fp, fn_) = (self.tp as f64, self.fp as f64, self.fn_ as f64);
-        let mut errors = self.pitch_errors_m.clone();
-        errors.sort_by(f64::total_cmp);
+        let errors = &self.pitch_errors_m;
         DetectionScores {
             precision: tp / (tp + fp).max(1.0),
             recall: tp / (tp + fn_).max(1.0),
             f1: tp / (tp + 0.5 * (fp + fn_)).max(1.0),
             mean_iou: (self.tp > 0).then(|| self.iou_sum / tp),
             pitch_pairs: errors.len() as u64,
-            pitch_error_median_m: quantile(&errors, 0.5),
-            pitch_error_p95_m: quantile(&errors, 0.95),
+            pitch_error_median_m: quantile(errors, 0.5),
+            pitch_error_p95_m: quantile(errors, 0.95),
         }
     }
 }
@@ -153,23 +153,10 @@ pub struct DetectionScores {
     pub mean_iou: Option<f64>,
     /// Matches with a pitch position on both sides.
     pub pitch_pairs: u64,
-    /// Median and 95th percentile of their pitch errors; `None` without such matches.
+    /// Median and 95th percentile of their pitch errors (linear interpolation, numpy's
+    /// default, [`quantile`]); `None` without such matches.
     pub pitch_error_median_m: Option<f64>,
     pub pitch_error_p95_m: Option<f64>,
-}
-
-/// The `q` quantile of sorted values with linear interpolation between closest ranks
-/// (numpy's default): position `q * (n - 1)`. `None` when empty.
-pub fn quantile(sorted: &[f64], q: f64) -> Option<f64> {
-    let n = sorted.len();
-    if n == 0 {
-        return None;
-    }
-    let pos = q.clamp(0.0, 1.0) * (n - 1) as f64;
-    let lo = pos.floor() as usize;
-    let hi = (lo + 1).min(n - 1);
-    let t = pos - lo as f64;
-    Some(sorted[lo] + t * (sorted[hi] - sorted[lo]))
 }
 
 #[cfg(test)]

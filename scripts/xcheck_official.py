@@ -6,12 +6,13 @@ Usage: xcheck_official.py GSR_BINARY CASES_DIR [--tolerance 1e-6]
        xcheck_official.py --record CASE_DIR OUT_JSON
 
 For every CASES_DIR/case-*/ (written by `gsr gen-eval-cases`), runs the official SoccerNetGS
-dataset + HOTA metric in this process and `gsr eval --json` as a subprocess with the same
-settings, and compares every figure (GS-HOTA, DetA, AssA, LocA, DetRe, DetPr, AssRe, AssPr in
-percent; TP, FN, FP per alpha) per sequence and combined, and every field of the official CLEAR
-and Identity metrics (threshold 0.5: MOTA, MOTP, IDSW, MT/PT/ML, Frag, IDF1, IDP, IDR, ...),
-plus the percent headline figures `gsr eval` derives from them. Exits 1 on any difference
-above the tolerance, or when a case whose predictions copy the ground truth does not score 100.
+dataset with the HOTA, CLEAR and Identity metrics in this process and `gsr eval --json` as a
+subprocess with the same settings, and compares every figure (GS-HOTA, DetA, AssA, LocA, DetRe,
+DetPr, AssRe, AssPr in percent; TP, FN, FP per alpha) per sequence and combined, every field of
+the official CLEAR and Identity metrics (threshold 0.5: MOTA, MOTP, IDSW, MT/PT/ML, Frag, IDF1,
+IDP, IDR, ...), and the percent headline figures `gsr eval` derives from them. Exits 1 on any
+difference above the tolerance, or when a case whose predictions copy the ground truth does not
+score 100 (GS-HOTA, MOTA and IDF1).
 """
 import argparse
 import contextlib
@@ -216,9 +217,10 @@ def main():
             if cfg["exact_copy"]:
                 for name, res in [("COMBINED", ours["combined"])] + list(ours["sequences"].items()):
                     gt_has_people = res["per_alpha"][0]["TP"] + res["per_alpha"][0]["FN"] > 0
-                    if gt_has_people and abs(res["GS-HOTA"] - 100.0) > 1e-9:
-                        problems.append(f"{case_dir.name} {name}: GT as predictions scores "
-                                        f"{res['GS-HOTA']!r}, not 100")
+                    for key in ("GS-HOTA", "MOTA", "IDF1"):
+                        if gt_has_people and abs(res[key] - 100.0) > 1e-9:
+                            problems.append(f"{case_dir.name} {name}: GT as predictions scores "
+                                            f"{key} {res[key]!r}, not 100")
     print(f"cross-check: {len(cases)} cases ({kinds['pitch']} pitch, {kinds['image']} image, "
           f"{kinds['exact_copy']} exact copies, {kinds['identity_off']} with identity parts off), "
           f"{figures} figures compared, largest difference {worst:.3g} points")

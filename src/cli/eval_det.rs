@@ -12,7 +12,7 @@
 //! truth needs a prediction file (possibly with no detections); prediction files without ground
 //! truth are skipped and counted.
 
-use std::collections::BTreeSet;
+use std::collections::{BTreeSet, HashMap};
 use std::path::{Path, PathBuf};
 
 use anyhow::{anyhow, Context};
@@ -132,12 +132,17 @@ fn soccernet_truth(pred: &Path, seqs: &[PathBuf]) -> Result<(Vec<Truth>, usize),
         };
         let labels_file = seq.join(LABELS_FILE);
         let labels = read_labels(&labels_file).map_err(input)?;
+        let mut by_image: HashMap<&str, Vec<usize>> = HashMap::new();
+        for (k, p) in labels.persons.iter().enumerate() {
+            by_image.entry(p.image_id.as_str()).or_default().push(k);
+        }
         let mut stems_with_truth = BTreeSet::new();
         for img in labels.images.iter().filter(|i| i.has_labeled_person) {
             let stem = stem_of(&img.file_name);
             let mut boxes = Vec::new();
-            for (k, p) in labels.persons.iter().enumerate() {
-                if p.image_id != img.image_id || p.attributes.role == Role::Ball {
+            for &k in by_image.get(img.image_id.as_str()).into_iter().flatten() {
+                let p = &labels.persons[k];
+                if p.attributes.role == Role::Ball {
                     continue;
                 }
                 let Some(b) = &p.bbox_image else {

@@ -100,20 +100,18 @@ fn reason_of(s: &FrameStatus) -> Option<&str> {
     }
 }
 
-pub fn run(a: CalibArgs) -> Result<(), Failure> {
-    // Every input's frames; stems must be unique across inputs (one flat output folder).
+/// The frames of every input, one clip per input; stems must be unique across inputs (the
+/// output is one flat folder).
+pub fn gather_clips(inputs: &[PathBuf]) -> Result<Vec<Vec<PathBuf>>, Failure> {
     let mut clips: Vec<Vec<PathBuf>> = Vec::new();
     let mut stems: BTreeMap<String, PathBuf> = BTreeMap::new();
-    for input in &a.inputs {
+    for input in inputs {
         let frames = list_frames(input).map_err(|e| Failure::Input(e.into()))?;
         for f in &frames {
-            let stem = f
-                .file_stem()
-                .map(|s| s.to_string_lossy().to_string())
-                .unwrap_or_default();
+            let stem = stem_of(f);
             if let Some(prev) = stems.insert(stem.clone(), f.clone()) {
                 return Err(Failure::Input(anyhow::anyhow!(
-                    "{} and {} share the image stem {stem:?}; calibrate them into separate --out folders",
+                    "{} and {} share the image stem {stem:?}; process them into separate --out folders",
                     prev.display(),
                     f.display()
                 )));
@@ -121,19 +119,45 @@ pub fn run(a: CalibArgs) -> Result<(), Failure> {
         }
         clips.push(frames);
     }
-    let total: usize = clips.iter().map(|c| c.len()).sum();
-    let bar = if a.quiet {
+    Ok(clips)
+}
+
+/// The file stem of a frame path.
+pub fn stem_of(f: &Path) -> String {
+    f.file_stem()
+        .map(|s| s.to_string_lossy().to_string())
+        .unwrap_or_default()
+}
+
+/// A progress bar over `total` frames (hidden with `quiet`).
+pub fn frame_bar(quiet: bool, total: u64, what: &str) -> ProgressBar {
+    let bar = if quiet {
         ProgressBar::hidden()
     } else {
-        ProgressBar::new(total as u64)
+        ProgressBar::new(total)
     };
     bar.set_style(
-        ProgressStyle::with_template(
-            "{spinner} calibrating [{bar:40}] {pos}/{len} frames {per_sec} eta {eta}",
-        )
+        ProgressStyle::with_template(&format!(
+            "{{spinner}} {what} [{{bar:40}}] {{pos}}/{{len}} frames {{per_sec}} eta {{eta}}"
+        ))
         .expect("static template")
         .progress_chars("=> "),
     );
+    bar
+}
+
+/// Encodes an image as PNG and writes it atomically.
+pub fn write_png(path: &Path, img: &image::RgbImage) -> Result<(), Failure> {
+    let mut png = Vec::new();
+    img.write_to(&mut Cursor::new(&mut png), image::ImageFormat::Png)
+        .map_err(|e| Failure::Internal(e.into()))?;
+    write_atomic(path, &png).map_err(|e| Failure::Input(e.into()))
+}
+
+pub fn run(a: CalibArgs) -> Result<(), Failure> {
+    let clips = gather_clips(&a.inputs)?;
+    let total: usize = clips.iter().map(|c| c.len()).sum();
+    let bar = frame_bar(a.quiet, total as u64, "calibrating");
     let p = CalibParams::default();
     let (mut ok, mut rejected) = (0usize, 0usize);
     let mut base = 0u64;
@@ -149,10 +173,7 @@ pub fn run(a: CalibArgs) -> Result<(), Failure> {
             .par_iter()
             .zip(calibs.par_iter())
             .map(|(f, c)| {
-                let stem = f
-                    .file_stem()
-                    .map(|s| s.to_string_lossy().to_string())
-                    .unwrap_or_default();
+                let stem = stem_of(f);
                 let v = calib_json(f, c);
                 let good = v["status"] == "ok";
                 let bytes =
@@ -173,11 +194,7 @@ pub fn run(a: CalibArgs) -> Result<(), Failure> {
                         }
                         draw_border(&mut img, image::Rgb([220, 0, 0]));
                     }
-                    let mut png = Vec::new();
-                    img.write_to(&mut Cursor::new(&mut png), image::ImageFormat::Png)
-                        .map_err(|e| Failure::Internal(e.into()))?;
-                    write_atomic(&a.out.join(format!("{stem}.png")), &png)
-                        .map_err(|e| Failure::Input(e.into()))?;
+                    write_png(&a.out.join(format!("{stem}.png")), &img)?;
                 }
                 Ok(good)
             })

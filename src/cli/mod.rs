@@ -1,12 +1,14 @@
 //! The `gsr` commands, one file each.
 
 mod calib;
+mod detect;
 mod eval;
 mod eval_calib;
 mod eval_det;
 mod gen_eval_cases;
 mod realism;
 mod synth;
+mod track;
 
 use std::process::ExitCode;
 
@@ -24,6 +26,10 @@ struct Cli {
 enum Command {
     /// Calibrate the camera of images, frame folders or SoccerNet sequences.
     Calib(calib::CalibArgs),
+    /// Detect the athletes of images, frame folders or SoccerNet sequences.
+    Detect(detect::DetectArgs),
+    /// Calibrate, detect and track clips; write SoccerNet-GSR predictions.
+    Track(track::TrackArgs),
     /// Score predictions against SoccerNet-GSR ground truth with GS-HOTA (official semantics).
     Eval(eval::EvalArgs),
     /// SoccerNet calibration accuracy of cameras fitted to line annotations or frames.
@@ -58,6 +64,8 @@ pub fn run() -> ExitCode {
     };
     let result = match cli.command {
         Command::Calib(a) => calib::run(a),
+        Command::Detect(a) => detect::run(a),
+        Command::Track(a) => track::run(a),
         Command::Eval(a) => eval::run(a),
         Command::EvalCalib(a) => eval_calib::run(a),
         Command::EvalDet(a) => eval_det::run(a),

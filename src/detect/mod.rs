@@ -411,6 +411,8 @@ fn join_pieces(
             continue;
         };
         let mut grown = a;
+        // Indexed: parts[j] is cleared inside the loop.
+        #[allow(clippy::needless_range_loop)]
         for j in 0..n {
             if j == i {
                 continue;

@@ -1,0 +1,149 @@
+//! `gsr detect`: athlete detection on images, frame folders or SoccerNet sequences, one JSON
+//! per image (and an overlay PNG with `--overlay`). Each clip is calibrated first: the camera
+//! gives the expected athlete size and the pitch positions.
+
+use std::path::PathBuf;
+
+use clap::Args;
+use rayon::prelude::*;
+
+use super::calib::{frame_bar, gather_clips, parse_aspect, stem_of, write_png};
+use super::Failure;
+use gsr::calib::CalibParams;
+use gsr::dataset::{read_frame, write_detection_file, DetectionFile, DetectionRecord};
+use gsr::detect::DetectParams;
+use gsr::pipeline::calibration::{calibrate_clip_files, FrameOptions};
+use gsr::pipeline::detection::{detect_files, DetectedFrame};
+use gsr::render::overlay::{draw_border, draw_box, draw_label};
+
+#[derive(Args, Debug)]
+pub struct DetectArgs {
+    /// Images, frame folders or SoccerNet sequence folders; each folder is one clip.
+    #[arg(required = true)]
+    inputs: Vec<PathBuf>,
+    /// Output folder: one <image stem>.json per image.
+    #[arg(long)]
+    out: PathBuf,
+    /// Also write <image stem>.png with the boxes and scores over the image (border green
+    /// when the frame is calibrated, orange when the size prior came from the blobs).
+    #[arg(long)]
+    overlay: bool,
+    /// Display aspect of the frames (e.g. 16:9) when they are stored squashed; boxes are
+    /// written in the stored pixels.
+    #[arg(long, value_parser = parse_aspect)]
+    display_aspect: Option<f64>,
+    /// Treat the frames of each folder as unrelated images (no clip calibration).
+    #[arg(long)]
+    independent: bool,
+    /// Report only detections scoring at least this (default: the detector's own threshold).
+    #[arg(long)]
+    min_score: Option<f64>,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
+}
+
+/// The detection file of one frame.
+pub fn detection_file(image: &std::path::Path, f: &DetectedFrame) -> DetectionFile {
+    DetectionFile {
+        image: image
+            .file_name()
+            .map(|s| s.to_string_lossy().to_string())
+            .unwrap_or_default(),
+        width: f.width,
+        height: f.height,
+        detections: f
+            .detections
+            .iter()
+            .map(|d| DetectionRecord::new(&d.image_box, d.score, d.pitch))
+            .collect(),
+    }
+}
+
+pub fn run(a: DetectArgs) -> Result<(), Failure> {
+    let clips = gather_clips(&a.inputs)?;
+    let total: usize = clips.iter().map(|c| c.len()).sum();
+    let mut params = DetectParams::default();
+    if let Some(s) = a.min_score {
+        if !(0.0..=1.0).contains(&s) {
+            return Err(Failure::Input(anyhow::anyhow!(
+                "--min-score must be in [0, 1], got {s}"
+            )));
+        }
+        params.min_score = s;
+    }
+    let bar = frame_bar(a.quiet, 2 * total as u64, "calibrating and detecting");
+    let (mut n_frames, mut n_calibrated, mut n_dets) = (0usize, 0usize, 0usize);
+    let mut base = 0u64;
+    for frames in &clips {
+        let options = FrameOptions {
+            display_aspect: a.display_aspect,
+            independent: a.independent,
+        };
+        let clip = calibrate_clip_files(frames, &CalibParams::default(), options, &|n| {
+            bar.set_position(base + n)
+        })
+        .map_err(|e| Failure::Input(e.into()))?;
+        base += frames.len() as u64;
+        let detected = detect_files(frames, &clip, &params, &|n| bar.set_position(base + n))
+            .map_err(|e| Failure::Input(e.into()))?;
+        base += frames.len() as u64;
+        n_frames += frames.len();
+        n_calibrated += detected.iter().filter(|d| d.camera.is_some()).count();
+        n_dets += detected.iter().map(|d| d.detections.len()).sum::<usize>();
+        frames
+            .par_iter()
+            .zip(detected.par_iter())
+            .map(|(f, d)| {
+                let stem = stem_of(f);
+                write_detection_file(&a.out.join(format!("{stem}.json")), &detection_file(f, d))
+                    .map_err(|e| Failure::Input(e.into()))?;
+                if a.overlay {
+                    let mut img = read_frame(f).map_err(|e| Failure::Input(e.into()))?;
+                    let line = (img.width() as f64 / 960.0).clamp(1.0, 3.0);
+                    let text = (img.height() as f64 / 60.0).clamp(9.0, 24.0);
+                    for det in &d.detections {
+                        let c = score_colour(det.score);
+                        draw_box(&mut img, &det.image_box, line, c);
+                        draw_label(
+                            &mut img,
+                            &format!("{:.2}", det.score),
+                            det.image_box.x_px,
+                            det.image_box.y_px - text - 2.0,
+                            text,
+                            c,
+                        );
+                    }
+                    let border = if d.camera.is_some() {
+                        image::Rgb([0, 200, 0])
+                    } else {
+                        image::Rgb([240, 150, 0])
+                    };
+                    draw_border(&mut img, border);
+                    write_png(&a.out.join(format!("{stem}.png")), &img)?;
+                }
+                Ok(())
+            })
+            .collect::<Result<Vec<()>, Failure>>()?;
+    }
+    bar.finish_and_clear();
+    println!(
+        "detected {n_dets} athletes in {n_frames} images ({n_calibrated} calibrated); output in {}",
+        a.out.display()
+    );
+    Ok(())
+}
+
+/// Red (weak) to yellow to cyan (strong).
+fn score_colour(s: f64) -> image::Rgb<u8> {
+    let s = s.clamp(0.0, 1.0);
+    if s < 0.5 {
+        image::Rgb([255, (510.0 * s) as u8, 0])
+    } else {
+        image::Rgb([
+            (255.0 * (2.0 - 2.0 * s)) as u8,
+            255,
+            (510.0 * (s - 0.5)) as u8,
+        ])
+    }
+}

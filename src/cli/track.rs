@@ -1,0 +1,167 @@
+//! `gsr track`: calibration, detection and tracking of clips, written as SoccerNet-GSR
+//! predictions (every athlete a player with no team or number: identification comes later),
+//! so `gsr eval --space image` scores the tracking (HOTA, MOTA, IDF1).
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use clap::Args;
+use rayon::prelude::*;
+
+use super::calib::{frame_bar, parse_aspect, stem_of, write_png};
+use super::Failure;
+use gsr::calib::CalibParams;
+use gsr::dataset::{
+    game_state_records, list_frames, prediction_path, read_frame, write_predictions, Split,
+};
+use gsr::detect::DetectParams;
+use gsr::pipeline::calibration::{calibrate_clip_files, FrameOptions};
+use gsr::pipeline::detection::{detect_files, track_frames};
+use gsr::render::overlay::{draw_box, draw_label, id_colour};
+use gsr::state::GameState;
+use gsr::track::TrackParams;
+
+#[derive(Args, Debug)]
+pub struct TrackArgs {
+    /// SoccerNet sequence folders (SNGS-XXX, frames in img1/) or frame folders, one clip each.
+    #[arg(required = true)]
+    inputs: Vec<PathBuf>,
+    /// Prediction root: writes ROOT/SoccerNetGS-<split>/<tracker>/<sequence>.json.
+    #[arg(long)]
+    out: PathBuf,
+    /// Split the image ids are made for.
+    #[arg(long, default_value = "valid")]
+    split: String,
+    /// Tracker folder name.
+    #[arg(long, default_value = "gsr")]
+    tracker: String,
+    /// Frame rate of the clips.
+    #[arg(long, default_value_t = 25.0)]
+    fps: f64,
+    /// Display aspect of squashed frames (e.g. 16:9).
+    #[arg(long, value_parser = parse_aspect)]
+    display_aspect: Option<f64>,
+    /// Also write every frame with its tracks (box, id) as DIR/<sequence>/<stem>.png.
+    #[arg(long)]
+    overlay: Option<PathBuf>,
+    /// No progress bar.
+    #[arg(long)]
+    quiet: bool,
+}
+
+/// Sequence name and number of an input: SNGS-XXX folders keep theirs; other folders are
+/// numbered by their position among the inputs (1-based).
+fn sequence_of(input: &Path, position: usize) -> (String, u32) {
+    let name = input
+        .file_name()
+        .map(|s| s.to_string_lossy().to_string())
+        .unwrap_or_default();
+    if let Some(n) = name
+        .strip_prefix("SNGS-")
+        .and_then(|d| d.parse::<u32>().ok())
+        .filter(|n| *n <= 999)
+    {
+        return (name, n);
+    }
+    let n = position as u32;
+    (format!("SNGS-{n:03}"), n)
+}
+
+pub fn run(a: TrackArgs) -> Result<(), Failure> {
+    let split: Split = a
+        .split
+        .parse()
+        .map_err(|e: String| Failure::Input(anyhow::anyhow!(e)))?;
+    if !(a.fps.is_finite() && a.fps > 0.0) {
+        return Err(Failure::Input(anyhow::anyhow!(
+            "--fps must be positive, got {}",
+            a.fps
+        )));
+    }
+    let mut names = std::collections::BTreeSet::new();
+    for (i, input) in a.inputs.iter().enumerate() {
+        let frames = list_frames(input).map_err(|e| Failure::Input(e.into()))?;
+        let (name, number) = sequence_of(input, i + 1);
+        if !names.insert(name.clone()) {
+            return Err(Failure::Input(anyhow::anyhow!(
+                "two inputs are sequence {name}; give each clip its own name"
+            )));
+        }
+        let bar = frame_bar(a.quiet, 2 * frames.len() as u64, &name);
+        let options = FrameOptions {
+            display_aspect: a.display_aspect,
+            independent: false,
+        };
+        let t0 = Instant::now();
+        let clip = calibrate_clip_files(&frames, &CalibParams::default(), options, &|n| {
+            bar.set_position(n)
+        })
+        .map_err(|e| Failure::Input(e.into()))?;
+        let t1 = Instant::now();
+        let n = frames.len() as u64;
+        let detected = detect_files(&frames, &clip, &DetectParams::default(), &|k| {
+            bar.set_position(n + k)
+        })
+        .map_err(|e| Failure::Input(e.into()))?;
+        let t2 = Instant::now();
+        let params = TrackParams {
+            fps: a.fps,
+            ..TrackParams::default()
+        };
+        let tracks = track_frames(&detected, &params);
+        let t3 = Instant::now();
+        bar.finish_and_clear();
+        let state = GameState::from_tracks(&tracks);
+        let records = game_state_records(&state, split, number);
+        let out = prediction_path(&a.out, split, &a.tracker, &name);
+        write_predictions(&out, &records).map_err(|e| Failure::Input(e.into()))?;
+        if let Some(dir) = &a.overlay {
+            let dir = dir.join(&name);
+            std::fs::create_dir_all(&dir).map_err(|e| {
+                Failure::Input(anyhow::anyhow!("cannot create {}: {e}", dir.display()))
+            })?;
+            frames
+                .par_iter()
+                .enumerate()
+                .map(|(i, f)| {
+                    let mut img = read_frame(f).map_err(|e| Failure::Input(e.into()))?;
+                    let line = (img.width() as f64 / 960.0).clamp(1.0, 3.0);
+                    let text = (img.height() as f64 / 60.0).clamp(9.0, 24.0);
+                    for t in &tracks {
+                        if let Some(p) = t.points.iter().find(|p| p.frame == i as u32 + 1) {
+                            if let Some(b) = p.image_box {
+                                let c = id_colour(t.track_id);
+                                draw_box(&mut img, &b, line, c);
+                                draw_label(
+                                    &mut img,
+                                    &t.track_id.to_string(),
+                                    b.x_px,
+                                    b.y_px - text - 2.0,
+                                    text,
+                                    c,
+                                );
+                            }
+                        }
+                    }
+                    write_png(&dir.join(format!("{}.png", stem_of(f))), &img)
+                })
+                .collect::<Result<Vec<()>, Failure>>()?;
+        }
+        let calibrated = detected.iter().filter(|d| d.camera.is_some()).count();
+        let dets: usize = detected.iter().map(|d| d.detections.len()).sum();
+        println!(
+            "{name}: {} frames ({calibrated} calibrated), {dets} detections, {} tracks, {} predictions -> {}",
+            frames.len(),
+            tracks.len(),
+            records.len(),
+            out.display()
+        );
+        println!(
+            "  time: calibration {:.2} s, detection {:.2} s, tracking {:.2} s",
+            (t1 - t0).as_secs_f64(),
+            (t2 - t1).as_secs_f64(),
+            (t3 - t2).as_secs_f64()
+        );
+    }
+    Ok(())
+}

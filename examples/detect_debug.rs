@@ -41,7 +41,14 @@ fn main() {
         .collect();
     let refs: Vec<&image::RgbImage> = frames.iter().collect();
     let grass = GrassModel::fit(&refs, &GrassParams::default()).unwrap();
-    let det = ClipDetector::new(grass, DetectParams::default());
+    let mut params = DetectParams::default();
+    if let Some(v) = std::env::var("GSR_MIN_SCORE")
+        .ok()
+        .and_then(|v| v.parse().ok())
+    {
+        params.min_score = v;
+    }
+    let det = ClipDetector::new(grass, params);
     let (mut tp, mut fp, mut fn_) = (0, 0, 0);
     let mut fn_overlap = 0;
     let mut ious = Vec::new();

@@ -53,10 +53,114 @@ pub(crate) struct LineTest<'a> {
     pub white_sat_max: f32,
 }
 
+/// The local grass brightness: per block of the working image, the brightness (max channel)
+/// below which a pixel is too dark to be grass, a share of the block's median grass
+/// brightness. Dark kits take on the grass hue in compressed footage (chroma is subsampled), so
+/// hue alone calls them grass; brightness against the local grass (stripes, stadium shadows)
+/// tells them apart, while athletes' cast shadows (which darken grass less) stay background.
+pub(crate) struct Background {
+    block: usize,
+    cols: usize,
+    rows: usize,
+    median: Vec<u8>,
+    dark_below: Vec<u8>,
+}
+
+impl Background {
+    pub fn new(wi: &WorkImage, block: usize, dark_ratio: f32) -> Background {
+        let b = block.max(1);
+        let (cols, rows) = (wi.width.div_ceil(b), wi.height.div_ceil(b));
+        let mut hists = vec![[0u16; 64]; cols * rows];
+        let mut counts = vec![0u32; cols * rows];
+        for y in 0..wi.height {
+            for x in 0..wi.width {
+                let i = y * wi.width + x;
+                if wi.grass[i] != 0 {
+                    let k = (y / b) * cols + x / b;
+                    let h = &mut hists[k][(wi.max_c[i] >> 2) as usize];
+                    *h = h.saturating_add(1);
+                    counts[k] += 1;
+                }
+            }
+        }
+        let median = |h: &[u16; 64], n: u32| -> u8 {
+            let mut acc = 0u32;
+            for (v, c) in h.iter().enumerate() {
+                acc += *c as u32;
+                if 2 * acc >= n {
+                    return ((v << 2) + 2) as u8;
+                }
+            }
+            255
+        };
+        let min_count = (b * b / 8).max(4) as u32;
+        let mut med: Vec<Option<u8>> = hists
+            .iter()
+            .zip(&counts)
+            .map(|(h, &n)| (n >= min_count).then(|| median(h, n)))
+            .collect();
+        // Blocks with too little grass take the nearest block's value along the row, else the
+        // overall median.
+        let mut all: Vec<u8> = med.iter().flatten().copied().collect();
+        all.sort_unstable();
+        let fallback = all.get(all.len() / 2).copied().unwrap_or(128);
+        for r in 0..rows {
+            let row = &mut med[r * cols..(r + 1) * cols];
+            let known: Vec<(usize, u8)> = row
+                .iter()
+                .enumerate()
+                .filter_map(|(c, v)| v.map(|v| (c, v)))
+                .collect();
+            for (c, v) in row.iter_mut().enumerate() {
+                if v.is_none() {
+                    *v = known
+                        .iter()
+                        .min_by_key(|(k, _)| k.abs_diff(c))
+                        .map(|(_, v)| *v)
+                        .or(Some(fallback));
+                }
+            }
+        }
+        let median: Vec<u8> = med.into_iter().map(|m| m.unwrap_or(fallback)).collect();
+        let dark_below = median
+            .iter()
+            .map(|&m| (m as f32 * dark_ratio) as u8)
+            .collect();
+        Background {
+            block: b,
+            cols,
+            rows,
+            median,
+            dark_below,
+        }
+    }
+
+    /// Brightness below which the working pixel (x, y) is not grass.
+    #[inline]
+    pub fn dark_below(&self, x: usize, y: usize) -> u8 {
+        self.dark_below[self.index(x, y)]
+    }
+
+    /// Median grass brightness around the working pixel (x, y).
+    #[inline]
+    pub fn median(&self, x: usize, y: usize) -> u8 {
+        self.median[self.index(x, y)]
+    }
+
+    fn index(&self, x: usize, y: usize) -> usize {
+        let (c, r) = (
+            (x / self.block).min(self.cols - 1),
+            (y / self.block).min(self.rows - 1),
+        );
+        r * self.cols + c
+    }
+}
+
 /// Foreground mask (1 = athlete candidate) of the working image.
 pub(crate) fn foreground(
     wi: &WorkImage,
     fm: &FieldMask,
+    bg: &Background,
     top_margin_px: u32,
     lines: &LineTest,
 ) -> Vec<u8> {
@@ -67,7 +171,7 @@ pub(crate) fn foreground(
         let bottom = (fm.bottom[x] as usize).min(h);
         for y in top..bottom {
             let i = y * w + x;
-            fg[i] = (wi.grass[i] == 0) as u8;
+            fg[i] = (wi.grass[i] == 0 || wi.max_c[i] < bg.dark_below(x, y)) as u8;
         }
     }
     // Run lengths through each pixel, horizontally and vertically.

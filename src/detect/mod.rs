@@ -64,6 +64,29 @@ pub struct DetectParams {
     pub grass_sat_share: f32,
     /// ... value minimum times this (cast shadows); default 0.6.
     pub grass_val_share: f32,
+    /// ... and per frame, saturation at least this share of the frame's median grass
+    /// saturation; default 0.5.
+    pub grass_frame_sat_share: f32,
+    /// ... and value at most this multiple of the 90th percentile of the frame's grass values
+    /// (the sunny side when a shadow covers part of the pitch); default 1.25.
+    pub grass_frame_val_factor: f32,
+    /// A pixel darker than this share of the local grass brightness is not grass (dark kits
+    /// in the grass hue); default 0.6.
+    pub dark_ratio: f32,
+    /// A box shorter than this multiple of the expected height grows through weak evidence
+    /// up to it; default 0.95.
+    pub grow_height_ratio: f64,
+    /// Weak evidence: saturation below this share of the frame's median grass saturation ...;
+    /// default 0.6.
+    pub weak_sat_share: f32,
+    /// ... or brightness below this share (or above its inverse) of the local grass;
+    /// default 0.8.
+    pub weak_dark_ratio: f32,
+    /// Share of grass the ground around the feet needs; default 0.35.
+    pub min_ground_grass: f64,
+    /// With a camera, feet further than this outside the pitch lines are rejected, metres;
+    /// default 4 (assistants and staff stand within about 3 m of the touchline).
+    pub pitch_margin_m: f64,
     /// Detections below this score are not reported; default 0.25.
     pub min_score: f64,
     /// Without a prior, parts lower than this are rejected, input pixels; default 10.
@@ -89,6 +112,14 @@ impl Default for DetectParams {
             grass_extra_hue_deg: 14.0,
             grass_sat_share: 0.7,
             grass_val_share: 0.6,
+            grass_frame_sat_share: 0.5,
+            grass_frame_val_factor: 1.25,
+            dark_ratio: 0.6,
+            grow_height_ratio: 0.95,
+            weak_sat_share: 0.6,
+            weak_dark_ratio: 0.8,
+            min_ground_grass: 0.35,
+            pitch_margin_m: 4.0,
             min_score: 0.25,
             min_height_px: 10.0,
             nms_iou: 0.6,
@@ -159,7 +190,8 @@ impl ClipDetector {
         if width < 8 || height < 8 {
             return Vec::new();
         }
-        let wi = WorkImage::new(img, &self.lut, self.field.work_width_px);
+        let (lut, grass_sat) = self.frame_lut(img);
+        let wi = WorkImage::new(img, &lut, self.field.work_width_px);
         if wi.width < 4 || wi.height < 4 {
             return Vec::new();
         }
@@ -193,9 +225,11 @@ impl ClipDetector {
             _ => None,
         };
         let white_min = grass_brightness(&wi).saturating_add(20);
+        let bg = blobs::Background::new(&wi, 16, p.dark_ratio);
         let fg = blobs::foreground(
             &wi,
             &fm,
+            &bg,
             p.field_top_margin_px,
             &blobs::LineTest {
                 band: band.as_deref(),
@@ -217,10 +251,31 @@ impl ClipDetector {
         for g in &joined {
             split(&labels, *g, &expect, p, &mut parts, 0);
         }
-        let is_grass = |px: [u8; 3]| self.lut[lut_index(px)];
+        // Background at full resolution: grass colour and not darker than the local grass.
+        let sc = wi.scale;
+        let is_grass = |x: usize, y: usize, px: [u8; 3]| {
+            lut[lut_index(px)] && px[0].max(px[1]).max(px[2]) >= bg.dark_below(x / sc, y / sc)
+        };
+        // Weak evidence, for growing boxes whose legs or head the strong test lost: anything
+        // not plainly grass-like (paler, darker or greyer than the local grass).
+        let weak = |x: usize, y: usize, px: [u8; 3]| {
+            if !is_grass(x, y, px) {
+                return true;
+            }
+            let (_, sat, _) = crate::field::rgb_to_hsv(px);
+            let v = px[0].max(px[1]).max(px[2]) as f32;
+            let m = bg.median(x / sc, y / sc) as f32;
+            sat < p.weak_sat_share * grass_sat
+                || v < p.weak_dark_ratio * m
+                || v > m / p.weak_dark_ratio
+        };
         let mut out: Vec<AthleteDetection> = parts
             .iter()
-            .filter_map(|part| self.finish(img, &labels, wi.scale, part, &prior, camera, &is_grass))
+            .filter_map(|part| {
+                self.finish(
+                    img, &labels, wi.scale, part, &prior, camera, &is_grass, &weak,
+                )
+            })
             .collect();
         nms(&mut out, p.nms_iou);
         out
@@ -237,7 +292,8 @@ impl ClipDetector {
         part: &Part,
         prior: &HeightPrior,
         camera: Option<&Camera>,
-        is_grass: &dyn Fn([u8; 3]) -> bool,
+        is_grass: &dyn Fn(usize, usize, [u8; 3]) -> bool,
+        weak: &dyn Fn(usize, usize, [u8; 3]) -> bool,
     ) -> Option<AthleteDetection> {
         let p = &self.params;
         let (w, h) = (img.width() as usize, img.height() as usize);
@@ -257,7 +313,7 @@ impl ClipDetector {
                     continue;
                 }
                 let i = 3 * (y * w + x);
-                if is_grass([raw[i], raw[i + 1], raw[i + 2]]) {
+                if is_grass(x, y, [raw[i], raw[i + 1], raw[i + 2]]) {
                     continue;
                 }
                 bx0 = bx0.min(x);
@@ -269,6 +325,53 @@ impl ClipDetector {
         }
         if n == 0 {
             return None;
+        }
+        // Hysteresis: a box shorter than the expected height grows down (legs), then up
+        // (head), through rows with weak evidence in its columns, up to the expected height.
+        let strong_h = (by1 - by0) as f64;
+        if let Some(e) = prior.height_px(0.5 * (bx0 + bx1) as f64, by1 as f64) {
+            if strong_h < p.min_height_ratio * e {
+                return None;
+            }
+            let limit = (p.grow_height_ratio * e).ceil() as usize;
+            let row_has = |y: usize| {
+                let need = ((bx1 - bx0) / 6).max(1);
+                (bx0..bx1)
+                    .filter(|&x| {
+                        let i = 3 * (y * w + x);
+                        weak(x, y, [raw[i], raw[i + 1], raw[i + 2]])
+                    })
+                    .count()
+                    >= need
+            };
+            if by1 - by0 < limit {
+                let mut gap = 0;
+                let mut y = by1;
+                while y < h && y < by0 + limit && gap <= 1 {
+                    if row_has(y) {
+                        by1 = y + 1;
+                        n += bx1 - bx0;
+                        gap = 0;
+                    } else {
+                        gap += 1;
+                    }
+                    y += 1;
+                }
+            }
+            if by1 - by0 < limit {
+                let mut gap = 0;
+                let mut y = by0;
+                while y > 0 && by1 - (y - 1) <= limit && gap <= 1 {
+                    y -= 1;
+                    if row_has(y) {
+                        by0 = y;
+                        n += bx1 - bx0;
+                        gap = 0;
+                    } else {
+                        gap += 1;
+                    }
+                }
+            }
         }
         let (bw, bh) = ((bx1 - bx0) as f64, (by1 - by0) as f64);
         let foot_u = 0.5 * (bx0 + bx1) as f64;
@@ -284,6 +387,9 @@ impl ClipDetector {
                     p.min_height_ratio
                 };
                 if r < min_r || r > p.max_height_ratio {
+                    if std::env::var_os("GSR_DEBUG_DETECT").is_some() {
+                        eprintln!("size {bx0},{by0} {bw}x{bh} exp {e:.0}");
+                    }
                     return None;
                 }
                 let l = r.ln();
@@ -312,14 +418,45 @@ impl ClipDetector {
         let s_fill = ((fill - 0.12) / 0.15).clamp(0.0, 1.0);
         let shares = shape::orientation_shares(img, bx0 as u32, by0 as u32, bx1 as u32, by1 as u32);
         let s_shape = shape::shape_score(&shares);
-        let score = s_height * (0.35 + 0.65 * s_shape) * s_fill * s_aspect;
+        // Boxes mostly grown from weak evidence are less sure.
+        let s_strong = expected.map_or(1.0, |e| ((strong_h / e - 0.35) / 0.35).clamp(0.0, 1.0));
+        let score = s_height * (0.35 + 0.65 * s_shape) * s_fill * s_aspect * s_strong;
+        if std::env::var_os("GSR_DEBUG_DETECT").is_some() {
+            eprintln!("part {bx0},{by0} {bw}x{bh} exp {expected:?} h {s_height:.2} shape {s_shape:.2} fill {fill:.2} aspect {s_aspect:.2} score {score:.2}");
+        }
         if score < p.min_score {
+            return None;
+        }
+        // Athletes stand on grass: the ground around the feet (three box widths wide, a fifth
+        // of the height deep) is mostly grass, unlike benches, boards and the crowd.
+        let gy0 = by1.saturating_sub((0.08 * bh) as usize);
+        let gy1 = (by1 + (0.12 * bh).ceil() as usize).min(h);
+        let gx0 = bx0.saturating_sub(bx1 - bx0);
+        let gx1 = (bx1 + (bx1 - bx0)).min(w);
+        let (mut grass_n, mut all_n) = (0usize, 0usize);
+        for y in (gy0..gy1).step_by(2) {
+            for x in (gx0..gx1).step_by(2) {
+                let i = 3 * (y * w + x);
+                all_n += 1;
+                grass_n += is_grass(x, y, [raw[i], raw[i + 1], raw[i + 2]]) as usize;
+            }
+        }
+        if all_n > 0 && (grass_n as f64) < p.min_ground_grass * all_n as f64 && by1 < h {
             return None;
         }
         let image_box = ImageBox::new(bx0 as f64, by0 as f64, bw, bh);
         let pitch = camera
             .and_then(|c| c.pixel_to_ground(foot_u, foot_v))
             .map(|(x, y)| PitchPoint::new(x, y));
+        // On the pitch or its surround (assistants, staff at the touchline), not the stands.
+        if let Some(q) = pitch {
+            let m = p.pitch_margin_m;
+            if q.x_m.abs() > crate::pitch::HALF_LENGTH_M + m
+                || q.y_m.abs() > crate::pitch::HALF_WIDTH_M + m
+            {
+                return None;
+            }
+        }
         let appearance = shape::torso_histogram(
             img,
             (bx0 as u32, by0 as u32, bx1 as u32, by1 as u32),
@@ -332,6 +469,46 @@ impl ClipDetector {
             appearance,
             expected_height_px: expected,
         })
+    }
+
+    /// This frame's grass lookup table: the widened clip model, with the saturation floor and
+    /// the value ceiling tightened around the frame's own grass (median saturation and 90th percentile
+    /// value over a sample of the pixels the widened model calls grass). Small white and pale objects (kits, socks) take
+    /// on a green cast in real footage and would otherwise pass as pale grass.
+    fn frame_lut(&self, img: &RgbImage) -> (Vec<bool>, f32) {
+        let p = &self.params;
+        let (w, h) = (img.width() as usize, img.height() as usize);
+        let step = ((w * h / 12_000) as f64).sqrt().max(1.0) as usize;
+        let raw = img.as_raw();
+        let (mut sats, mut vals) = (Vec::new(), Vec::new());
+        for y in (step / 2..h).step_by(step) {
+            for x in (step / 2..w).step_by(step) {
+                let i = 3 * (y * w + x);
+                let px = [raw[i], raw[i + 1], raw[i + 2]];
+                if self.lut[lut_index(px)] {
+                    let (_, sv, vv) = crate::field::rgb_to_hsv(px);
+                    sats.push(sv);
+                    vals.push(vv);
+                }
+            }
+        }
+        if sats.len() < 50 {
+            return (self.lut.clone(), self.grass.sat_min / 0.6);
+        }
+        let quantile = |v: &mut Vec<f32>, q: f64| {
+            let k = ((v.len() - 1) as f64 * q) as usize;
+            *v.select_nth_unstable_by(k, |a, b| a.total_cmp(b)).1
+        };
+        let (ms, mv) = (quantile(&mut sats, 0.5), quantile(&mut vals, 0.9));
+        let g = &self.grass;
+        let model = GrassModel::new(
+            g.hue_deg,
+            g.hue_tol_deg + p.grass_extra_hue_deg,
+            (g.sat_min * p.grass_sat_share).max(p.grass_frame_sat_share * ms),
+            g.val_min * p.grass_val_share,
+            g.val_max.min(p.grass_frame_val_factor * mv),
+        );
+        (model.lookup_table(), ms)
     }
 
     /// The grass model the detector uses.
@@ -371,7 +548,7 @@ fn blob_prior(labels: &blobs::Labels, scale: f64) -> HeightPrior {
         .iter()
         .filter(|b| {
             let (w, h) = (b.width() as f64, b.height() as f64);
-            h >= 6.0 && (0.22..=0.7).contains(&(w / h)) && b.pixels as f64 >= 0.25 * w * h
+            h >= 6.0 && (0.12..=0.7).contains(&(w / h)) && b.pixels as f64 >= 0.25 * w * h
         })
         .map(|b| (b.y1 as f64 * scale, b.height() as f64 * scale))
         .collect();

@@ -53,9 +53,10 @@ impl HeightPrior {
     }
 
     /// Fits height against bottom row on (bottom_y, height) samples of single-person blobs.
-    /// Fewer than `min_samples` samples give [`HeightPrior::Unknown`]; a fit whose slope is
-    /// negative (people nearer the top bigger: not a broadcast view) falls back to the median
-    /// height.
+    /// The line passes through the upper quartile of the heights about the slope, not their
+    /// median: blobs that are pieces of a person (a torso whose legs were lost) are shorter,
+    /// never taller. Fewer than `min_samples` samples give [`HeightPrior::Unknown`]; a fit
+    /// whose slope is negative (people nearer the top bigger: not a broadcast view) is flat.
     pub fn from_samples(samples: &[(f64, f64)], min_samples: usize) -> Self {
         if samples.len() < min_samples.max(2) {
             return HeightPrior::Unknown;
@@ -73,7 +74,7 @@ impl HeightPrior {
             }
         }
         let mut heights: Vec<f64> = samples.iter().map(|s| s.1).collect();
-        let median_h = median(&mut heights);
+        let upper_h = quantile(&mut heights, 0.75);
         let slope = if slopes.len() >= 3 {
             median(&mut slopes).clamp(0.0, 0.5)
         } else {
@@ -81,9 +82,9 @@ impl HeightPrior {
         };
         let mut intercepts: Vec<f64> = samples.iter().map(|s| s.1 - slope * s.0).collect();
         let intercept = if slope > 0.0 {
-            median(&mut intercepts)
+            quantile(&mut intercepts, 0.75)
         } else {
-            median_h
+            upper_h
         };
         HeightPrior::Linear {
             intercept_px: intercept,
@@ -122,6 +123,14 @@ impl HeightPrior {
     }
 }
 
+fn quantile(v: &mut [f64], q: f64) -> f64 {
+    v.sort_by(|a, b| a.total_cmp(b));
+    match v.len() {
+        0 => f64::NAN,
+        n => v[(((n - 1) as f64) * q).round() as usize],
+    }
+}
+
 fn median(v: &mut [f64]) -> f64 {
     v.sort_by(|a, b| a.total_cmp(b));
     let n = v.len();
@@ -152,6 +161,15 @@ mod tests {
         let p = HeightPrior::from_samples(&s, 5);
         let h = p.height_px(0.0, 600.0).unwrap();
         assert!((h - 70.0).abs() < 1.0, "{h}");
+        // Pieces (half heights) below the line do not pull it down.
+        let mut with_pieces = s.clone();
+        with_pieces.extend((0..10).map(|i| {
+            let y = 210.0 + 40.0 * i as f64;
+            (y, 0.5 * (10.0 + 0.1 * y))
+        }));
+        let q = HeightPrior::from_samples(&with_pieces, 5);
+        let hq = q.height_px(0.0, 600.0).unwrap();
+        assert!((hq - 70.0).abs() < 2.0, "{hq}");
     }
 
     #[test]

@@ -84,12 +84,12 @@ pub fn shape_score(shares: &[f64; 4]) -> f64 {
     (s_up * s_dom * s_flat).sqrt()
 }
 
-/// L1-normalised torso colour histogram of the box [x0, x1) x [y0, y1); `is_grass` tells which
-/// pixels to leave out. `None` when the torso has no usable pixel.
+/// L1-normalised torso colour histogram of the box [x0, x1) x [y0, y1); `is_grass(x, y, rgb)`
+/// tells which pixels to leave out. `None` when the torso has no usable pixel.
 pub fn torso_histogram(
     img: &RgbImage,
     (x0, y0, x1, y1): (u32, u32, u32, u32),
-    is_grass: &dyn Fn([u8; 3]) -> bool,
+    is_grass: &dyn Fn(usize, usize, [u8; 3]) -> bool,
 ) -> Option<Vec<f32>> {
     let (w, h) = (x1.saturating_sub(x0), y1.saturating_sub(y0));
     if w == 0 || h == 0 {
@@ -104,7 +104,7 @@ pub fn torso_histogram(
     for y in ty0..ty1.min(img.height()) {
         for x in tx0..tx1.min(img.width()) {
             let p = img.get_pixel(x, y).0;
-            if is_grass(p) {
+            if is_grass(x as usize, y as usize, p) {
                 continue;
             }
             hist[colour_bin(p)] += 1.0;
@@ -165,7 +165,7 @@ mod tests {
                 img.put_pixel(x, y, Rgb([200, 20, 20]));
             }
         }
-        let grass = |p: [u8; 3]| p == [40, 120, 40];
+        let grass = |_: usize, _: usize, p: [u8; 3]| p == [40, 120, 40];
         let h = torso_histogram(&img, (0, 0, 20, 40), &grass).unwrap();
         assert!((h.iter().sum::<f32>() - 1.0).abs() < 1e-5);
         let red = colour_bin([200, 20, 20]);

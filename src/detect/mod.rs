@@ -53,6 +53,12 @@ pub struct DetectParams {
     /// ... and wider than this share is split at its lowest column even without a valley;
     /// default 0.7.
     pub split_force_ratio: f64,
+    /// A blob wider than this multiple of the expected height is not athletes (boards, logos,
+    /// worn patches); default 3 (a free-kick wall of five is about 1.4).
+    pub max_blob_width_ratio: f64,
+    /// ... but a blob wider than this multiple without any valley is dropped (boards seen
+    /// obliquely); default 1.5.
+    pub max_force_width_ratio: f64,
     /// A blob taller than this multiple of the expected height is split in two (one athlete's box is
     /// at most about 1.1 of it); default 1.15.
     pub split_height_ratio: f64,
@@ -108,6 +114,8 @@ impl Default for DetectParams {
             max_height_ratio: 2.4,
             split_width_ratio: 0.5,
             split_force_ratio: 0.7,
+            max_blob_width_ratio: 3.0,
+            max_force_width_ratio: 1.5,
             split_height_ratio: 1.15,
             grass_extra_hue_deg: 14.0,
             grass_sat_share: 0.7,
@@ -273,7 +281,7 @@ impl ClipDetector {
             .iter()
             .filter_map(|part| {
                 self.finish(
-                    img, &labels, wi.scale, part, &prior, camera, &is_grass, &weak,
+                    img, &labels, &fm, wi.scale, part, &prior, camera, &is_grass, &weak,
                 )
             })
             .collect();
@@ -288,6 +296,7 @@ impl ClipDetector {
         &self,
         img: &RgbImage,
         labels: &blobs::Labels,
+        fm: &crate::field::mask::FieldMask,
         scale: usize,
         part: &Part,
         prior: &HeightPrior,
@@ -334,12 +343,14 @@ impl ClipDetector {
                 return None;
             }
             let limit = (p.grow_height_ratio * e).ceil() as usize;
+            // Only inside the field: above it everything (boards, crowd) is weak evidence.
             let row_has = |y: usize| {
                 let need = ((bx1 - bx0) / 6).max(1);
                 (bx0..bx1)
                     .filter(|&x| {
                         let i = 3 * (y * w + x);
-                        weak(x, y, [raw[i], raw[i + 1], raw[i + 2]])
+                        let (cx, cy) = ((x / scale).min(lw - 1), (y / scale).min(lh - 1));
+                        fm.contains(cx, cy) && weak(x, y, [raw[i], raw[i + 1], raw[i + 2]])
                     })
                     .count()
                     >= need
@@ -652,13 +663,21 @@ fn split(
         out.push(part);
         return;
     };
+    if depth == 0 && w > p.max_blob_width_ratio * e {
+        return; // a board, a banner or a patch, not a row of people
+    }
     if depth >= 4 || w < 4.0 {
         out.push(part);
         return;
     }
     if w > p.split_width_ratio * e {
         let counts = labels.column_counts(part.label, part.x0, part.x1, part.y0, part.y1);
-        if let Some(cut) = best_cut(&counts, e, w > p.split_force_ratio * e) {
+        let force = w > p.split_force_ratio * e && w <= p.max_force_width_ratio * e;
+        let cut = best_cut(&counts, e, force);
+        if cut.is_none() && w > p.max_force_width_ratio * e {
+            return; // wide and flat, without the valleys people leave: a board or a banner
+        }
+        if let Some(cut) = cut {
             for (a, b) in [(part.x0, part.x0 + cut), (part.x0 + cut, part.x1)] {
                 if let Some((x0, y0, x1, y1, _)) = labels.tight(part.label, a, b, part.y0, part.y1)
                 {

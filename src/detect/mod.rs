@@ -82,8 +82,11 @@ pub struct DetectParams {
     /// A box shorter than this multiple of the expected height grows through weak evidence
     /// up to it; default 0.95.
     pub grow_height_ratio: f64,
+    /// A box narrower than this share of its height grows sideways through weak evidence
+    /// up to it; default 0.45.
+    pub grow_width_ratio: f64,
     /// Weak evidence: saturation below this share of the frame's median grass saturation ...;
-    /// default 0.6.
+    /// default 0.75.
     pub weak_sat_share: f32,
     /// ... or brightness below this share (or above its inverse) of the local grass;
     /// default 0.8.
@@ -124,7 +127,8 @@ impl Default for DetectParams {
             grass_frame_val_factor: 1.25,
             dark_ratio: 0.6,
             grow_height_ratio: 0.95,
-            weak_sat_share: 0.6,
+            grow_width_ratio: 0.45,
+            weak_sat_share: 0.75,
             weak_dark_ratio: 0.8,
             min_ground_grass: 0.35,
             pitch_margin_m: 4.0,
@@ -281,7 +285,7 @@ impl ClipDetector {
             .iter()
             .filter_map(|part| {
                 self.finish(
-                    img, &labels, &fm, wi.scale, part, &prior, camera, &is_grass, &weak,
+                    img, &labels, &fm, &bg, wi.scale, part, &prior, camera, &is_grass, &weak,
                 )
             })
             .collect();
@@ -297,6 +301,7 @@ impl ClipDetector {
         img: &RgbImage,
         labels: &blobs::Labels,
         fm: &crate::field::mask::FieldMask,
+        bg: &blobs::Background,
         scale: usize,
         part: &Part,
         prior: &HeightPrior,
@@ -384,6 +389,30 @@ impl ClipDetector {
                 }
             }
         }
+        // Sideways (arms, pale limbs) through weak evidence that is not just darker grass
+        // (cast shadows lie beside the feet), up to half the height.
+        {
+            let max_w = ((p.grow_width_ratio * (by1 - by0) as f64) as usize).max(1);
+            let col_has = |x: usize| {
+                let need = ((by1 - by0) / 8).max(1);
+                (by0..by1)
+                    .filter(|&y| {
+                        let i = 3 * (y * w + x);
+                        let px = [raw[i], raw[i + 1], raw[i + 2]];
+                        let v = px[0].max(px[1]).max(px[2]) as f32;
+                        let (cx, cy) = ((x / scale).min(lw - 1), (y / scale).min(lh - 1));
+                        weak(x, y, px) && v >= bg.median(cx, cy) as f32 * p.weak_dark_ratio
+                    })
+                    .count()
+                    >= need
+            };
+            while bx1 - bx0 < max_w && bx1 < w && col_has(bx1) {
+                bx1 += 1;
+            }
+            while bx1 - bx0 < max_w && bx0 > 0 && col_has(bx0 - 1) {
+                bx0 -= 1;
+            }
+        }
         let (bw, bh) = ((bx1 - bx0) as f64, (by1 - by0) as f64);
         let foot_u = 0.5 * (bx0 + bx1) as f64;
         let foot_v = by1 as f64;
@@ -398,9 +427,6 @@ impl ClipDetector {
                     p.min_height_ratio
                 };
                 if r < min_r || r > p.max_height_ratio {
-                    if std::env::var_os("GSR_DEBUG_DETECT").is_some() {
-                        eprintln!("size {bx0},{by0} {bw}x{bh} exp {e:.0}");
-                    }
                     return None;
                 }
                 let l = r.ln();
@@ -432,9 +458,6 @@ impl ClipDetector {
         // Boxes mostly grown from weak evidence are less sure.
         let s_strong = expected.map_or(1.0, |e| ((strong_h / e - 0.35) / 0.35).clamp(0.0, 1.0));
         let score = s_height * (0.35 + 0.65 * s_shape) * s_fill * s_aspect * s_strong;
-        if std::env::var_os("GSR_DEBUG_DETECT").is_some() {
-            eprintln!("part {bx0},{by0} {bw}x{bh} exp {expected:?} h {s_height:.2} shape {s_shape:.2} fill {fill:.2} aspect {s_aspect:.2} score {score:.2}");
-        }
         if score < p.min_score {
             return None;
         }

@@ -41,7 +41,7 @@ pub struct TrackArgs {
     /// Display aspect of squashed frames (e.g. 16:9).
     #[arg(long, value_parser = parse_aspect)]
     display_aspect: Option<f64>,
-    /// Also write every frame with its tracks (box, id) as DIR/<sequence>/<stem>.png.
+    /// Also write every frame with its tracks (box, id) as DIR/<input folder name>/<stem>.png.
     #[arg(long)]
     overlay: Option<PathBuf>,
     /// No progress bar.
@@ -116,7 +116,7 @@ pub fn run(a: TrackArgs) -> Result<(), Failure> {
         let out = prediction_path(&a.out, split, &a.tracker, &name);
         write_predictions(&out, &records).map_err(|e| Failure::Input(e.into()))?;
         if let Some(dir) = &a.overlay {
-            let dir = dir.join(&name);
+            let dir = dir.join(input.file_name().unwrap_or(name.as_ref()));
             std::fs::create_dir_all(&dir).map_err(|e| {
                 Failure::Input(anyhow::anyhow!("cannot create {}: {e}", dir.display()))
             })?;

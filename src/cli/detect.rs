@@ -10,7 +10,9 @@ use rayon::prelude::*;
 use super::calib::{frame_bar, gather_clips, parse_aspect, stem_of, write_png};
 use super::Failure;
 use gsr::calib::CalibParams;
-use gsr::dataset::{read_frame, write_detection_file, DetectionFile, DetectionRecord};
+use gsr::dataset::{
+    read_frame, read_yolo_labels, write_detection_file, DetectionFile, DetectionRecord,
+};
 use gsr::detect::DetectParams;
 use gsr::pipeline::calibration::{calibrate_clip_files, FrameOptions};
 use gsr::pipeline::detection::{detect_files, DetectedFrame};
@@ -28,6 +30,10 @@ pub struct DetectArgs {
     /// when the frame is calibrated, orange when the size prior came from the blobs).
     #[arg(long)]
     overlay: bool,
+    /// With --overlay, also draw the YOLO ground-truth boxes of DIR/<image stem>.txt (classes
+    /// other than 0, the ball) in magenta, for comparison.
+    #[arg(long, value_name = "DIR", requires = "overlay")]
+    draw_yolo: Option<PathBuf>,
     /// Display aspect of the frames (e.g. 16:9) when they are stored squashed; boxes are
     /// written in the stored pixels.
     #[arg(long, value_parser = parse_aspect)]
@@ -102,6 +108,16 @@ pub fn run(a: DetectArgs) -> Result<(), Failure> {
                     let mut img = read_frame(f).map_err(|e| Failure::Input(e.into()))?;
                     let line = (img.width() as f64 / 960.0).clamp(1.0, 3.0);
                     let text = (img.height() as f64 / 60.0).clamp(9.0, 24.0);
+                    if let Some(dir) = &a.draw_yolo {
+                        let labels = dir.join(format!("{stem}.txt"));
+                        if labels.is_file() {
+                            let gt = read_yolo_labels(&labels, img.width(), img.height())
+                                .map_err(|e| Failure::Input(e.into()))?;
+                            for b in gt.iter().filter(|b| b.class != 0) {
+                                draw_box(&mut img, &b.image_box, line, image::Rgb([255, 0, 255]));
+                            }
+                        }
+                    }
                     for det in &d.detections {
                         let c = score_colour(det.score);
                         draw_box(&mut img, &det.image_box, line, c);

@@ -1,0 +1,38 @@
+//! Speed of athlete detection on one rendered 1920x1080 broadcast frame, with the frame's
+//! ground-truth camera (the size prior and the marking band) and without one (the prior then
+//! comes from the blobs). Decoding is outside the timed loop.
+
+use criterion::{criterion_group, criterion_main, Criterion};
+
+use gsr::dataset::{read_labels, LABELS_FILE};
+use gsr::detect::{ClipDetector, DetectParams};
+use gsr::field::{GrassModel, GrassParams};
+use gsr::synth::clip::{synth_clip, SynthParams};
+
+fn bench_detect(c: &mut Criterion) {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let p = SynthParams {
+        frames: 1,
+        seed: 5,
+        ..SynthParams::default()
+    };
+    synth_clip(dir.path(), &p, &|_| {}).expect("render");
+    let seq = dir.path().join("valid/SNGS-001");
+    let img = image::open(seq.join("img1/000001.jpg"))
+        .expect("frame")
+        .to_rgb8();
+    let labels = read_labels(&seq.join(LABELS_FILE)).expect("labels");
+    let cam = labels.cameras[0].parameters.clone();
+    let det = ClipDetector::new(
+        GrassModel::fit(&[&img], &GrassParams::default()).expect("grass"),
+        DetectParams::default(),
+    );
+    let mut g = c.benchmark_group("detect_1920x1080");
+    g.sample_size(20);
+    g.bench_function("with_camera", |b| b.iter(|| det.detect(&img, Some(&cam))));
+    g.bench_function("without_camera", |b| b.iter(|| det.detect(&img, None)));
+    g.finish();
+}
+
+criterion_group!(benches, bench_detect);
+criterion_main!(benches);

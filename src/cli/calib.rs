@@ -154,6 +154,22 @@ pub fn write_png(path: &Path, img: &image::RgbImage) -> Result<(), Failure> {
     write_atomic(path, &png).map_err(|e| Failure::Input(e.into()))
 }
 
+/// Encodes an image as JPEG (quality 90) and writes it atomically: overlays of whole clips.
+pub fn write_jpg(path: &Path, img: &image::RgbImage) -> Result<(), Failure> {
+    let (w, h) = (img.width(), img.height());
+    let (Ok(w16), Ok(h16)) = (u16::try_from(w), u16::try_from(h)) else {
+        return Err(Failure::Input(anyhow::anyhow!(
+            "{}: {w}x{h} is too large for JPEG",
+            path.display()
+        )));
+    };
+    let mut buf = Vec::new();
+    jpeg_encoder::Encoder::new(&mut buf, 90)
+        .encode(img.as_raw(), w16, h16, jpeg_encoder::ColorType::Rgb)
+        .map_err(|e| Failure::Internal(anyhow::anyhow!("{}: {e}", path.display())))?;
+    write_atomic(path, &buf).map_err(|e| Failure::Input(e.into()))
+}
+
 pub fn run(a: CalibArgs) -> Result<(), Failure> {
     let clips = gather_clips(&a.inputs)?;
     let total: usize = clips.iter().map(|c| c.len()).sum();

@@ -8,7 +8,7 @@ use std::time::Instant;
 use clap::Args;
 use rayon::prelude::*;
 
-use super::calib::{frame_bar, parse_aspect, stem_of, write_png};
+use super::calib::{frame_bar, parse_aspect, stem_of, write_jpg};
 use super::Failure;
 use gsr::calib::CalibParams;
 use gsr::dataset::{
@@ -41,7 +41,7 @@ pub struct TrackArgs {
     /// Display aspect of squashed frames (e.g. 16:9).
     #[arg(long, value_parser = parse_aspect)]
     display_aspect: Option<f64>,
-    /// Also write every frame with its tracks (box, id) as DIR/<input folder name>/<stem>.png.
+    /// Also write every frame with its tracks (box, id) as DIR/<input folder name>/<stem>.jpg.
     #[arg(long)]
     overlay: Option<PathBuf>,
     /// No progress bar.
@@ -143,7 +143,7 @@ pub fn run(a: TrackArgs) -> Result<(), Failure> {
                             }
                         }
                     }
-                    write_png(&dir.join(format!("{}.png", stem_of(f))), &img)
+                    write_jpg(&dir.join(format!("{}.jpg", stem_of(f))), &img)
                 })
                 .collect::<Result<Vec<()>, Failure>>()?;
         }

@@ -32,7 +32,7 @@ pub struct DetectParams {
     /// Width of a pitch line, metres; default 0.12.
     pub line_width_m: f64,
     /// Half-width added to a projected marking's half-width for the band where whitish pixels
-    /// are markings, working pixels; default 2.
+    /// are markings, working pixels; default 3 (calibration errors of a few pixels).
     pub marking_tolerance_px: f64,
     /// Field mask rows added above the grass edge, working pixels; default 0 (more lets the
     /// heads of far players in front of the boards in, but glues the boards to them).
@@ -109,7 +109,7 @@ impl Default for DetectParams {
         DetectParams {
             person_height_m: 1.85,
             line_width_m: 0.12,
-            marking_tolerance_px: 2.0,
+            marking_tolerance_px: 3.0,
             field_top_margin_px: 0,
             join_gap_ratio: 0.08,
             min_blob_pixels: 4,

@@ -35,7 +35,7 @@ pub struct TrackArgs {
     /// Tracker folder name.
     #[arg(long, default_value = "gsr")]
     tracker: String,
-    /// Frame rate of the clips.
+    /// Frame rate of the clips (the tracker's frame-counted settings are scaled to it).
     #[arg(long, default_value_t = 25.0)]
     fps: f64,
     /// Display aspect of squashed frames (e.g. 16:9).
@@ -104,10 +104,7 @@ pub fn run(a: TrackArgs) -> Result<(), Failure> {
         })
         .map_err(|e| Failure::Input(e.into()))?;
         let t2 = Instant::now();
-        let params = TrackParams {
-            fps: a.fps,
-            ..TrackParams::default()
-        };
+        let params = TrackParams::at_fps(a.fps);
         let tracks = track_frames(&detected, &params);
         let t3 = Instant::now();
         bar.finish_and_clear();

@@ -265,6 +265,25 @@ impl Default for TrackParams {
     }
 }
 
+impl TrackParams {
+    /// The defaults for a clip at `fps` frames per second: the settings counted in frames
+    /// (tuned at 25 frames/s) are scaled to keep their duration, with floors (a track still
+    /// needs 3 detected frames, a lost track 2 frames of grace).
+    pub fn at_fps(fps: f64) -> Self {
+        let d = TrackParams::default();
+        let k = fps / d.fps;
+        let scale = |n: u32, floor: u32| ((n as f64 * k).round() as u32).max(floor);
+        let mut p = d.clone();
+        p.fps = fps;
+        p.online.max_lost_frames = scale(d.online.max_lost_frames, 2);
+        p.offline.link_image_max_gap_frames = scale(d.offline.link_image_max_gap_frames, 1);
+        p.offline.interp_max_gap_frames = scale(d.offline.interp_max_gap_frames, 1);
+        p.offline.smooth_half_window = scale(d.offline.smooth_half_window, 0);
+        p.offline.min_detections = scale(d.offline.min_detections as u32, 3) as usize;
+        p
+    }
+}
+
 /// Tracks the athletes of one clip: the online tracker over the frames in order, then the
 /// offline stage (see the module documentation). Frames must be in increasing frame order.
 pub fn track_clip(frames: &[FrameDetections], params: &TrackParams) -> Vec<Tracklet> {
@@ -299,6 +318,19 @@ fn relabel(mut tracklets: Vec<Tracklet>) -> Vec<Tracklet> {
 mod tests {
     use super::*;
     use proptest::prelude::*;
+
+    #[test]
+    fn params_at_a_frame_rate_keep_durations() {
+        assert_eq!(TrackParams::at_fps(25.0), TrackParams::default());
+        let slow = TrackParams::at_fps(2.5);
+        assert_eq!(slow.fps, 2.5);
+        assert_eq!(slow.offline.min_detections, 3);
+        assert_eq!(slow.online.max_lost_frames, 3);
+        assert_eq!(slow.offline.interp_max_gap_frames, 5);
+        let fast = TrackParams::at_fps(50.0);
+        assert_eq!(fast.offline.min_detections, 16);
+        assert_eq!(fast.online.max_lost_frames, 60);
+    }
 
     fn arb_clip() -> impl Strategy<Value = Vec<FrameDetections>> {
         let det = (

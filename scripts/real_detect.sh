@@ -18,7 +18,7 @@ mkdir -p "$out"
 "$bin" detect "$real/dfl/boxes/images" --out "$out/dfl" --independent --display-aspect 16:9 \
   --overlay --draw-yolo "$real/dfl/boxes/labels" --quiet
 "$bin" eval-det --pred "$out/dfl" --yolo "$real/dfl/boxes/labels" --per-image \
-  --json "$out/dfl/eval.json"
+  --json "$out/dfl-eval.json"
 "$bin" track "$real/sequences/lei_liv_512" --out "$out/sequences/pred-lei_liv" \
   --display-aspect 16:9 --overlay "$out/sequences" --quiet
 "$bin" track "$real/sequences/ind_tha" --out "$out/sequences/pred-ind_tha" --fps 2.5 \

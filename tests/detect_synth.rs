@@ -45,9 +45,9 @@ fn figure(json: &serde_json::Value, key: &str) -> f64 {
         .unwrap_or_else(|| panic!("{key} missing in {json}"))
 }
 
-/// Detection on the small clip with the classical calibration. Measured 0.87 F1 and a
-/// 0.19 m median pitch error at this size (the 1920x1080 figures in the README are higher);
-/// asserted with margin: F1 >= 0.80, precision and recall >= 0.75, pitch error median <= 0.5 m.
+/// Detection on the small clip with the classical calibration. Measured on this clip: F1
+/// 0.930 (precision 0.974, recall 0.891), pitch error median 0.168 m; asserted with margin:
+/// F1 >= 0.85, precision and recall >= 0.8, pitch error median <= 0.5 m.
 #[test]
 fn detect_command_finds_the_athletes_of_a_rendered_clip() {
     let c = clip();
@@ -72,6 +72,7 @@ fn detect_command_finds_the_athletes_of_a_rendered_clip() {
         for det in &d.detections {
             assert!(det.w > 0.0 && det.h > 0.0 && (0.0..=1.0).contains(&det.score));
             assert!(det.x >= 0.0 && det.y >= 0.0 && det.x + det.w <= 960.0 + 1e-9);
+            assert!(det.y + det.h <= 540.0 + 1e-9);
         }
     }
     let json = c.dir.path().join("det.json");
@@ -97,8 +98,8 @@ fn detect_command_finds_the_athletes_of_a_rendered_clip() {
     assert!(med <= 0.5, "pitch error median {med} m");
 }
 
-/// Tracking: image-space HOTA of `gsr track`'s predictions. Measured 68 HOTA, 84 MOTA and
-/// 92 IDF1 on a 60-frame version of this clip; asserted: HOTA >= 55, IDF1 >= 70.
+/// Tracking: image-space HOTA of `gsr track`'s predictions. Measured on this clip: HOTA 77.1,
+/// MOTA 90.2, IDF1 95.0; asserted with margin: HOTA >= 65, IDF1 >= 80.
 #[test]
 fn track_command_writes_predictions_that_score_in_image_space() {
     let c = clip();
@@ -138,8 +139,8 @@ fn track_command_writes_predictions_that_score_in_image_space() {
     // HOTA with box IoU.
     let hota = figure(&v["combined"], "GS-HOTA");
     let idf1 = figure(&v["combined"], "IDF1");
-    assert!(hota >= 55.0, "HOTA {hota}: {}", r.stdout);
-    assert!(idf1 >= 70.0, "IDF1 {idf1}: {}", r.stdout);
+    assert!(hota >= 65.0, "HOTA {hota}: {}", r.stdout);
+    assert!(idf1 >= 80.0, "IDF1 {idf1}: {}", r.stdout);
 }
 
 /// The library detector with the ground-truth cameras finds nearly every athlete of a frame
@@ -243,4 +244,32 @@ fn detect_rejects_corrupt_frames_and_finds_nothing_without_a_pitch() {
     ]);
     assert_eq!(r.code, 2);
     assert!(r.stderr.contains("--min-score"), "{}", r.stderr);
+    // gsr track: the corrupt frame, a bad split and a bad frame rate are input errors.
+    let pred = dir.path().join("pred");
+    let track = |extra: &[&str]| {
+        let mut args = vec![
+            "track",
+            frames.to_str().unwrap(),
+            "--out",
+            pred.to_str().unwrap(),
+            "--quiet",
+        ];
+        args.extend_from_slice(extra);
+        gsr(&args)
+    };
+    let r = track(&[]);
+    assert_eq!(r.code, 2);
+    assert!(r.stderr.contains("broken.jpg"), "{}", r.stderr);
+    std::fs::remove_file(frames.join("broken.jpg")).unwrap();
+    let r = track(&["--split", "holiday"]);
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    let r = track(&["--fps", "0"]);
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    assert!(r.stderr.contains("--fps"), "{}", r.stderr);
+    // Without a pitch: a valid, empty prediction file.
+    let r = track(&[]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let preds =
+        gsr::dataset::read_predictions(&pred.join("SoccerNetGS-valid/gsr/SNGS-001.json")).unwrap();
+    assert!(preds.records.is_empty());
 }

@@ -16,7 +16,7 @@ use gsr::eval::hota::{eval_sequence, mean};
 use gsr::geom::ImageBox;
 use gsr::rng::Rng;
 use gsr::state::{Role, Team};
-use gsr::synth::clip::{pixel_to_ground, synth_clip, SynthParams};
+use gsr::synth::clip::{synth_clip, SynthParams};
 use gsr::synth::scene::Preset;
 use gsr::track::{track_clip, FrameDetections, TrackDetection, TrackParams, Tracklet};
 
@@ -129,7 +129,7 @@ fn detections(labels: &Labels, noise: &Noise, seed: u64) -> Vec<FrameDetections>
                     image_box,
                     score,
                     pitch_m: cam
-                        .and_then(|c| pixel_to_ground(c, bm.x_px, bm.y_px))
+                        .and_then(|c| c.pixel_to_ground(bm.x_px, bm.y_px))
                         .map(|(x, y)| [x, y]),
                     appearance: Some(histogram(kit, &mut r)),
                 });
@@ -148,7 +148,7 @@ fn detections(labels: &Labels, noise: &Noise, seed: u64) -> Vec<FrameDetections>
                     image_box,
                     score: r.range(0.3, 0.7),
                     pitch_m: cam
-                        .and_then(|c| pixel_to_ground(c, bm.x_px, bm.y_px))
+                        .and_then(|c| c.pixel_to_ground(bm.x_px, bm.y_px))
                         .map(|(x, y)| [x, y]),
                     appearance: Some(histogram(6 + r.below(2), &mut r)),
                 });

@@ -16,7 +16,7 @@ use gsr::dataset::{
 use gsr::detect::DetectParams;
 use gsr::pipeline::calibration::{calibrate_clip_files, FrameOptions};
 use gsr::pipeline::detection::{detect_files, DetectedFrame};
-use gsr::render::overlay::{draw_border, draw_box, draw_label};
+use gsr::render::overlay::{draw_border, draw_box, draw_labelled_box};
 
 #[derive(Args, Debug)]
 pub struct DetectArgs {
@@ -27,7 +27,8 @@ pub struct DetectArgs {
     #[arg(long)]
     out: PathBuf,
     /// Also write <image stem>.png with the boxes and scores over the image (border green
-    /// when the frame is calibrated, orange when the size prior came from the blobs).
+    /// when the frame is calibrated, orange when it is not: the size prior then comes from
+    /// the blobs, or from nothing when too few look like people).
     #[arg(long)]
     overlay: bool,
     /// With --overlay, also draw the YOLO ground-truth boxes of DIR/<image stem>.txt (classes
@@ -107,7 +108,6 @@ pub fn run(a: DetectArgs) -> Result<(), Failure> {
                 if a.overlay {
                     let mut img = read_frame(f).map_err(|e| Failure::Input(e.into()))?;
                     let line = (img.width() as f64 / 960.0).clamp(1.0, 3.0);
-                    let text = (img.height() as f64 / 60.0).clamp(9.0, 24.0);
                     if let Some(dir) = &a.draw_yolo {
                         let labels = dir.join(format!("{stem}.txt"));
                         if labels.is_file() {
@@ -119,15 +119,12 @@ pub fn run(a: DetectArgs) -> Result<(), Failure> {
                         }
                     }
                     for det in &d.detections {
-                        let c = score_colour(det.score);
-                        draw_box(&mut img, &det.image_box, line, c);
-                        draw_label(
+                        let label = format!("{:.2}", det.score);
+                        draw_labelled_box(
                             &mut img,
-                            &format!("{:.2}", det.score),
-                            det.image_box.x_px,
-                            det.image_box.y_px - text - 2.0,
-                            text,
-                            c,
+                            &det.image_box,
+                            &label,
+                            score_colour(det.score),
                         );
                     }
                     let border = if d.camera.is_some() {

@@ -1,6 +1,8 @@
 //! `gsr track`: calibration, detection and tracking of clips, written as SoccerNet-GSR
 //! predictions (every athlete a player with no team or number: identification comes later),
-//! so `gsr eval --space image` scores the tracking (HOTA, MOTA, IDF1).
+//! so `gsr eval --space image` scores the tracking (HOTA, MOTA, IDF1). Frame numbers (and so
+//! image ids) are the frames' positions in name order, 1-based: a clip must start at its first
+//! frame and have no missing frames for the ids to match a dataset's.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -12,12 +14,13 @@ use super::calib::{frame_bar, parse_aspect, stem_of, write_jpg};
 use super::Failure;
 use gsr::calib::CalibParams;
 use gsr::dataset::{
-    game_state_records, list_frames, prediction_path, read_frame, write_predictions, Split,
+    game_state_records, list_frames, prediction_path, read_frame, sequence_number,
+    write_predictions, Split,
 };
 use gsr::detect::DetectParams;
 use gsr::pipeline::calibration::{calibrate_clip_files, FrameOptions};
 use gsr::pipeline::detection::{detect_files, track_frames};
-use gsr::render::overlay::{draw_box, draw_label, id_colour};
+use gsr::render::overlay::{draw_labelled_box, id_colour};
 use gsr::state::GameState;
 use gsr::track::TrackParams;
 
@@ -57,8 +60,9 @@ fn sequence_of(input: &Path, position: usize) -> (String, u32) {
         .map(|s| s.to_string_lossy().to_string())
         .unwrap_or_default();
     if let Some(n) = name
-        .strip_prefix("SNGS-")
-        .and_then(|d| d.parse::<u32>().ok())
+        .starts_with("SNGS-")
+        .then(|| sequence_number(&name))
+        .flatten()
         .filter(|n| *n <= 999)
     {
         return (name, n);
@@ -79,12 +83,22 @@ pub fn run(a: TrackArgs) -> Result<(), Failure> {
         )));
     }
     let mut names = std::collections::BTreeSet::new();
+    let mut overlay_dirs = std::collections::BTreeSet::new();
     for (i, input) in a.inputs.iter().enumerate() {
         let frames = list_frames(input).map_err(|e| Failure::Input(e.into()))?;
         let (name, number) = sequence_of(input, i + 1);
         if !names.insert(name.clone()) {
             return Err(Failure::Input(anyhow::anyhow!(
                 "two inputs are sequence {name}; give each clip its own name"
+            )));
+        }
+        let folder = input
+            .file_name()
+            .map(|s| s.to_string_lossy().to_string())
+            .unwrap_or_else(|| name.clone());
+        if a.overlay.is_some() && !overlay_dirs.insert(folder.clone()) {
+            return Err(Failure::Input(anyhow::anyhow!(
+                "two inputs are folders named {folder}: their overlays would mix; run them apart"
             )));
         }
         let bar = frame_bar(a.quiet, 2 * frames.len() as u64, &name);
@@ -113,7 +127,7 @@ pub fn run(a: TrackArgs) -> Result<(), Failure> {
         let out = prediction_path(&a.out, split, &a.tracker, &name);
         write_predictions(&out, &records).map_err(|e| Failure::Input(e.into()))?;
         if let Some(dir) = &a.overlay {
-            let dir = dir.join(input.file_name().unwrap_or(name.as_ref()));
+            let dir = dir.join(&folder);
             std::fs::create_dir_all(&dir).map_err(|e| {
                 Failure::Input(anyhow::anyhow!("cannot create {}: {e}", dir.display()))
             })?;
@@ -122,22 +136,11 @@ pub fn run(a: TrackArgs) -> Result<(), Failure> {
                 .enumerate()
                 .map(|(i, f)| {
                     let mut img = read_frame(f).map_err(|e| Failure::Input(e.into()))?;
-                    let line = (img.width() as f64 / 960.0).clamp(1.0, 3.0);
-                    let text = (img.height() as f64 / 60.0).clamp(9.0, 24.0);
-                    for t in &tracks {
-                        if let Some(p) = t.points.iter().find(|p| p.frame == i as u32 + 1) {
-                            if let Some(b) = p.image_box {
-                                let c = id_colour(t.track_id);
-                                draw_box(&mut img, &b, line, c);
-                                draw_label(
-                                    &mut img,
-                                    &t.track_id.to_string(),
-                                    b.x_px,
-                                    b.y_px - text - 2.0,
-                                    text,
-                                    c,
-                                );
-                            }
+                    let frame = state.frames.iter().find(|s| s.frame == i as u32 + 1);
+                    for athlete in frame.map(|s| s.athletes.as_slice()).unwrap_or_default() {
+                        if let Some(b) = athlete.image_box {
+                            let id = athlete.track_id;
+                            draw_labelled_box(&mut img, &b, &id.to_string(), id_colour(id));
                         }
                     }
                     write_jpg(&dir.join(format!("{}.jpg", stem_of(f))), &img)

@@ -1,8 +1,9 @@
 //! Foreground on the working image and its connected components.
 //!
-//! Foreground is every working pixel inside the field mask that is not grass (the clip's grass
-//! colour model already covers the stadium's shadow levels, and athletes' cast shadows keep the
-//! grass hue, so they stay background). White markings are removed before the components are
+//! Foreground is every working pixel inside the field mask that is not grass (the frame's grass
+//! colour model covers the stadium's shadow levels, and athletes' cast shadows keep the grass
+//! hue, so they stay background) or is much darker than the local grass ([`Background`]: dark
+//! kits that compression tints green). White markings are removed before the components are
 //! taken, so players standing on lines do not grow line arms: with a camera, whitish pixels in
 //! a band around the projected pitch markings ([`marking_band`]); with or without one, whitish
 //! pixels whose horizontal or vertical run of foreground is no wider than a far line (or the

@@ -16,7 +16,7 @@ pub mod shape;
 
 use image::RgbImage;
 
-use crate::field::mask::{field_mask, WorkImage};
+use crate::field::mask::{field_mask, lut_index, WorkImage};
 use crate::field::{FieldParams, GrassModel};
 use crate::geom::{Camera, ImageBox, PitchPoint};
 
@@ -43,8 +43,10 @@ pub struct DetectParams {
     /// Components smaller than this are dropped, working pixels; default 4.
     pub min_blob_pixels: usize,
     /// Parts lower than this share of the expected height are rejected (the ball, line bits);
-    /// default 0.4 (0.25 for parts cut by the image border).
+    /// default 0.4.
     pub min_height_ratio: f64,
+    /// ... times this for parts cut by the image border; default 0.6 (0.24 of the height).
+    pub cut_height_share: f64,
     /// Parts taller than this multiple of the expected height are rejected; default 2.4.
     pub max_height_ratio: f64,
     /// A blob wider than this share of the expected height is split at a clear valley of its
@@ -114,6 +116,7 @@ impl Default for DetectParams {
             join_gap_ratio: 0.08,
             min_blob_pixels: 4,
             min_height_ratio: 0.4,
+            cut_height_share: 0.6,
             max_height_ratio: 2.4,
             split_width_ratio: 0.5,
             split_force_ratio: 0.7,
@@ -188,10 +191,6 @@ impl ClipDetector {
             field: FieldParams::default(),
             params,
         }
-    }
-
-    pub fn params(&self) -> &DetectParams {
-        &self.params
     }
 
     /// The athletes of one frame. `camera` (for this image's pixels) gives the size prior and
@@ -343,8 +342,17 @@ impl ClipDetector {
         // Hysteresis: a box shorter than the expected height grows down (legs), then up
         // (head), through rows with weak evidence in its columns, up to the expected height.
         let strong_h = (by1 - by0) as f64;
+        // Cut by the image border (the working image covers whole cells only, so its edge is
+        // the border there): a part of the athlete is out of view, the height test is relaxed.
+        let (ew, eh) = ((lw * scale).min(w), (lh * scale).min(h));
+        let cut = bx0 == 0 || by0 == 0 || bx1 >= ew || by1 >= eh;
+        let min_ratio = if cut {
+            p.cut_height_share * p.min_height_ratio
+        } else {
+            p.min_height_ratio
+        };
         if let Some(e) = prior.height_px(0.5 * (bx0 + bx1) as f64, by1 as f64) {
-            if strong_h < p.min_height_ratio * e {
+            if strong_h < min_ratio * e {
                 return None;
             }
             let limit = (p.grow_height_ratio * e).ceil() as usize;
@@ -390,7 +398,7 @@ impl ClipDetector {
             }
         }
         // Sideways (arms, pale limbs) through weak evidence that is not just darker grass
-        // (cast shadows lie beside the feet), up to half the height.
+        // (cast shadows lie beside the feet), up to `grow_width_ratio` of the height.
         {
             let max_w = ((p.grow_width_ratio * (by1 - by0) as f64) as usize).max(1);
             let col_has = |x: usize| {
@@ -417,16 +425,10 @@ impl ClipDetector {
         let foot_u = 0.5 * (bx0 + bx1) as f64;
         let foot_v = by1 as f64;
         let expected = prior.height_px(foot_u, foot_v);
-        let cut = bx0 == 0 || by0 == 0 || bx1 >= w || by1 >= h;
         let s_height = match expected {
             Some(e) => {
                 let r = bh / e;
-                let min_r = if cut {
-                    0.6 * p.min_height_ratio
-                } else {
-                    p.min_height_ratio
-                };
-                if r < min_r || r > p.max_height_ratio {
+                if r < min_ratio || r > p.max_height_ratio {
                     return None;
                 }
                 let l = r.ln();
@@ -456,7 +458,10 @@ impl ClipDetector {
         let shares = shape::orientation_shares(img, bx0 as u32, by0 as u32, bx1 as u32, by1 as u32);
         let s_shape = shape::shape_score(&shares);
         // Boxes mostly grown from weak evidence are less sure.
-        let s_strong = expected.map_or(1.0, |e| ((strong_h / e - 0.35) / 0.35).clamp(0.0, 1.0));
+        let s_strong = expected.map_or(1.0, |e| {
+            let start = 0.35 * min_ratio / p.min_height_ratio.max(1e-9);
+            ((strong_h / e - start) / 0.35).clamp(0.0, 1.0)
+        });
         let score = s_height * (0.35 + 0.65 * s_shape) * s_fill * s_aspect * s_strong;
         if score < p.min_score {
             return None;
@@ -521,19 +526,18 @@ impl ClipDetector {
                 let px = [raw[i], raw[i + 1], raw[i + 2]];
                 if self.lut[lut_index(px)] {
                     let (_, sv, vv) = crate::field::rgb_to_hsv(px);
-                    sats.push(sv);
-                    vals.push(vv);
+                    sats.push(sv as f64);
+                    vals.push(vv as f64);
                 }
             }
         }
         if sats.len() < 50 {
             return (self.lut.clone(), self.grass.sat_min / 0.6);
         }
-        let quantile = |v: &mut Vec<f32>, q: f64| {
-            let k = ((v.len() - 1) as f64 * q) as usize;
-            *v.select_nth_unstable_by(k, |a, b| a.total_cmp(b)).1
-        };
-        let (ms, mv) = (quantile(&mut sats, 0.5), quantile(&mut vals, 0.9));
+        let (ms, mv) = (
+            prior::quantile(&mut sats, 0.5) as f32,
+            prior::quantile(&mut vals, 0.9) as f32,
+        );
         let g = &self.grass;
         let model = GrassModel::new(
             g.hue_deg,
@@ -544,15 +548,6 @@ impl ClipDetector {
         );
         (model.lookup_table(), ms)
     }
-
-    /// The grass model the detector uses.
-    pub fn grass(&self) -> &GrassModel {
-        &self.grass
-    }
-}
-
-fn lut_index(p: [u8; 3]) -> usize {
-    ((p[0] >> 3) as usize) << 10 | ((p[1] >> 3) as usize) << 5 | (p[2] >> 3) as usize
 }
 
 /// Median brightness (max channel) of the grass pixels of a working image (sampled).
@@ -751,7 +746,7 @@ fn split(
 }
 
 /// Column at which to cut a merged blob: the deepest valley of the smoothed column profile
-/// with at least a third of a person's width on each side; `force` takes the lowest column
+/// with at least a fifth of the expected height (about half a person's width) on each side; `force` takes the lowest column
 /// of the middle when no valley is deep enough.
 fn best_cut(counts: &[u32], expected_h: f64, force: bool) -> Option<usize> {
     let n = counts.len();
@@ -819,6 +814,32 @@ fn nms(dets: &mut Vec<AthleteDetection>, iou: f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Odd sizes (smaller than a cell, not a multiple of the downscale, very thin) give a
+    /// result, not a panic; a dark upright figure on grass is found.
+    #[test]
+    fn odd_image_sizes_do_not_panic_and_a_figure_is_found() {
+        let grass = GrassModel::new(100.0, 12.0, 0.3, 0.2, 0.9);
+        let det = ClipDetector::new(grass, DetectParams::default());
+        let green = image::Rgb([60, 140, 50]);
+        for (w, h) in [(1, 1), (7, 7), (961, 541), (5000, 9), (9, 3000)] {
+            let img = RgbImage::from_pixel(w, h, green);
+            let _ = det.detect(&img, None);
+        }
+        let mut img = RgbImage::from_pixel(961, 541, green);
+        for (cx, top) in [(200u32, 200u32), (500, 260), (800, 300)] {
+            for y in top..top + 60 {
+                for x in cx - 8..cx + 8 {
+                    img.put_pixel(x, y, image::Rgb([20, 20, 90]));
+                }
+            }
+        }
+        let found = det.detect(&img, None);
+        assert_eq!(found.len(), 3, "{found:?}");
+        for d in &found {
+            assert!((d.image_box.h_px - 60.0).abs() <= 3.0, "{d:?}");
+        }
+    }
 
     #[test]
     fn cut_falls_in_the_valley_between_two_people() {

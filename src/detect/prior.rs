@@ -3,7 +3,8 @@
 //! With a calibrated camera the height is measured, not guessed: the ground point under a
 //! pixel is lifted by the person height and projected back; the result is tabulated on a
 //! coarse grid and read bilinearly. Without a camera, the height is regressed on the bottom row
-//! of the blobs that look like single upright people (Theil-Sen slope, median intercept): in a
+//! of the blobs that look like single upright people (Theil-Sen slope, upper-quartile
+//! intercept): in a
 //! wide broadcast shot person height in pixels grows about linearly with the image row.
 
 use crate::geom::{Camera, WorldPoint};
@@ -123,11 +124,14 @@ impl HeightPrior {
     }
 }
 
-fn quantile(v: &mut [f64], q: f64) -> f64 {
-    v.sort_by(|a, b| a.total_cmp(b));
+/// The value at rank round((n - 1) q) (NaN for no values); reorders `v`.
+pub(crate) fn quantile(v: &mut [f64], q: f64) -> f64 {
     match v.len() {
         0 => f64::NAN,
-        n => v[(((n - 1) as f64) * q).round() as usize],
+        n => {
+            let k = (((n - 1) as f64) * q.clamp(0.0, 1.0)).round() as usize;
+            *v.select_nth_unstable_by(k, |a, b| a.total_cmp(b)).1
+        }
     }
 }
 

@@ -18,9 +18,12 @@ pub const APPEARANCE_BINS: usize = 36;
 /// for a flat box).
 pub fn orientation_shares(img: &RgbImage, x0: u32, y0: u32, x1: u32, y1: u32) -> [f64; 4] {
     let (w, h) = (img.width(), img.height());
+    let mut e = [0f64; 4];
+    if w < 3 || h < 3 {
+        return e;
+    }
     let (x0, y0) = (x0.max(1), y0.max(1));
     let (x1, y1) = (x1.min(w - 1), y1.min(h - 1));
-    let mut e = [0f64; 4];
     if x1 <= x0 || y1 <= y0 {
         return e;
     }

@@ -7,6 +7,13 @@
 //! image, so the hull fills the holes left by lines and players and leaves out the stands,
 //! green boards above the boards' dark edge and crowd blobs that are not connected to the pitch.
 
+/// Index of a colour in a 32 x 32 x 32 lookup table over 5-bit RGB
+/// (see [`super::GrassModel::lookup_table`]).
+#[inline]
+pub(crate) fn lut_index(p: [u8; 3]) -> usize {
+    ((p[0] >> 3) as usize) << 10 | ((p[1] >> 3) as usize) << 5 | (p[2] >> 3) as usize
+}
+
 /// The downscaled frame the marking detector works on.
 pub(crate) struct WorkImage {
     pub width: usize,
@@ -53,9 +60,7 @@ impl WorkImage {
                     let bl = ((a[2] as u16 + a[5] as u16 + b[2] as u16 + b[5] as u16) >> 2) as u8;
                     *mn = r.min(g).min(bl);
                     *mx = r.max(g).max(bl);
-                    let idx =
-                        ((r >> 3) as usize) << 10 | ((g >> 3) as usize) << 5 | (bl >> 3) as usize;
-                    *gr = lut[idx] as u8;
+                    *gr = lut[lut_index([r, g, bl])] as u8;
                 }
                 continue;
             }
@@ -101,8 +106,7 @@ impl WorkImage {
                 let b = avg(sums[3 * i + 2]);
                 min_c[base + i] = r.min(g).min(b);
                 max_c[base + i] = r.max(g).max(b);
-                let idx = ((r >> 3) as usize) << 10 | ((g >> 3) as usize) << 5 | (b >> 3) as usize;
-                grass[base + i] = lut[idx] as u8;
+                grass[base + i] = lut[lut_index([r, g, b])] as u8;
             }
         }
         WorkImage {

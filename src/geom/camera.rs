@@ -241,18 +241,20 @@ impl Camera {
     }
 
     /// The ground point (z = 0) seen at pixel (u, v), through the lens (radial distortion
-    /// undone by [`undistort_radial`]); `None` at or above the horizon.
+    /// undone by [`undistort_radial`]); `None` at or above the horizon, for a ray that meets
+    /// the ground behind the camera, and for a degenerate (non-finite) camera.
     pub fn pixel_to_ground(&self, u: f64, v: f64) -> Option<(f64, f64)> {
         let xd = (u - self.principal_point[0]) / self.x_focal_length;
         let yd = (v - self.principal_point[1]) / self.y_focal_length;
         let (xn, yn) = undistort_radial(xd, yd, &self.radial_distortion);
         let d = self.rotation().transpose() * Vector3::new(xn, yn, 1.0);
-        if d.z <= 1e-9 {
+        if d.z.is_nan() || d.z <= 1e-9 {
             return None;
         }
         let c = self.position_meters;
         let t = -c[2] / d.z;
-        Some((c[0] + t * d.x, c[1] + t * d.y))
+        let g = (c[0] + t * d.x, c[1] + t * d.y);
+        (t > 0.0 && g.0.is_finite() && g.1.is_finite()).then_some(g)
     }
 
     /// The ground-plane (z = 0) homography pitch -> image, ignoring lens distortion:
@@ -271,7 +273,9 @@ impl Camera {
 }
 
 /// Removes radial distortion (k1..k3 over k4..k6) from normalised coordinates by fixed-point
-/// iteration; exact for the small distortions of broadcast lenses.
+/// iteration (8 steps: converged to well below a pixel for the small distortions of broadcast
+/// lenses); past the lens polynomial's fold (radial factor <= 0.1) the last good estimate is
+/// kept rather than divided by a vanishing factor.
 pub fn undistort_radial(xd: f64, yd: f64, k: &[f64; 6]) -> (f64, f64) {
     if k.iter().all(|v| *v == 0.0) {
         return (xd, yd);
@@ -281,6 +285,9 @@ pub fn undistort_radial(xd: f64, yd: f64, k: &[f64; 6]) -> (f64, f64) {
         let r2 = x * x + y * y;
         let f = (1.0 + k[0] * r2 + k[1] * r2 * r2 + k[2] * r2 * r2 * r2)
             / (1.0 + k[3] * r2 + k[4] * r2 * r2 + k[5] * r2 * r2 * r2);
+        if f.is_nan() || f <= 0.1 {
+            break;
+        }
         x = xd / f;
         y = yd / f;
     }
@@ -290,6 +297,27 @@ pub fn undistort_radial(xd: f64, yd: f64, k: &[f64; 6]) -> (f64, f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn pixel_to_ground_inverts_the_projection_through_the_lens() {
+        let pos = [3.0, 55.0, -18.0];
+        let (pan, tilt) = look_at_angles(pos, [10.0, 0.0]);
+        let mut cam = Camera::with_angles(pan, tilt, 0.4, 1500.0, [960.0, 540.0], pos);
+        cam.radial_distortion[0] = -0.03;
+        for (x, y) in [(10.0, 0.0), (-20.0, 20.0), (40.0, -25.0), (0.0, 30.0)] {
+            let px = cam.project(WorldPoint::new(x, y, 0.0)).unwrap();
+            let (gx, gy) = cam.pixel_to_ground(px.x_px, px.y_px).unwrap();
+            assert!(
+                (gx - x).abs() < 1e-3 && (gy - y).abs() < 1e-3,
+                "{gx},{gy} vs {x},{y}"
+            );
+        }
+        // Above the horizon, and a degenerate camera: no ground point.
+        assert!(cam.pixel_to_ground(960.0, -5000.0).is_none());
+        let mut bad = cam.clone();
+        bad.x_focal_length = f64::NAN;
+        assert!(bad.pixel_to_ground(960.0, 900.0).is_none());
+    }
     use crate::geom::PitchPoint;
 
     fn main_camera() -> Camera {

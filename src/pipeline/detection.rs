@@ -23,15 +23,27 @@ pub struct DetectedFrame {
     pub detections: Vec<AthleteDetection>,
 }
 
-/// Detects the athletes of every frame of a calibrated clip. Frames of a clip share its grass
-/// model; independent frames (or a clip without one) fit their own, and a frame without grass
-/// has no detections. `progress(n)` gets the number of frames done.
+/// Detects the athletes of every frame of a calibrated clip (`clip` must be the calibration of
+/// exactly these frames). Frames of a clip share its grass model; independent frames (or a
+/// clip without one) fit their own, and a frame without grass has no detections.
+/// `progress(n)` gets the number of frames done.
 pub fn detect_files(
     frames: &[PathBuf],
     clip: &CalibratedClip,
     params: &DetectParams,
     progress: &(dyn Fn(u64) + Sync),
 ) -> Result<Vec<DetectedFrame>, DatasetError> {
+    if frames.len() != clip.frames.len() {
+        return Err(DatasetError::Invalid {
+            file: frames.first().cloned().unwrap_or_default(),
+            path: "frames".into(),
+            reason: format!(
+                "{} frames but {} calibrations: the calibration is of another clip",
+                frames.len(),
+                clip.frames.len()
+            ),
+        });
+    }
     let shared = clip
         .grass
         .clone()
@@ -87,8 +99,10 @@ pub fn tracker_input(frames: &[DetectedFrame]) -> Vec<FrameDetections> {
         .collect()
 }
 
-/// Tracks the athletes of a detected clip. Every track is a player with no team or number
-/// (identification is a later stage); points of frames without a camera have no pitch box.
+/// Tracks the athletes of a detected clip (frames numbered 1, 2, ... in order; the clip's
+/// frames are assumed to share the first frame's size). Every track is a player with no team
+/// or number (identification is a later stage); points of frames without a camera have no
+/// pitch box.
 pub fn track_frames(frames: &[DetectedFrame], params: &TrackParams) -> Vec<Track> {
     let mut p = params.clone();
     if let Some(f) = frames.first() {
@@ -104,8 +118,9 @@ pub fn track_frames(frames: &[DetectedFrame], params: &TrackParams) -> Vec<Track
                 .points
                 .iter()
                 .map(|pt| {
-                    let cam = frames
-                        .get(pt.frame as usize - 1)
+                    let cam = (pt.frame as usize)
+                        .checked_sub(1)
+                        .and_then(|i| frames.get(i))
                         .and_then(|f| f.camera.as_ref());
                     let b = pt.image_box;
                     let ground = |u: f64, v: f64| {

@@ -160,6 +160,14 @@ pub fn draw_label(img: &mut RgbImage, text: &str, x: f64, y: f64, height_px: f64
     }
 }
 
+/// A box with `text` above it, both sized for the image (lines 1-3 px, text 9-24 px).
+pub fn draw_labelled_box(img: &mut RgbImage, b: &crate::geom::ImageBox, text: &str, c: Rgb<u8>) {
+    let line = (img.width() as f64 / 960.0).clamp(1.0, 3.0);
+    let size = (img.height() as f64 / 60.0).clamp(9.0, 24.0);
+    draw_box(img, b, line, c);
+    draw_label(img, text, b.x_px, b.y_px - size - 2.0, size, c);
+}
+
 /// A distinct colour for an id (golden-ratio hue steps).
 pub fn id_colour(id: u64) -> Rgb<u8> {
     let h = (id as f64 * 0.618_033_988_749_895).fract() * 6.0;

@@ -97,11 +97,6 @@ struct FrameOut {
     ball: Option<FloatBox>,
 }
 
-/// The ground point seen at pixel (u, v), through the lens; `None` above the horizon.
-pub fn pixel_to_ground(cam: &Camera, u: f64, v: f64) -> Option<(f64, f64)> {
-    cam.pixel_to_ground(u, v)
-}
-
 /// Visible polyline points of each pitch class, normalised by the image size; classes with
 /// fewer than two visible points are left out. Points every 0.5 m (0.2 m on arcs), plus the
 /// points where a class leaves the image.
@@ -455,9 +450,9 @@ pub fn synth_clip(
             ignore_regions_y: vec![],
         });
         let pitch_box = |b: (f64, f64, f64, f64)| -> Option<BboxPitch> {
-            let bl = pixel_to_ground(cam, b.0, b.3)?;
-            let bm = pixel_to_ground(cam, 0.5 * (b.0 + b.2), b.3)?;
-            let br = pixel_to_ground(cam, b.2, b.3)?;
+            let bl = cam.pixel_to_ground(b.0, b.3)?;
+            let bm = cam.pixel_to_ground(0.5 * (b.0 + b.2), b.3)?;
+            let br = cam.pixel_to_ground(b.2, b.3)?;
             Some(BboxPitch {
                 x_bottom_left: bl.0,
                 y_bottom_left: bl.1,

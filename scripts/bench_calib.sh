@@ -4,13 +4,8 @@
 # median wall time, frames/s, calibrated frames and the peak memory of each run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cargo build --release --quiet
+seq=$(scripts/bench_clip.sh)
 bin=target/release/gsr
-seq=target/bench-calib/valid/SNGS-001
-if [ ! -f "$seq/Labels-GameState.json" ] || [ "$(ls "$seq/img1" | wc -l)" -ne 750 ]; then
-  rm -rf target/bench-calib
-  "$bin" synth --out target/bench-calib --frames 750 --seed 1 --preset broadcast --quiet
-fi
 times=()
 for run in 1 2 3; do
   out=$(mktemp -d)

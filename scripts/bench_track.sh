@@ -6,13 +6,8 @@
 # stage times and peak memory, then the median detection + tracking time and frames/s.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cargo build --release --quiet
+seq=$(scripts/bench_clip.sh)
 bin=target/release/gsr
-seq=target/bench-calib/valid/SNGS-001
-if [ ! -f "$seq/Labels-GameState.json" ] || [ "$(ls "$seq/img1" | wc -l)" -ne 750 ]; then
-  rm -rf target/bench-calib
-  "$bin" synth --out target/bench-calib --frames 750 --seed 1 --preset broadcast --quiet
-fi
 dt=()
 for run in 1 2 3; do
   out=$(mktemp -d)

@@ -8,14 +8,13 @@ use std::sync::OnceLock;
 
 use common::gsr;
 use gsr::calib::{CalibParams, FrameStatus, View};
-use gsr::dataset::{list_frames, read_labels, Labels, Split, LABELS_FILE};
+use gsr::dataset::{list_frames, read_labels, Labels, LABELS_FILE};
 use gsr::eval::calibration::{
     mean_median, projected_polylines, quantile, scale_points, CalibScores,
 };
 use gsr::geom::WorldPoint;
 use gsr::pipeline::calibration::calibrate_files;
 use gsr::state::Role;
-use gsr::synth::clip::{synth_clip, SynthParams};
 use gsr::synth::scene::Preset;
 
 struct Clip {
@@ -28,18 +27,7 @@ fn clip() -> &'static Clip {
     static CLIP: OnceLock<Clip> = OnceLock::new();
     CLIP.get_or_init(|| {
         let dir = tempfile::tempdir().unwrap();
-        let p = SynthParams {
-            split: Split::Valid,
-            sequence: 4,
-            frames: 12,
-            fps: 25.0,
-            width: 960,
-            height: 540,
-            seed: 5,
-            preset: Preset::Broadcast,
-        };
-        synth_clip(dir.path(), &p, &|_| {}).unwrap();
-        let seq = dir.path().join("valid/SNGS-004");
+        let seq = common::render_clip(dir.path(), 4, 12, 5, Preset::Broadcast);
         let labels = read_labels(&seq.join(LABELS_FILE)).unwrap();
         Clip {
             _dir: dir,

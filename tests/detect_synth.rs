@@ -7,11 +7,10 @@ mod common;
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
-use common::gsr;
-use gsr::dataset::{list_frames, read_detection_file, read_labels, Split, LABELS_FILE};
+use common::{gsr, render_clip};
+use gsr::dataset::{list_frames, read_detection_file, read_labels, LABELS_FILE};
 use gsr::detect::{ClipDetector, DetectParams};
 use gsr::field::{GrassModel, GrassParams};
-use gsr::synth::clip::{synth_clip, SynthParams};
 use gsr::synth::scene::Preset;
 
 struct Clip {
@@ -23,18 +22,7 @@ fn clip() -> &'static Clip {
     static CLIP: OnceLock<Clip> = OnceLock::new();
     CLIP.get_or_init(|| {
         let dir = tempfile::tempdir().unwrap();
-        let p = SynthParams {
-            split: Split::Valid,
-            sequence: 7,
-            frames: 40,
-            fps: 25.0,
-            width: 960,
-            height: 540,
-            seed: 7,
-            preset: Preset::Broadcast,
-        };
-        synth_clip(&dir.path().join("gt"), &p, &|_| {}).unwrap();
-        let seq = dir.path().join("gt/valid/SNGS-007");
+        let seq = render_clip(&dir.path().join("gt"), 7, 40, 7, Preset::Broadcast);
         Clip { dir, seq }
     })
 }

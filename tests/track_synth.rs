@@ -4,6 +4,8 @@
 //! `track::track_clip`, and the tracklets are scored with image-space HOTA (box IoU). The
 //! clip is rendered once for the whole test binary.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
@@ -16,10 +18,10 @@ use gsr::eval::hota::{eval_sequence, mean};
 use gsr::geom::ImageBox;
 use gsr::rng::Rng;
 use gsr::state::{Role, Team};
-use gsr::synth::clip::{synth_clip, SynthParams};
 use gsr::synth::scene::Preset;
 use gsr::track::{track_clip, FrameDetections, TrackDetection, TrackParams, Tracklet};
 
+/// The frame size of `common::render_clip`.
 const WIDTH: u32 = 960;
 const HEIGHT: u32 = 540;
 const FRAMES: u32 = 150;
@@ -33,18 +35,8 @@ fn clip() -> &'static Rendered {
     static CLIP: OnceLock<Rendered> = OnceLock::new();
     CLIP.get_or_init(|| {
         let dir = tempfile::tempdir().unwrap();
-        let p = SynthParams {
-            split: Split::Valid,
-            sequence: 7,
-            frames: FRAMES,
-            fps: 25.0,
-            width: WIDTH,
-            height: HEIGHT,
-            seed: 11,
-            preset: Preset::Broadcast,
-        };
-        synth_clip(dir.path(), &p, &|_| {}).unwrap();
-        let labels = read_labels(&dir.path().join("valid/SNGS-007").join(LABELS_FILE)).unwrap();
+        let seq = common::render_clip(dir.path(), 7, FRAMES, 11, Preset::Broadcast);
+        let labels = read_labels(&seq.join(LABELS_FILE)).unwrap();
         Rendered { _dir: dir, labels }
     })
 }

@@ -250,11 +250,7 @@ mod tests {
     use crate::eval::hota::HotaFrame;
 
     fn frame(gt: &[usize], pred: &[usize], sim: &[f64]) -> HotaFrame {
-        HotaFrame {
-            gt_ids: gt.to_vec(),
-            pred_ids: pred.to_vec(),
-            similarity: sim.to_vec(),
-        }
+        HotaFrame::new(gt, pred, sim)
     }
 
     fn seq(frames: Vec<HotaFrame>, ng: usize, np: usize) -> HotaSequence {

@@ -28,6 +28,17 @@ pub struct HotaFrame {
     pub similarity: Vec<f64>,
 }
 
+impl HotaFrame {
+    /// A frame from its ids and its row-major gt x pred similarity matrix.
+    pub fn new(gt_ids: &[usize], pred_ids: &[usize], similarity: &[f64]) -> Self {
+        HotaFrame {
+            gt_ids: gt_ids.to_vec(),
+            pred_ids: pred_ids.to_vec(),
+            similarity: similarity.to_vec(),
+        }
+    }
+}
+
 /// One sequence ready for HOTA: ids must be unique within each frame and below the counts.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct HotaSequence {
@@ -338,11 +349,7 @@ mod tests {
     use super::*;
 
     fn frame(gt: &[usize], pred: &[usize], sim: &[f64]) -> HotaFrame {
-        HotaFrame {
-            gt_ids: gt.to_vec(),
-            pred_ids: pred.to_vec(),
-            similarity: sim.to_vec(),
-        }
+        HotaFrame::new(gt, pred, sim)
     }
 
     #[test]

@@ -134,11 +134,7 @@ mod tests {
     use proptest::prelude::*;
 
     fn frame(gt: &[usize], pred: &[usize], sim: &[f64]) -> HotaFrame {
-        HotaFrame {
-            gt_ids: gt.to_vec(),
-            pred_ids: pred.to_vec(),
-            similarity: sim.to_vec(),
-        }
+        HotaFrame::new(gt, pred, sim)
     }
 
     #[test]

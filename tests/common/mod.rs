@@ -9,6 +9,29 @@ use std::process::Command;
 use gsr::dataset::{prediction_path, write_labels, write_predictions, Split, LABELS_FILE};
 use gsr::synth::eval_cases::{benchmark_case, labels_as_predictions, EvalCase};
 
+/// Renders a small `preset` clip (valid split, 25 frames/s, 960x540 unless given) under `root`
+/// and returns its sequence folder `root/valid/SNGS-<sequence>`.
+pub fn render_clip(
+    root: &Path,
+    sequence: u32,
+    frames: u32,
+    seed: u64,
+    preset: gsr::synth::scene::Preset,
+) -> PathBuf {
+    let p = gsr::synth::clip::SynthParams {
+        split: Split::Valid,
+        sequence,
+        frames,
+        fps: 25.0,
+        width: 960,
+        height: 540,
+        seed,
+        preset,
+    };
+    gsr::synth::clip::synth_clip(root, &p, &|_| {}).expect("render the clip");
+    root.join(format!("valid/SNGS-{sequence:03}"))
+}
+
 /// A dataset root with ground truth and predictions written from a generated case.
 pub struct Fixture {
     pub dir: tempfile::TempDir,

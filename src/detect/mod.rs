@@ -339,8 +339,6 @@ impl ClipDetector {
         if n == 0 {
             return None;
         }
-        // Hysteresis: a box shorter than the expected height grows down (legs), then up
-        // (head), through rows with weak evidence in its columns, up to the expected height.
         let strong_h = (by1 - by0) as f64;
         // Cut by the image border (the working image covers whole cells only, so its edge is
         // the border there): a part of the athlete is out of view, the height test is relaxed.
@@ -351,6 +349,8 @@ impl ClipDetector {
         } else {
             p.min_height_ratio
         };
+        // Hysteresis: a box shorter than the expected height grows down (legs), then up
+        // (head), through rows with weak evidence in its columns, up to the expected height.
         if let Some(e) = prior.height_px(0.5 * (bx0 + bx1) as f64, by1 as f64) {
             if strong_h < min_ratio * e {
                 return None;

@@ -214,11 +214,7 @@ fn eval_calib_scores_a_sequence_and_writes_json() {
 #[test]
 fn images_without_a_pitch_are_rejected_and_corrupt_ones_are_errors() {
     let dir = tempfile::tempdir().unwrap();
-    let frames = dir.path().join("frames");
-    std::fs::create_dir_all(&frames).unwrap();
-    image::RgbImage::from_pixel(320, 180, image::Rgb([90, 90, 90]))
-        .save(frames.join("grey.png"))
-        .unwrap();
+    let frames = common::grey_frame_folder(dir.path());
     let mut state = 7u32;
     let noise = image::RgbImage::from_fn(320, 180, |_, _| {
         state = state.wrapping_mul(1664525).wrapping_add(1013904223);

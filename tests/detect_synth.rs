@@ -199,11 +199,7 @@ fn detector_with_true_cameras_matches_the_ground_truth_boxes() {
 #[test]
 fn detect_rejects_corrupt_frames_and_finds_nothing_without_a_pitch() {
     let dir = tempfile::tempdir().unwrap();
-    let frames = dir.path().join("frames");
-    std::fs::create_dir_all(&frames).unwrap();
-    image::RgbImage::from_pixel(320, 180, image::Rgb([90, 90, 90]))
-        .save(frames.join("grey.png"))
-        .unwrap();
+    let frames = common::grey_frame_folder(dir.path());
     let out = dir.path().join("out");
     let run = |out: &Path| {
         gsr(&[

@@ -32,6 +32,16 @@ pub fn render_clip(
     root.join(format!("valid/SNGS-{sequence:03}"))
 }
 
+/// `dir/frames/` holding one flat grey 320x180 image without a pitch (`grey.png`).
+pub fn grey_frame_folder(dir: &Path) -> PathBuf {
+    let frames = dir.join("frames");
+    std::fs::create_dir_all(&frames).expect("frames folder");
+    image::RgbImage::from_pixel(320, 180, image::Rgb([90, 90, 90]))
+        .save(frames.join("grey.png"))
+        .expect("grey frame");
+    frames
+}
+
 /// A dataset root with ground truth and predictions written from a generated case.
 pub struct Fixture {
     pub dir: tempfile::TempDir,

@@ -5,8 +5,10 @@ mod detect;
 mod eval;
 mod eval_calib;
 mod eval_det;
+mod eval_id;
 mod gen_eval_cases;
 mod realism;
+mod run;
 mod synth;
 mod track;
 
@@ -30,6 +32,9 @@ enum Command {
     Detect(detect::DetectArgs),
     /// Calibrate, detect and track clips; write SoccerNet-GSR predictions.
     Track(track::TrackArgs),
+    /// The whole pipeline (calibration, detection, tracking, identification) over clips, any
+    /// stage replaceable by ground truth; writes SoccerNet-GSR predictions.
+    Run(run::RunArgs),
     /// Score predictions against SoccerNet-GSR ground truth with GS-HOTA (official semantics).
     Eval(eval::EvalArgs),
     /// SoccerNet calibration accuracy of cameras fitted to line annotations or frames.
@@ -37,6 +42,9 @@ enum Command {
     /// Detection precision, recall and F1 of per-image detection files against SoccerNet-GSR
     /// or YOLO ground truth.
     EvalDet(eval_det::EvalDetArgs),
+    /// Identification figures: team side and role accuracy of matched detections, jersey
+    /// precision and recall per tracklet.
+    EvalId(eval_id::EvalIdArgs),
     /// Write random ground-truth / prediction cases for cross-checking evaluators.
     GenEvalCases(gen_eval_cases::GenArgs),
     /// Render a synthetic broadcast clip with complete ground truth.
@@ -66,9 +74,11 @@ pub fn run() -> ExitCode {
         Command::Calib(a) => calib::run(a),
         Command::Detect(a) => detect::run(a),
         Command::Track(a) => track::run(a),
+        Command::Run(a) => run::run(a),
         Command::Eval(a) => eval::run(a),
         Command::EvalCalib(a) => eval_calib::run(a),
         Command::EvalDet(a) => eval_det::run(a),
+        Command::EvalId(a) => eval_id::run(a),
         Command::GenEvalCases(a) => gen_eval_cases::run(a),
         Command::Synth(a) => synth::run(a),
         Command::Realism(a) => realism::run(a),

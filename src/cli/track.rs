@@ -54,7 +54,7 @@ pub struct TrackArgs {
 
 /// Sequence name and number of an input: SNGS-XXX folders keep theirs; other folders are
 /// numbered by their position among the inputs (1-based).
-fn sequence_of(input: &Path, position: usize) -> (String, u32) {
+pub(super) fn sequence_of(input: &Path, position: usize) -> (String, u32) {
     let name = input
         .file_name()
         .map(|s| s.to_string_lossy().to_string())

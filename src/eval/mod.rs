@@ -6,6 +6,7 @@
 //! This module reads the dataset formats and never imports the stages it measures.
 
 pub mod assignment;
+pub mod attributes;
 pub mod calibration;
 pub mod clear;
 pub mod detection;

@@ -74,6 +74,37 @@ fn to_display_aspect(img: image::RgbImage, aspect: Option<f64>) -> image::RgbIma
     )
 }
 
+/// Nine frames spread over the clip (fewer for short clips), decoded for the grass model.
+fn grass_samples(
+    frames: &[PathBuf],
+    display_aspect: Option<f64>,
+) -> Result<Vec<image::RgbImage>, DatasetError> {
+    let n = frames.len();
+    if n == 0 {
+        return Ok(Vec::new());
+    }
+    let mut picks: Vec<usize> = (0..9).map(|i| i * (n - 1) / 8).collect();
+    picks.dedup();
+    picks
+        .par_iter()
+        .map(|&i| read_frame(&frames[i]).map(|f| to_display_aspect(f, display_aspect)))
+        .collect()
+}
+
+/// The grass model of a clip from nine frames spread over it, as [`calibrate_clip_files`]
+/// fits it (None: no grass in them, or no frames).
+pub fn fit_clip_grass(
+    frames: &[PathBuf],
+    display_aspect: Option<f64>,
+) -> Result<Option<GrassModel>, DatasetError> {
+    let samples = grass_samples(frames, display_aspect)?;
+    if samples.is_empty() {
+        return Ok(None);
+    }
+    let refs: Vec<&image::RgbImage> = samples.iter().collect();
+    Ok(GrassModel::fit(&refs, &GrassParams::default()).ok())
+}
+
 /// A calibrated clip: its frames and the grass model fitted on it (None for independent
 /// frames, which each have their own, or a clip without grass).
 #[derive(Debug, Clone)]
@@ -125,17 +156,7 @@ pub fn calibrate_clip_files(
             .collect::<Result<_, _>>()
             .map(|f| clip(f, None));
     }
-    let picks: Vec<usize> = {
-        // Nine frames spread over the clip (fewer for short clips).
-        let n = frames.len();
-        let mut v: Vec<usize> = (0..9).map(|i| i * (n - 1) / 8).collect();
-        v.dedup();
-        v
-    };
-    let samples: Vec<image::RgbImage> = picks
-        .par_iter()
-        .map(|&i| read_frame(&frames[i]).map(|f| to_display_aspect(f, options.display_aspect)))
-        .collect::<Result<_, _>>()?;
+    let samples = grass_samples(frames, options.display_aspect)?;
     let refs: Vec<&image::RgbImage> = samples.iter().collect();
     let grass = match GrassModel::fit(&refs, &GrassParams::default()) {
         Ok(g) => g,

@@ -6,10 +6,11 @@ use std::path::PathBuf;
 use rayon::prelude::*;
 
 use super::calibration::CalibratedClip;
+use super::identification::{DetectionEvidence, Observer, SourcedTrack};
 use crate::dataset::{read_frame, DatasetError};
 use crate::detect::{AthleteDetection, ClipDetector, DetectParams};
 use crate::field::{GrassModel, GrassParams};
-use crate::geom::{Camera, PitchBox, PitchPoint};
+use crate::geom::{Camera, ImageBox, PitchBox, PitchPoint};
 use crate::state::{Attributes, Role, Track, TrackPoint};
 use crate::track::{track_clip, FrameDetections, TrackDetection, TrackParams};
 
@@ -21,6 +22,8 @@ pub struct DetectedFrame {
     /// The frame's camera for the stored pixels (None: not calibrated).
     pub camera: Option<Camera>,
     pub detections: Vec<AthleteDetection>,
+    /// What each detection shows for identification (same order; empty when not observed).
+    pub evidence: Vec<DetectionEvidence>,
 }
 
 /// Detects the athletes of every frame of a calibrated clip (`clip` must be the calibration of
@@ -44,17 +47,46 @@ pub fn detect_files(
             ),
         });
     }
-    let shared = clip
-        .grass
-        .clone()
-        .map(|g| ClipDetector::new(g, params.clone()));
+    let cameras: Vec<Option<Camera>> = clip.frames.iter().map(|f| f.camera()).collect();
+    detect_files_with(
+        frames,
+        &cameras,
+        clip.grass.as_ref(),
+        params,
+        None,
+        progress,
+    )
+}
+
+/// [`detect_files`] with the cameras given per frame (`cameras[i]` for `frames[i]`) and the
+/// clip's grass model (None: each frame fits its own), and, with an `observer`, the
+/// identification evidence of every detection taken from the same decoded frame.
+pub fn detect_files_with(
+    frames: &[PathBuf],
+    cameras: &[Option<Camera>],
+    grass: Option<&GrassModel>,
+    params: &DetectParams,
+    observer: Option<&Observer>,
+    progress: &(dyn Fn(u64) + Sync),
+) -> Result<Vec<DetectedFrame>, DatasetError> {
+    if frames.len() != cameras.len() {
+        return Err(DatasetError::Invalid {
+            file: frames.first().cloned().unwrap_or_default(),
+            path: "frames".into(),
+            reason: format!(
+                "{} frames but {} cameras: the cameras are of another clip",
+                frames.len(),
+                cameras.len()
+            ),
+        });
+    }
+    let shared = grass.map(|g| ClipDetector::new(g.clone(), params.clone()));
     let done = std::sync::atomic::AtomicU64::new(0);
     frames
         .par_iter()
-        .zip(clip.frames.par_iter())
-        .map(|(f, cf)| {
+        .zip(cameras.par_iter())
+        .map(|(f, camera)| {
             let img = read_frame(f)?;
-            let camera = cf.camera();
             let detections = match &shared {
                 Some(d) => d.detect(&img, camera.as_ref()),
                 None => match GrassModel::fit(&[&img], &GrassParams::default()) {
@@ -62,12 +94,19 @@ pub fn detect_files(
                     Err(_) => Vec::new(),
                 },
             };
+            let evidence = observer
+                .map(|o| {
+                    let boxes: Vec<ImageBox> = detections.iter().map(|d| d.image_box).collect();
+                    o.observe(&img, &boxes)
+                })
+                .unwrap_or_default();
             progress(done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1);
             Ok(DetectedFrame {
                 width: img.width(),
                 height: img.height(),
-                camera,
+                camera: camera.clone(),
                 detections,
+                evidence,
             })
         })
         .collect()
@@ -104,6 +143,14 @@ pub fn tracker_input(frames: &[DetectedFrame]) -> Vec<FrameDetections> {
 /// or number (identification is a later stage); points of frames without a camera have no
 /// pitch box.
 pub fn track_frames(frames: &[DetectedFrame], params: &TrackParams) -> Vec<Track> {
+    track_frames_sourced(frames, params)
+        .into_iter()
+        .map(|t| t.track)
+        .collect()
+}
+
+/// [`track_frames`], keeping for every point the index of its detection in its frame.
+pub fn track_frames_sourced(frames: &[DetectedFrame], params: &TrackParams) -> Vec<SourcedTrack> {
     let mut p = params.clone();
     if let Some(f) = frames.first() {
         p.frame_size_px = [f.width as f64, f.height as f64];
@@ -111,42 +158,45 @@ pub fn track_frames(frames: &[DetectedFrame], params: &TrackParams) -> Vec<Track
     let input = tracker_input(frames);
     track_clip(&input, &p)
         .into_iter()
-        .map(|t| Track {
-            track_id: t.id,
-            attributes: Attributes::new(Role::Player, None, None),
-            points: t
-                .points
-                .iter()
-                .map(|pt| {
-                    let cam = (pt.frame as usize)
-                        .checked_sub(1)
-                        .and_then(|i| frames.get(i))
-                        .and_then(|f| f.camera.as_ref());
-                    let b = pt.image_box;
-                    let ground = |u: f64, v: f64| {
-                        cam.and_then(|c| c.pixel_to_ground(u, v))
-                            .map(|(x, y)| PitchPoint::new(x, y))
-                    };
-                    let pitch = cam.and_then(|_| {
-                        let middle = pt
-                            .pitch_m
-                            .map(|p| PitchPoint::new(p[0], p[1]))
-                            .or_else(|| ground(b.x_px + 0.5 * b.w_px, b.y_px + b.h_px))?;
-                        Some(PitchBox {
-                            bottom_left: ground(b.x_px, b.y_px + b.h_px).unwrap_or(middle),
-                            bottom_middle: middle,
-                            bottom_right: ground(b.x_px + b.w_px, b.y_px + b.h_px)
-                                .unwrap_or(middle),
-                        })
-                    });
-                    TrackPoint {
-                        frame: pt.frame,
-                        image_box: Some(b),
-                        pitch,
-                        confidence: Some(pt.score),
-                    }
-                })
-                .collect(),
+        .map(|t| SourcedTrack {
+            sources: t.points.iter().map(|p| p.detection).collect(),
+            track: Track {
+                track_id: t.id,
+                attributes: Attributes::new(Role::Player, None, None),
+                points: t
+                    .points
+                    .iter()
+                    .map(|pt| {
+                        let cam = (pt.frame as usize)
+                            .checked_sub(1)
+                            .and_then(|i| frames.get(i))
+                            .and_then(|f| f.camera.as_ref());
+                        let b = pt.image_box;
+                        let ground = |u: f64, v: f64| {
+                            cam.and_then(|c| c.pixel_to_ground(u, v))
+                                .map(|(x, y)| PitchPoint::new(x, y))
+                        };
+                        let pitch = cam.and_then(|_| {
+                            let middle = pt
+                                .pitch_m
+                                .map(|p| PitchPoint::new(p[0], p[1]))
+                                .or_else(|| ground(b.x_px + 0.5 * b.w_px, b.y_px + b.h_px))?;
+                            Some(PitchBox {
+                                bottom_left: ground(b.x_px, b.y_px + b.h_px).unwrap_or(middle),
+                                bottom_middle: middle,
+                                bottom_right: ground(b.x_px + b.w_px, b.y_px + b.h_px)
+                                    .unwrap_or(middle),
+                            })
+                        });
+                        TrackPoint {
+                            frame: pt.frame,
+                            image_box: Some(b),
+                            pitch,
+                            confidence: Some(pt.score),
+                        }
+                    })
+                    .collect(),
+            },
         })
         .collect()
 }

@@ -2,3 +2,6 @@
 
 pub mod calibration;
 pub mod detection;
+pub mod identification;
+pub mod oracle;
+pub mod run;

@@ -196,7 +196,11 @@ fn render_frame(
     }
     let mut figures = Vec::new();
     for (i, spec) in scene.agents.iter().enumerate() {
-        if let Some(fig) = render_athlete(cam, spec, &scene.poses[f][i], fonts, w, h, exposure_s) {
+        let pose = &scene.poses[f][i];
+        if let Some(mut fig) = render_athlete(cam, spec, pose, fonts, w, h, exposure_s) {
+            if let Some(k) = stadium.shadow_at(pose.x_m, pose.y_m) {
+                fig.patch.darken(k);
+            }
             figures.push((i, fig));
         }
     }

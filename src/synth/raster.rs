@@ -217,6 +217,16 @@ impl Patch {
         }
     }
 
+    /// Multiplies the patch's colours by `k` per channel (opacity unchanged): a figure in a
+    /// shadow.
+    pub fn darken(&mut self, k: [f32; 3]) {
+        for px in self.px.iter_mut() {
+            for c in 0..3 {
+                px[c] *= k[c];
+            }
+        }
+    }
+
     /// Scales the whole patch's opacity by `k` (premultiplied: colour and alpha alike).
     pub fn fade(&mut self, k: f32) {
         for px in self.px.iter_mut() {

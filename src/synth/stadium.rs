@@ -386,13 +386,20 @@ impl Stadium {
                 c[i] = c[i] * (1.0 - w) + soil[i] * c[1].max(0.2) * 1.6 * w;
             }
         }
-        if let Some(((nx, ny), off, strength)) = self.shadow {
-            if x * nx + y * ny > off {
-                let s = (1.0 - strength) as f32;
-                c = [c[0] * s * 0.97, c[1] * s, c[2] * s * 1.02];
-            }
+        if let Some(k) = self.shadow_at(x, y) {
+            c = [c[0] * k[0], c[1] * k[1], c[2] * k[2]];
         }
         c
+    }
+
+    /// The colour factor of the stadium shadow at pitch point (x, y) (None: in the light).
+    /// Athletes standing there are darkened by it too.
+    pub fn shadow_at(&self, x: f64, y: f64) -> Option<[f32; 3]> {
+        let ((nx, ny), off, strength) = self.shadow?;
+        (x * nx + y * ny > off).then(|| {
+            let s = (1.0 - strength) as f32;
+            [s * 0.97, s, s * 1.02]
+        })
     }
 
     fn crowd_at(&self, u: f64, v: f64) -> Rgb {

@@ -1,0 +1,447 @@
+//! Kit colours of one athlete detection: the dominant colour of the shirt (torso rows of the
+//! box, central columns) and of the shorts, with grass, skin and minority pixels (numbers,
+//! lines, arms) left out, and the brightness of the grass beside the athlete so that shadows
+//! can be divided out per clip.
+//!
+//! Method: pixels of the torso window that the clip's grass model does not call grass, nor any of their four neighbours, (and,
+//! unless the shirt itself is skin-coloured, that are not skin) vote in a coarse 8 x 8 x 8 sRGB
+//! histogram; the densest 3 x 3 x 3 neighbourhood is the shirt's mode, refined as the mean of
+//! the pixels near it (a mean-shift step). The shadow gain is the ratio of the clip's median
+//! grass luminance to the grass luminance beside this athlete, applied in linear RGB before the
+//! conversion to CIELAB (D65), where distances approximate perceived colour differences.
+
+use image::RgbImage;
+
+use crate::geom::ImageBox;
+
+/// Where and how the kit colours are sampled.
+#[derive(Debug, Clone, PartialEq)]
+pub struct KitParams {
+    /// Torso rows as shares of the box height from its top; default 0.17..0.47 (below the
+    /// head, above the hips).
+    pub shirt_rows: (f64, f64),
+    /// Shirt columns left out on each side, share of the box width; default 0.22 (arms).
+    pub shirt_side_share: f64,
+    /// Shorts rows as shares of the box height; default 0.52..0.64.
+    pub shorts_rows: (f64, f64),
+    /// Shorts columns left out on each side, share of the box width; default 0.25.
+    pub shorts_side_share: f64,
+    /// Boxes lower than this give no sample, pixels; default 14.
+    pub min_height_px: f64,
+    /// A mode needs at least this many pixels; default 12.
+    pub min_mode_pixels: usize,
+    /// Pixels are read on a grid with about this many per window side at most; default 40
+    /// (large boxes are subsampled).
+    pub max_samples_per_side: usize,
+    /// Mean-shift radius around the mode in 8-bit sRGB units; default 38.
+    pub mode_radius: f32,
+    /// Width of the grass strips beside the box, share of the box width; default 0.5.
+    pub grass_strip_share: f64,
+    /// Fewer grass pixels than this beside the box: no shadow reference; default 8.
+    pub min_grass_pixels: usize,
+}
+
+impl Default for KitParams {
+    fn default() -> Self {
+        KitParams {
+            shirt_rows: (0.17, 0.47),
+            shirt_side_share: 0.22,
+            shorts_rows: (0.52, 0.64),
+            shorts_side_share: 0.25,
+            min_height_px: 14.0,
+            min_mode_pixels: 12,
+            max_samples_per_side: 40,
+            mode_radius: 24.0,
+            grass_strip_share: 0.5,
+            min_grass_pixels: 8,
+        }
+    }
+}
+
+/// The kit colours of one detection, in linear RGB (components in [0, 1]) before the shadow
+/// gain.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct KitSample {
+    pub shirt_linear: [f32; 3],
+    pub shorts_linear: Option<[f32; 3]>,
+    /// Linear luminance of the grass beside the athlete (None: too little grass there).
+    pub grass_luminance: Option<f32>,
+    /// Pixels in the shirt mode.
+    pub shirt_pixels: usize,
+}
+
+/// sRGB component (0..=255) to linear light.
+pub fn srgb_to_linear(c: u8) -> f32 {
+    let v = c as f32 / 255.0;
+    if v <= 0.04045 {
+        v / 12.92
+    } else {
+        ((v + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+/// A table of [`srgb_to_linear`] for the 256 values.
+fn linear_table() -> [f32; 256] {
+    let mut t = [0.0; 256];
+    for (i, v) in t.iter_mut().enumerate() {
+        *v = srgb_to_linear(i as u8);
+    }
+    t
+}
+
+/// Relative luminance (Y) of linear RGB.
+pub fn luminance(rgb: [f32; 3]) -> f32 {
+    0.2126 * rgb[0] + 0.7152 * rgb[1] + 0.0722 * rgb[2]
+}
+
+/// CIELAB (D65 white) of linear RGB: L in [0, 100], a and b roughly in [-110, 110].
+pub fn linear_to_lab(rgb: [f32; 3]) -> [f32; 3] {
+    let [r, g, b] = rgb.map(|c| c.clamp(0.0, 1.0));
+    let x = (0.4124 * r + 0.3576 * g + 0.1805 * b) / 0.950_47;
+    let y = 0.2126 * r + 0.7152 * g + 0.0722 * b;
+    let z = (0.0193 * r + 0.1192 * g + 0.9505 * b) / 1.088_83;
+    let f = |t: f32| {
+        if t > 216.0 / 24389.0 {
+            t.cbrt()
+        } else {
+            (24389.0 / 27.0 * t + 16.0) / 116.0
+        }
+    };
+    let (fx, fy, fz) = (f(x), f(y), f(z));
+    [116.0 * fy - 16.0, 500.0 * (fx - fy), 200.0 * (fy - fz)]
+}
+
+/// Euclidean distance in CIELAB (CIE76 delta E).
+pub fn delta_e(a: &[f32; 3], b: &[f32; 3]) -> f32 {
+    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+}
+
+/// Skin: warm hue, moderate saturation, not dark (HSV on 8-bit RGB).
+fn is_skin(rgb: [u8; 3]) -> bool {
+    let [r, g, b] = rgb.map(|c| c as i32);
+    let max = r.max(g).max(b);
+    let min = r.min(g).min(b);
+    if max < 60 || r != max || r - min < 25 {
+        return false;
+    }
+    let sat = (max - min) as f32 / max as f32;
+    // Hue between red and yellow: g above b, and g not far below r.
+    let hue_ok = g >= b && (g - b) * 4 >= (r - min);
+    hue_ok && (0.18..=0.68).contains(&sat)
+}
+
+/// The clip-level helper that samples kit colours: the grass lookup table and the linear-light
+/// table, built once.
+pub struct KitSampler {
+    grass_lut: Vec<bool>,
+    linear: [f32; 256],
+    params: KitParams,
+}
+
+fn lut_index(p: [u8; 3]) -> usize {
+    ((p[0] as usize >> 3) << 10) | ((p[1] as usize >> 3) << 5) | (p[2] as usize >> 3)
+}
+
+impl KitSampler {
+    pub fn new(grass: &crate::field::GrassModel, params: KitParams) -> Self {
+        KitSampler {
+            grass_lut: grass.lookup_table(),
+            linear: linear_table(),
+            params,
+        }
+    }
+
+    fn is_grass(&self, p: [u8; 3]) -> bool {
+        self.grass_lut[lut_index(p)]
+    }
+
+    /// Pixels of a window (shares of the box), on a grid of at most `max_samples_per_side`
+    /// per side, clipped to the image.
+    fn window(
+        &self,
+        img: &RgbImage,
+        b: &ImageBox,
+        rows: (f64, f64),
+        side_share: f64,
+    ) -> Vec<[u8; 3]> {
+        let (w, h) = (img.width() as f64, img.height() as f64);
+        let x0 = (b.x_px + side_share * b.w_px).max(0.0);
+        let x1 = (b.x_px + (1.0 - side_share) * b.w_px).min(w);
+        let y0 = (b.y_px + rows.0 * b.h_px).max(0.0);
+        let y1 = (b.y_px + rows.1 * b.h_px).min(h);
+        if x1 - x0 < 1.0 || y1 - y0 < 1.0 {
+            return Vec::new();
+        }
+        let n = self.params.max_samples_per_side.max(2) as f64;
+        let sx = ((x1 - x0) / n).max(1.0);
+        let sy = ((y1 - y0) / n).max(1.0);
+        // Pixels next to grass (blends of kit and grass at the body's edge, smeared by motion
+        // blur) are left out: a pixel counts when its neighbours `d` pixels away on the four
+        // sides are not grass either.
+        let d = ((b.h_px / 60.0).round() as i64).max(1);
+        let (wi, hi) = (img.width() as i64, img.height() as i64);
+        let near_grass = |x: i64, y: i64| {
+            [(x - d, y), (x + d, y), (x, y - d), (x, y + d)]
+                .into_iter()
+                .any(|(u, v)| {
+                    u >= 0
+                        && v >= 0
+                        && u < wi
+                        && v < hi
+                        && self.is_grass(img.get_pixel(u as u32, v as u32).0)
+                })
+        };
+        let mut out = Vec::new();
+        let mut y = y0;
+        while y < y1 {
+            let mut x = x0;
+            while x < x1 {
+                let p = img.get_pixel(x as u32, y as u32).0;
+                if !self.is_grass(p) && !near_grass(x as i64, y as i64) {
+                    out.push(p);
+                }
+                x += sx;
+            }
+            y += sy;
+        }
+        out
+    }
+
+    /// The dominant colour of `pixels` (grass left out; skin left out unless most pixels are
+    /// skin), as mean linear RGB and the number of pixels in the mode.
+    fn mode(&self, pixels: &[[u8; 3]]) -> Option<([f32; 3], usize)> {
+        let not_grass = pixels;
+        let no_skin: Vec<[u8; 3]> = not_grass.iter().copied().filter(|p| !is_skin(*p)).collect();
+        let used = if no_skin.len() * 2 >= not_grass.len() {
+            no_skin
+        } else {
+            not_grass.to_vec()
+        };
+        if used.len() < self.params.min_mode_pixels {
+            return None;
+        }
+        const LEVELS: usize = 8;
+        let bin = |c: u8| (c as usize * LEVELS) / 256;
+        let mut hist = [0u32; LEVELS * LEVELS * LEVELS];
+        for p in &used {
+            hist[(bin(p[0]) * LEVELS + bin(p[1])) * LEVELS + bin(p[2])] += 1;
+        }
+        let mut best = (0u32, 0usize, 0usize, 0usize);
+        for r in 0..LEVELS {
+            for g in 0..LEVELS {
+                for b in 0..LEVELS {
+                    let mut s = 0;
+                    for dr in r.saturating_sub(1)..=(r + 1).min(LEVELS - 1) {
+                        for dg in g.saturating_sub(1)..=(g + 1).min(LEVELS - 1) {
+                            for db in b.saturating_sub(1)..=(b + 1).min(LEVELS - 1) {
+                                s += hist[(dr * LEVELS + dg) * LEVELS + db];
+                            }
+                        }
+                    }
+                    // The bin itself breaks ties between neighbourhoods.
+                    let s = 4 * s + hist[(r * LEVELS + g) * LEVELS + b];
+                    if s > best.0 {
+                        best = (s, r, g, b);
+                    }
+                }
+            }
+        }
+        let centre_of = |k: usize| ((k as f32 + 0.5) * 256.0 / LEVELS as f32).min(255.0);
+        let mut centre = [centre_of(best.1), centre_of(best.2), centre_of(best.3)];
+        let radius2 = self.params.mode_radius * self.params.mode_radius;
+        let mut members = 0;
+        for _ in 0..3 {
+            let mut sum = [0f32; 3];
+            members = 0;
+            for p in &used {
+                let d2: f32 = (0..3).map(|k| (p[k] as f32 - centre[k]).powi(2)).sum();
+                if d2 <= radius2 {
+                    for k in 0..3 {
+                        sum[k] += p[k] as f32;
+                    }
+                    members += 1;
+                }
+            }
+            if members == 0 {
+                return None;
+            }
+            centre = sum.map(|s| s / members as f32);
+        }
+        if members < self.params.min_mode_pixels {
+            return None;
+        }
+        // Mean in linear light of the members.
+        let mut sum = [0f32; 3];
+        for p in &used {
+            let d2: f32 = (0..3).map(|k| (p[k] as f32 - centre[k]).powi(2)).sum();
+            if d2 <= radius2 {
+                for k in 0..3 {
+                    sum[k] += self.linear[p[k] as usize];
+                }
+            }
+        }
+        Some((sum.map(|s| s / members as f32), members))
+    }
+
+    /// Mean linear luminance of the grass pixels in strips left and right of the lower half of
+    /// the box.
+    fn grass_beside(&self, img: &RgbImage, b: &ImageBox) -> Option<f32> {
+        let strip = self.params.grass_strip_share * b.w_px.max(4.0);
+        let (w, h) = (img.width() as f64, img.height() as f64);
+        let y0 = (b.y_px + 0.5 * b.h_px).max(0.0);
+        let y1 = (b.y_px + b.h_px).min(h);
+        let mut sum = 0.0f32;
+        let mut n = 0usize;
+        for (x0, x1) in [
+            (b.x_px - strip, b.x_px),
+            (b.x_px + b.w_px, b.x_px + b.w_px + strip),
+        ] {
+            let (x0, x1) = (x0.max(0.0), x1.min(w));
+            if x1 - x0 < 1.0 || y1 - y0 < 1.0 {
+                continue;
+            }
+            let sx = ((x1 - x0) / 8.0).max(1.0);
+            let sy = ((y1 - y0) / 16.0).max(1.0);
+            let mut y = y0;
+            while y < y1 {
+                let mut x = x0;
+                while x < x1 {
+                    let p = img.get_pixel(x as u32, y as u32).0;
+                    if self.is_grass(p) {
+                        sum += luminance(p.map(|c| self.linear[c as usize]));
+                        n += 1;
+                    }
+                    x += sx;
+                }
+                y += sy;
+            }
+        }
+        (n >= self.params.min_grass_pixels).then(|| sum / n as f32)
+    }
+
+    /// The kit colours of the athlete in box `b` (None: box too small, or no clear shirt
+    /// colour).
+    pub fn sample(&self, img: &RgbImage, b: &ImageBox) -> Option<KitSample> {
+        let p = &self.params;
+        if !(b.h_px >= p.min_height_px && b.w_px >= 2.0) {
+            return None;
+        }
+        let shirt = self.window(img, b, p.shirt_rows, p.shirt_side_share);
+        let (shirt_linear, shirt_pixels) = self.mode(&shirt)?;
+        let shorts = self.window(img, b, p.shorts_rows, p.shorts_side_share);
+        let shorts_linear = self.mode(&shorts).map(|m| m.0);
+        Some(KitSample {
+            shirt_linear,
+            shorts_linear,
+            grass_luminance: self.grass_beside(img, b),
+            shirt_pixels,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::field::GrassModel;
+    use image::Rgb;
+
+    fn grass() -> GrassModel {
+        GrassModel::new(110.0, 20.0, 0.2, 0.1, 0.95)
+    }
+
+    /// A grass image with a figure: shirt rows in `shirt`, a number block in `number`, shorts
+    /// below, skin head and legs.
+    fn figure(shirt: [u8; 3], number: [u8; 3], shade: f32) -> (RgbImage, ImageBox) {
+        // Shade in linear light, as a shadow scales radiance.
+        let to_srgb = |v: f32| {
+            let v = v.clamp(0.0, 1.0);
+            let e = if v <= 0.003_130_8 {
+                12.92 * v
+            } else {
+                1.055 * v.powf(1.0 / 2.4) - 0.055
+            };
+            (e * 255.0).round() as u8
+        };
+        let s = |c: [u8; 3]| Rgb(c.map(|v| to_srgb(srgb_to_linear(v) * shade)));
+        let mut img = RgbImage::from_pixel(120, 160, s([50, 130, 45]));
+        let b = ImageBox::new(40.0, 20.0, 40.0, 120.0);
+        for y in 20..140 {
+            for x in 45..75 {
+                let t = (y - 20) as f64 / 120.0;
+                let c = if t < 0.14 {
+                    [205, 160, 130]
+                } else if t < 0.5 {
+                    if (55..65).contains(&x) && (0.25..0.4).contains(&t) {
+                        number
+                    } else {
+                        shirt
+                    }
+                } else if t < 0.66 {
+                    [20, 20, 24]
+                } else {
+                    [205, 160, 130]
+                };
+                img.put_pixel(x, y, s(c));
+            }
+        }
+        (img, b)
+    }
+
+    #[test]
+    fn lab_of_white_black_and_red() {
+        let w = linear_to_lab([1.0, 1.0, 1.0]);
+        assert!((w[0] - 100.0).abs() < 0.1 && w[1].abs() < 0.1 && w[2].abs() < 0.1);
+        let k = linear_to_lab([0.0, 0.0, 0.0]);
+        assert!(k[0].abs() < 1e-3);
+        let r = linear_to_lab([1.0, 0.0, 0.0]);
+        // sRGB red is L 53.2, a 80.1, b 67.2.
+        assert!(
+            (r[0] - 53.2).abs() < 0.3 && (r[1] - 80.1).abs() < 0.5 && (r[2] - 67.2).abs() < 0.5
+        );
+    }
+
+    #[test]
+    fn shirt_mode_ignores_the_number_and_the_shadow_is_divided_out() {
+        let sampler = KitSampler::new(&grass(), KitParams::default());
+        let (lit, b) = figure([200, 20, 30], [245, 245, 245], 1.0);
+        let a = sampler.sample(&lit, &b).expect("sample");
+        let lab = linear_to_lab(a.shirt_linear);
+        let want = linear_to_lab([200, 20, 30].map(srgb_to_linear));
+        assert!(delta_e(&lab, &want) < 3.0, "{lab:?} vs {want:?}");
+        let shorts = linear_to_lab(a.shorts_linear.expect("shorts"));
+        assert!(shorts[0] < 12.0, "{shorts:?}");
+        // The same figure in a shadow: after the gain the shirt matches the lit one.
+        let (dark, b) = figure([200, 20, 30], [245, 245, 245], 0.4);
+        let d = sampler.sample(&dark, &b).expect("sample");
+        let gain = a.grass_luminance.unwrap() / d.grass_luminance.unwrap();
+        let raw = delta_e(&linear_to_lab(d.shirt_linear), &lab);
+        let fixed = delta_e(&linear_to_lab(d.shirt_linear.map(|c| c * gain)), &lab);
+        assert!(raw > 10.0 && fixed < 3.0, "raw {raw} fixed {fixed}");
+    }
+
+    #[test]
+    fn skin_coloured_shirts_are_kept() {
+        let sampler = KitSampler::new(&grass(), KitParams::default());
+        let (img, b) = figure([210, 150, 110], [25, 25, 30], 1.0);
+        let s = sampler.sample(&img, &b).expect("sample");
+        let want = linear_to_lab([210, 150, 110].map(srgb_to_linear));
+        assert!(delta_e(&linear_to_lab(s.shirt_linear), &want) < 4.0);
+    }
+
+    #[test]
+    fn tiny_or_grass_only_boxes_give_nothing() {
+        let sampler = KitSampler::new(&grass(), KitParams::default());
+        let img = RgbImage::from_pixel(100, 100, Rgb([50, 130, 45]));
+        assert!(sampler
+            .sample(&img, &ImageBox::new(10.0, 10.0, 20.0, 60.0))
+            .is_none());
+        let (fig, _) = figure([20, 40, 140], [245, 245, 245], 1.0);
+        assert!(sampler
+            .sample(&fig, &ImageBox::new(40.0, 20.0, 4.0, 10.0))
+            .is_none());
+        // Outside the image.
+        assert!(sampler
+            .sample(&fig, &ImageBox::new(500.0, 500.0, 40.0, 120.0))
+            .is_none());
+    }
+}

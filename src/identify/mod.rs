@@ -1,0 +1,179 @@
+//! Identification: team, role and jersey number of every tracklet of a clip.
+//!
+//! Per detection, [`colour::KitSampler`] takes the shirt and shorts colours and
+//! [`jersey::read_number`] tries to read the back number. Per tracklet, the kit is the median
+//! colour over its detections after the shadow gain ([`colour`]); [`team::cluster_teams`] splits
+//! the kits into two teams and outliers; [`role::assign_outlier_roles`] names the outliers
+//! (goalkeeper, referee, other) from where they spend the clip; [`team::left_team`] gives the
+//! team sides from the teams' mean pitch x; [`jersey::vote_number`] turns the reads of a player
+//! tracklet into a number or null. Goalkeepers take the side of the goal they stand in.
+
+pub mod colour;
+pub mod jersey;
+pub mod role;
+pub mod team;
+
+use colour::{linear_to_lab, KitParams, KitSample};
+use jersey::{JerseyParams, JerseyRead};
+use role::{RoleParams, TrackletPlace};
+use team::{KitDescriptor, TeamParams};
+
+use crate::state::{Attributes, Role, Team};
+
+/// Settings of every identification step.
+#[derive(Debug, Clone, Default)]
+pub struct IdentifyParams {
+    pub kit: KitParams,
+    pub team: TeamParams,
+    pub role: RoleParams,
+    pub jersey: JerseyParams,
+}
+
+/// What one tracklet's detections showed.
+#[derive(Debug, Clone, Default)]
+pub struct TrackletEvidence {
+    /// Kit colours of the detections where they could be taken.
+    pub kits: Vec<KitSample>,
+    /// Frame and pitch position (bottom middle, metres) of the detections placed on the pitch.
+    pub places: Vec<(u32, [f64; 2])>,
+    /// Frame and horizontal image centre of every detection (the side fallback of a clip
+    /// without any pitch position).
+    pub image_x: Vec<(u32, f64)>,
+    /// Numbers read on the detections.
+    pub reads: Vec<JerseyRead>,
+    /// Detections of the tracklet (read or not).
+    pub observations: usize,
+}
+
+fn median(mut v: Vec<f32>) -> f32 {
+    v.sort_by(f32::total_cmp);
+    let n = v.len();
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
+}
+
+/// The median grass luminance beside the athletes of a clip: the shadow gain's reference.
+pub fn reference_grass_luminance(tracklets: &[TrackletEvidence]) -> Option<f32> {
+    let v: Vec<f32> = tracklets
+        .iter()
+        .flat_map(|t| t.kits.iter().filter_map(|k| k.grass_luminance))
+        .filter(|y| *y > 0.0)
+        .collect();
+    (!v.is_empty()).then(|| median(v))
+}
+
+/// The kit descriptor of a tracklet: component medians in CIELAB of its samples after the
+/// shadow gain (reference / local grass luminance, bounded to 0.4..2.5; no gain without a local
+/// grass reading).
+pub fn kit_descriptor(samples: &[KitSample], reference: Option<f32>) -> Option<KitDescriptor> {
+    if samples.is_empty() {
+        return None;
+    }
+    let gain = |k: &KitSample| match (reference, k.grass_luminance) {
+        (Some(r), Some(g)) if g > 0.0 => (r / g).clamp(0.4, 2.5),
+        _ => 1.0,
+    };
+    let labs: Vec<[f32; 3]> = samples
+        .iter()
+        .map(|k| linear_to_lab(k.shirt_linear.map(|c| c * gain(k))))
+        .collect();
+    let shorts: Vec<[f32; 3]> = samples
+        .iter()
+        .filter_map(|k| {
+            k.shorts_linear
+                .map(|s| linear_to_lab(s.map(|c| c * gain(k))))
+        })
+        .collect();
+    let med = |v: &[[f32; 3]], k: usize| median(v.iter().map(|c| c[k]).collect());
+    Some(KitDescriptor {
+        shirt_lab: [med(&labs, 0), med(&labs, 1), med(&labs, 2)],
+        shorts_lab: (shorts.len() * 3 >= samples.len() && !shorts.is_empty())
+            .then(|| [med(&shorts, 0), med(&shorts, 1), med(&shorts, 2)]),
+        samples: samples.len(),
+    })
+}
+
+/// The attributes of every tracklet of one clip (same order as `tracklets`).
+pub fn identify_tracklets(tracklets: &[TrackletEvidence], p: &IdentifyParams) -> Vec<Attributes> {
+    let reference = reference_grass_luminance(tracklets);
+    let kits: Vec<Option<KitDescriptor>> = tracklets
+        .iter()
+        .map(|t| kit_descriptor(&t.kits, reference))
+        .collect();
+    let weights: Vec<f64> = tracklets.iter().map(|t| t.kits.len() as f64).collect();
+    let places: Vec<Option<TrackletPlace>> = tracklets
+        .iter()
+        .map(|t| {
+            let pts: Vec<[f64; 2]> = t.places.iter().map(|p| p.1).collect();
+            TrackletPlace::of(&pts, &p.role)
+        })
+        .collect();
+    let clusters = team::cluster_teams(&kits, &weights, &p.team);
+    // Roles: team members are players; outlier kits are named by role::assign_outlier_roles.
+    let mut roles = vec![Role::Player; tracklets.len()];
+    let mut team_index: Vec<Option<usize>> = vec![None; tracklets.len()];
+    if let Some(c) = &clusters {
+        let outliers: Vec<usize> = (0..tracklets.len())
+            .filter(|&i| kits[i].is_some() && c.team[i].is_none())
+            .collect();
+        let out_kits: Vec<KitDescriptor> = outliers.iter().map(|&i| kits[i].unwrap()).collect();
+        let out_places: Vec<Option<TrackletPlace>> = outliers.iter().map(|&i| places[i]).collect();
+        let out_roles = role::assign_outlier_roles(&out_kits, &out_places, &p.role);
+        for (&i, r) in outliers.iter().zip(out_roles) {
+            roles[i] = r;
+        }
+        team_index.clone_from(&c.team);
+    }
+    // Sides: the team whose athletes stand at smaller x defends the left goal.
+    let side_points: Vec<(u32, usize, f64)> = tracklets
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| roles[*i] == Role::Player)
+        .filter_map(|(i, t)| team_index[i].map(|k| (k, t)))
+        .flat_map(|(k, t)| t.places.iter().map(move |(f, q)| (*f, k, q[0])))
+        .collect();
+    let left = if side_points.is_empty() {
+        // No camera anywhere in the clip: the team seen further left in the image is called
+        // left (right only for a main camera's view; such a clip has no pitch positions, so
+        // this names the split of overlays, never a scored prediction).
+        let image_points: Vec<(u32, usize, f64)> = tracklets
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| roles[*i] == Role::Player)
+            .filter_map(|(i, t)| team_index[i].map(|k| (k, t)))
+            .flat_map(|(k, t)| t.image_x.iter().map(move |(f, x)| (*f, k, *x)))
+            .collect();
+        team::left_team(&image_points)
+    } else {
+        team::left_team(&side_points)
+    };
+    tracklets
+        .iter()
+        .enumerate()
+        .map(|(i, t)| {
+            let role = roles[i];
+            let team = match role {
+                Role::Player => match (team_index[i], left) {
+                    (Some(k), Some(l)) => Some(if k == l { Team::Left } else { Team::Right }),
+                    _ => None,
+                },
+                Role::Goalkeeper => places[i].map(|pl| {
+                    if pl.median_x_m < 0.0 {
+                        Team::Left
+                    } else {
+                        Team::Right
+                    }
+                }),
+                _ => None,
+            };
+            let jersey = match role {
+                Role::Player => jersey::vote_number(&t.reads, t.observations, &p.jersey),
+                _ => None,
+            };
+            Attributes::new(role, team, jersey)
+        })
+        .collect()
+}

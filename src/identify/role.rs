@@ -1,0 +1,298 @@
+//! Roles of the tracklets whose kit belongs to neither team: goalkeeper, referee (main referee
+//! and assistants) or other (staff and anyone else beside the pitch).
+//!
+//! Method: the outlier kits are grouped by colour (single linkage). A group is the referees'
+//! when one of its tracklets behaves like a referee: inside the pitch away from both goal areas'
+//! depth (a main referee) or moving along a touchline (an assistant). Of the other outliers, one
+//! that spends most of its time inside a penalty area is its side's goalkeeper (the deepest one
+//! per side when several qualify); one that stands mostly beyond the lines is staff ("other");
+//! what remains is on the pitch in a kit of its own, most likely a referee.
+
+use super::team::{kit_distance, KitDescriptor};
+use crate::state::Role;
+
+/// Settings of [`assign_outlier_roles`] and [`TrackletPlace::of`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct RoleParams {
+    /// Outlier kits closer than this are one colour group, delta E; default 14.
+    pub group_distance: f32,
+    /// Weight of the shorts in the grouping distance; default 0.5.
+    pub shorts_weight: f32,
+    /// The penalty areas grown by this margin count as "in the box", metres; default 2.
+    pub box_margin_m: f64,
+    /// A goalkeeper spends at least this share of its points in a penalty area; default 0.6.
+    pub goalkeeper_box_share: f64,
+    /// Beyond the touch or goal lines by more than this is "outside", metres; default 1.6
+    /// (assistants run just outside the touchline, staff stand farther).
+    pub outside_m: f64,
+    /// Staff spend at least this share of their points outside; default 0.6.
+    pub other_outside_share: f64,
+    /// Within this distance of a touchline is "on the touchline", metres; default 2.5.
+    pub touchline_band_m: f64,
+    /// An assistant spends this share of its points on a touchline; default 0.7.
+    pub assistant_share: f64,
+    /// ... and moves along it at least this far (x range), metres; default 4.
+    pub assistant_min_travel_m: f64,
+    /// A main referee is inside the pitch, at least this far inside the touchlines, with this
+    /// share of its points; default 4 m and 0.6.
+    pub referee_inside_m: f64,
+    pub referee_inside_share: f64,
+}
+
+impl Default for RoleParams {
+    fn default() -> Self {
+        RoleParams {
+            group_distance: 14.0,
+            shorts_weight: 0.5,
+            box_margin_m: 2.0,
+            goalkeeper_box_share: 0.6,
+            outside_m: 1.6,
+            other_outside_share: 0.6,
+            touchline_band_m: 2.5,
+            assistant_share: 0.7,
+            assistant_min_travel_m: 4.0,
+            referee_inside_m: 4.0,
+            referee_inside_share: 0.6,
+        }
+    }
+}
+
+const HALF_LENGTH_M: f64 = 52.5;
+const HALF_WIDTH_M: f64 = 34.0;
+const BOX_DEPTH_M: f64 = 16.5;
+const BOX_HALF_WIDTH_M: f64 = 20.16;
+
+/// Where a tracklet spends its time on the pitch.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrackletPlace {
+    pub median_x_m: f64,
+    pub median_y_m: f64,
+    /// Share of points inside a penalty area (grown by the margin).
+    pub box_share: f64,
+    /// Share of points beyond the touch or goal lines by more than `outside_m`.
+    pub outside_share: f64,
+    /// Share of points within `touchline_band_m` of a touchline.
+    pub touchline_share: f64,
+    /// Share of points at least `referee_inside_m` inside the touchlines and outside both
+    /// penalty areas.
+    pub open_play_share: f64,
+    /// Range of x (5th to 95th percentile), metres.
+    pub x_travel_m: f64,
+}
+
+fn percentile(sorted: &[f64], q: f64) -> f64 {
+    let i = ((sorted.len() - 1) as f64 * q).round() as usize;
+    sorted[i.min(sorted.len() - 1)]
+}
+
+impl TrackletPlace {
+    /// None without points.
+    pub fn of(points: &[[f64; 2]], p: &RoleParams) -> Option<TrackletPlace> {
+        let pts: Vec<[f64; 2]> = points
+            .iter()
+            .copied()
+            .filter(|q| q[0].is_finite() && q[1].is_finite())
+            .collect();
+        if pts.is_empty() {
+            return None;
+        }
+        let n = pts.len() as f64;
+        let share = |f: &dyn Fn(&[f64; 2]) -> bool| pts.iter().filter(|q| f(q)).count() as f64 / n;
+        let in_box = |q: &[f64; 2]| {
+            q[0].abs() >= HALF_LENGTH_M - BOX_DEPTH_M - p.box_margin_m
+                && q[0].abs() <= HALF_LENGTH_M + p.box_margin_m
+                && q[1].abs() <= BOX_HALF_WIDTH_M + p.box_margin_m
+        };
+        let mut xs: Vec<f64> = pts.iter().map(|q| q[0]).collect();
+        let mut ys: Vec<f64> = pts.iter().map(|q| q[1]).collect();
+        xs.sort_by(f64::total_cmp);
+        ys.sort_by(f64::total_cmp);
+        Some(TrackletPlace {
+            median_x_m: percentile(&xs, 0.5),
+            median_y_m: percentile(&ys, 0.5),
+            box_share: share(&in_box),
+            outside_share: share(&|q| {
+                q[1].abs() > HALF_WIDTH_M + p.outside_m || q[0].abs() > HALF_LENGTH_M + p.outside_m
+            }),
+            touchline_share: share(&|q| (q[1].abs() - HALF_WIDTH_M).abs() <= p.touchline_band_m),
+            open_play_share: share(&|q| {
+                q[1].abs() <= HALF_WIDTH_M - p.referee_inside_m && !in_box(q)
+            }),
+            x_travel_m: percentile(&xs, 0.95) - percentile(&xs, 0.05),
+        })
+    }
+
+    fn is_assistant_like(&self, p: &RoleParams) -> bool {
+        self.touchline_share >= p.assistant_share && self.x_travel_m >= p.assistant_min_travel_m
+    }
+
+    fn is_main_referee_like(&self, p: &RoleParams) -> bool {
+        self.open_play_share >= p.referee_inside_share
+    }
+
+    fn is_goalkeeper_like(&self, p: &RoleParams) -> bool {
+        self.box_share >= p.goalkeeper_box_share
+    }
+}
+
+/// Single-linkage colour groups of the given kits: a group index per kit.
+fn colour_groups(kits: &[KitDescriptor], p: &RoleParams) -> Vec<usize> {
+    let n = kits.len();
+    let mut group: Vec<usize> = (0..n).collect();
+    fn root(g: &mut [usize], mut i: usize) -> usize {
+        while g[i] != i {
+            g[i] = g[g[i]];
+            i = g[i];
+        }
+        i
+    }
+    for i in 0..n {
+        for j in i + 1..n {
+            if kit_distance(&kits[i], &kits[j], p.shorts_weight) < p.group_distance {
+                let (a, b) = (root(&mut group, i), root(&mut group, j));
+                group[a.max(b)] = a.min(b);
+            }
+        }
+    }
+    (0..n).map(|i| root(&mut group, i)).collect()
+}
+
+/// Roles of outlier-kit tracklets (`kits[i]` with `places[i]`; a tracklet without a place is a
+/// referee if its colour group is the referees', else other).
+pub fn assign_outlier_roles(
+    kits: &[KitDescriptor],
+    places: &[Option<TrackletPlace>],
+    p: &RoleParams,
+) -> Vec<Role> {
+    let n = kits.len();
+    let groups = colour_groups(kits, p);
+    let referee_group: Vec<bool> = {
+        let mut g = vec![false; n];
+        for i in 0..n {
+            if let Some(pl) = &places[i] {
+                if pl.is_assistant_like(p)
+                    || (pl.is_main_referee_like(p) && !pl.is_goalkeeper_like(p))
+                {
+                    g[groups[i]] = true;
+                }
+            }
+        }
+        g
+    };
+    // Goalkeeper colour per side: the group of the deepest goalkeeper-like tracklet.
+    let mut keeper_group: [Option<(usize, f64)>; 2] = [None, None];
+    for i in 0..n {
+        let Some(pl) = &places[i] else { continue };
+        if !pl.is_goalkeeper_like(p) || referee_group[groups[i]] {
+            continue;
+        }
+        let side = usize::from(pl.median_x_m > 0.0);
+        let depth = pl.median_x_m.abs();
+        if keeper_group[side].is_none_or(|(_, d)| depth > d) {
+            keeper_group[side] = Some((groups[i], depth));
+        }
+    }
+    (0..n)
+        .map(|i| {
+            let g = groups[i];
+            if referee_group[g] {
+                return Role::Referee;
+            }
+            let Some(pl) = &places[i] else {
+                return Role::Other;
+            };
+            let side = usize::from(pl.median_x_m > 0.0);
+            if pl.is_goalkeeper_like(p) && keeper_group[side].map(|k| k.0) == Some(g) {
+                Role::Goalkeeper
+            } else if pl.outside_share >= p.other_outside_share {
+                Role::Other
+            } else if pl.is_goalkeeper_like(p) {
+                // A second keeper-like kit on one side: a keeper all the same if the other
+                // side's keeper has another colour group.
+                Role::Goalkeeper
+            } else {
+                Role::Referee
+            }
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn kit(l: f32, a: f32, b: f32) -> KitDescriptor {
+        KitDescriptor {
+            shirt_lab: [l, a, b],
+            shorts_lab: None,
+            samples: 40,
+        }
+    }
+
+    fn place(points: &[[f64; 2]]) -> Option<TrackletPlace> {
+        TrackletPlace::of(points, &RoleParams::default())
+    }
+
+    fn walk(x0: f64, x1: f64, y: f64) -> Vec<[f64; 2]> {
+        (0..20)
+            .map(|i| [x0 + (x1 - x0) * i as f64 / 19.0, y])
+            .collect()
+    }
+
+    #[test]
+    fn keepers_referees_assistants_and_staff() {
+        let black = kit(8.0, 0.0, 0.0);
+        let kits = [
+            kit(85.0, -70.0, 70.0), // keeper, left
+            kit(60.0, 70.0, 60.0),  // keeper, right
+            black,                  // referee in open play
+            kit(9.0, 0.5, 0.0),     // assistant on the far touchline
+            kit(8.5, 0.0, 0.5),     // assistant on the near touchline
+            kit(30.0, 2.0, -8.0),   // staff beyond the near touchline
+        ];
+        let places = [
+            place(&walk(-50.0, -47.0, 2.0)),
+            place(&walk(49.0, 50.5, -3.0)),
+            place(&walk(-10.0, 10.0, 5.0)),
+            place(&walk(5.0, 30.0, -34.8)),
+            place(&walk(-30.0, -8.0, 34.8)),
+            place(&walk(-3.0, 3.0, 37.0)),
+        ];
+        let roles = assign_outlier_roles(&kits, &places, &RoleParams::default());
+        assert_eq!(
+            roles,
+            vec![
+                Role::Goalkeeper,
+                Role::Goalkeeper,
+                Role::Referee,
+                Role::Referee,
+                Role::Referee,
+                Role::Other
+            ]
+        );
+    }
+
+    #[test]
+    fn a_referee_in_the_box_is_not_a_keeper_when_his_colour_is_the_referees() {
+        let kits = [
+            kit(8.0, 0.0, 0.0),
+            kit(8.0, 0.0, 0.0),
+            kit(80.0, -60.0, 60.0),
+        ];
+        let places = [
+            place(&walk(38.0, 42.0, 6.0)),   // referee near the right box
+            place(&walk(10.0, 40.0, -34.5)), // assistant: same kit
+            place(&walk(50.0, 51.0, 0.0)),   // keeper
+        ];
+        let roles = assign_outlier_roles(&kits, &places, &RoleParams::default());
+        assert_eq!(roles, vec![Role::Referee, Role::Referee, Role::Goalkeeper]);
+    }
+
+    #[test]
+    fn place_shares() {
+        let pl = place(&walk(-52.0, -40.0, 0.0)).unwrap();
+        assert!(pl.box_share > 0.99 && pl.outside_share == 0.0);
+        assert!((pl.x_travel_m - 12.0).abs() < 1.5);
+        assert!(place(&[[f64::NAN, 0.0]]).is_none());
+    }
+}

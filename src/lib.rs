@@ -12,6 +12,7 @@ pub mod detect;
 pub mod eval;
 pub mod field;
 pub mod geom;
+pub mod identify;
 pub mod pipeline;
 pub mod pitch;
 pub mod render;

@@ -1,0 +1,185 @@
+//! Jersey numbers: reading the back number of one athlete box with digit templates, and voting
+//! the reads of a tracklet into one number.
+//!
+//! Method (classical, no learned model): the digits 0-9 of five embedded DejaVu fonts are
+//! rendered at several heights and normalised into templates ([`DigitTemplates`]). In a box,
+//! the torso window is segmented against its dominant (shirt) colour, components of back-number
+//! height are grouped into one or two digits, and each digit is classified by normalised
+//! cross-correlation with the templates resampled to its ink box, which absorbs the horizontal
+//! squeeze of an oblique back ([`read_number`]). A read's confidence combines the best score and
+//! its margin over the runner-up digit. A tracklet's number is the one whose summed confidence
+//! is large and dominates all other reads ([`vote_number`]). Both stages answer None rather than
+//! guess: under GS-HOTA a wrong number costs as much as a missing one.
+
+mod read;
+mod templates;
+
+use std::collections::BTreeMap;
+
+pub use templates::DigitTemplates;
+
+use crate::geom::ImageBox;
+use crate::state::JerseyNumber;
+
+/// Parameters of the reader and the vote. Ratios without a unit are relative to the box (for
+/// `*_of_box`) or to the digit height.
+#[derive(Debug, Clone, PartialEq)]
+pub struct JerseyParams {
+    /// Back-number digit height as a share of the box height (a back number is about 0.16 of
+    /// the athlete's height).
+    pub digit_height_of_box: f64,
+    /// Boxes whose expected digit height is below this are not read (pixels).
+    pub min_digit_height_px: f64,
+    /// Accepted component heights, as multiples of the expected digit height.
+    pub digit_height_range: (f64, f64),
+    /// Top and bottom of the torso window, shares of the box height from its top.
+    pub torso_top_of_box: f64,
+    pub torso_bottom_of_box: f64,
+    /// Margin left out on each side of the box, share of the box width.
+    pub torso_side_margin_of_box: f64,
+    /// Accepted vertical range of a digit's centre, shares of the box height from its top.
+    pub centre_range_of_box: (f64, f64),
+    /// Radius of the shirt colour cluster (RGB distance, 0-255 scale).
+    pub shirt_radius: f32,
+    /// Least share of the window centre that must be shirt-coloured.
+    pub min_shirt_share: f64,
+    /// Least RGB distance from the shirt colour for a number pixel.
+    pub min_contrast: f32,
+    /// Least number of non-shirt pixels in the window centre to look for a number.
+    pub min_number_px: usize,
+    /// Pixels farther than this share of the shirt-number colour distance (and than
+    /// `min_perp_tolerance`, RGB) from the shirt-number colour axis are neither.
+    pub perp_tolerance: f32,
+    pub min_perp_tolerance: f32,
+    /// Accepted ink-box fill of a digit component (pixels over box area).
+    pub fill_range: (f64, f64),
+    /// Widest single digit (ink width over height).
+    pub max_digit_aspect: f64,
+    /// Components at least this wide (width over height) are also read as two touching digits.
+    pub min_merged_aspect: f64,
+    /// Largest gap between the two digits of a number, in digit heights.
+    pub pair_gap_ratio: f64,
+    /// Least height ratio between the two digits of a number.
+    pub pair_height_ratio: f64,
+    /// Ring around the number that must be mostly shirt: width in digit heights, least share.
+    pub ring_width_ratio: f64,
+    pub min_ring_shirt_share: f64,
+    /// A component at least this tall (in digit heights), overlapping the number's rows and
+    /// closer than `neighbour_gap_ratio` digit heights, makes the read ambiguous.
+    pub neighbour_height_ratio: f64,
+    pub neighbour_gap_ratio: f64,
+    /// A lone digit needs plain shirt on both sides: flank width in digit heights, least share
+    /// of shirt pixels in each flank.
+    pub flank_width_ratio: f64,
+    pub min_flank_shirt_share: f64,
+    /// Accepted implied squeeze (candidate aspect over template aspect).
+    pub squeeze_range: (f64, f64),
+    /// Digit heights (pixels) the templates are rendered at.
+    pub template_heights_px: Vec<f64>,
+    /// Least normalised cross-correlation of a digit with its best template.
+    pub min_ncc: f64,
+    /// Least margin of the best digit over the runner-up, and the margin of full confidence.
+    pub min_margin: f64,
+    pub full_margin: f64,
+    /// A read is dropped when another hypothesis with a different number reaches this share of
+    /// its confidence.
+    pub rival_ratio: f64,
+    /// Vote: least number of reads, least summed confidence of the winner, least summed
+    /// confidence per observation of the tracklet.
+    pub min_vote_reads: usize,
+    pub min_vote_total: f64,
+    pub min_vote_per_observation: f64,
+    /// Vote: the winner's summed confidence must be at least this multiple of all other
+    /// numbers' together.
+    pub vote_dominance: f64,
+}
+
+impl Default for JerseyParams {
+    fn default() -> Self {
+        JerseyParams {
+            digit_height_of_box: 0.16,
+            min_digit_height_px: 8.0,
+            digit_height_range: (0.6, 1.5),
+            torso_top_of_box: 0.1,
+            torso_bottom_of_box: 0.62,
+            torso_side_margin_of_box: 0.0,
+            centre_range_of_box: (0.18, 0.52),
+            shirt_radius: 40.0,
+            min_shirt_share: 0.25,
+            min_contrast: 60.0,
+            min_number_px: 6,
+            perp_tolerance: 0.35,
+            min_perp_tolerance: 30.0,
+            fill_range: (0.15, 0.92),
+            max_digit_aspect: 1.0,
+            min_merged_aspect: 0.65,
+            pair_gap_ratio: 0.5,
+            pair_height_ratio: 0.75,
+            ring_width_ratio: 0.2,
+            min_ring_shirt_share: 0.6,
+            neighbour_height_ratio: 0.5,
+            neighbour_gap_ratio: 0.5,
+            flank_width_ratio: 0.35,
+            min_flank_shirt_share: 0.85,
+            squeeze_range: (0.4, 1.3),
+            template_heights_px: vec![9.0, 12.0, 16.0, 24.0],
+            min_ncc: 0.7,
+            min_margin: 0.04,
+            full_margin: 0.2,
+            rival_ratio: 0.8,
+            min_vote_reads: 2,
+            min_vote_total: 1.0,
+            min_vote_per_observation: 0.0,
+            vote_dominance: 3.0,
+        }
+    }
+}
+
+/// One read of a back number.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JerseyRead {
+    pub number: JerseyNumber,
+    /// In (0, 1]: the weaker digit's blend of template score and margin over the runner-up.
+    pub confidence: f64,
+}
+
+/// Reads the back number of the athlete whose box is `image_box` in `img`; None when no number
+/// is found or it is not legible.
+pub fn read_number(
+    img: &image::RgbImage,
+    image_box: &ImageBox,
+    templates: &DigitTemplates,
+    params: &JerseyParams,
+) -> Option<JerseyRead> {
+    read::read(img, image_box, templates, params)
+}
+
+/// The number of a tracklet from the reads of its detections (`observations` = how many
+/// detections the tracklet has, read or not); None unless confident.
+pub fn vote_number(
+    reads: &[JerseyRead],
+    observations: usize,
+    params: &JerseyParams,
+) -> Option<JerseyNumber> {
+    if reads.len() < params.min_vote_reads {
+        return None;
+    }
+    let mut sums: BTreeMap<u16, f64> = BTreeMap::new();
+    for r in reads {
+        *sums.entry(r.number.value()).or_default() += r.confidence.max(0.0);
+    }
+    let total: f64 = sums.values().sum();
+    let (&best, &score) = sums
+        .iter()
+        .max_by(|a, b| a.1.total_cmp(b.1).then(b.0.cmp(a.0)))?;
+    let need = params
+        .min_vote_total
+        .max(params.min_vote_per_observation * observations as f64);
+    if score < need || score < params.vote_dominance * (total - score) {
+        return None;
+    }
+    JerseyNumber::new(best).ok()
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,596 @@
+//! Locating and reading the back number inside one athlete box.
+//!
+//! The torso window of the box is compared with the shirt colour (the mode of its central
+//! part): the colour distance from the shirt is a contrast map that holds the number whatever
+//! its polarity or hue. An Otsu threshold (never below `min_contrast`) splits it into shirt and
+//! foreground, 8-connected components of the foreground of plausible digit height and place are
+//! grouped into one-digit and two-digit hypotheses (two components side by side, or one wide
+//! component split at its thinnest column when two digits touch), and each digit is classified
+//! by normalised cross-correlation against the templates resampled to its ink box. A hypothesis
+//! must sit inside the shirt (its surrounding ring is mostly shirt colour), a lone digit must
+//! have no tall neighbour (else it may be half of a two-digit number), and the reading is
+//! dropped when two hypotheses with different numbers are about as good.
+
+use image::RgbImage;
+
+use super::templates::{to_grid, DigitTemplates, PixBox, Raster};
+use super::{JerseyParams, JerseyRead};
+use crate::geom::ImageBox;
+use crate::state::JerseyNumber;
+
+/// Label of foreground not yet labelled.
+const UNLABELLED: u32 = u32::MAX;
+/// Label of pixels outside the shirt.
+const OUTSIDE: u32 = u32::MAX - 1;
+
+/// A connected component of the foreground mask.
+#[derive(Debug, Clone, Copy)]
+struct Comp {
+    label: u32,
+    bbox: PixBox,
+    count: usize,
+    touches_border: bool,
+}
+
+/// The torso window of one box: pixels, contrast map, mask and labels.
+struct Torso {
+    w: usize,
+    h: usize,
+    /// Row of the window's top in box-height fractions.
+    top_of_box: f64,
+    box_h_px: f64,
+    contrast: Raster,
+    threshold: f32,
+    /// Component label per pixel (0 = shirt).
+    labels: Vec<u32>,
+    /// Luma minus shirt luma per pixel.
+    luma_diff: Vec<f32>,
+}
+
+impl Torso {
+    fn is_fg(&self, x: usize, y: usize) -> bool {
+        self.labels[y * self.w + x] != 0
+    }
+}
+
+fn luma(p: [f32; 3]) -> f32 {
+    0.299 * p[0] + 0.587 * p[1] + 0.114 * p[2]
+}
+
+fn dist(a: [f32; 3], b: [f32; 3]) -> f32 {
+    let (d0, d1, d2) = (a[0] - b[0], a[1] - b[1], a[2] - b[2]);
+    (d0 * d0 + d1 * d1 + d2 * d2).sqrt()
+}
+
+/// Dominant colour of `px`: the fullest 4-bit-per-channel bin, refined by two mean-shift steps
+/// of radius `radius`; with the share of pixels within the radius.
+fn dominant_colour(px: &[[f32; 3]], radius: f32) -> Option<([f32; 3], f64)> {
+    if px.is_empty() {
+        return None;
+    }
+    let mut bins = vec![0u16; 4096];
+    let key = |p: &[f32; 3]| {
+        let q = |v: f32| (v.clamp(0.0, 255.0) as usize) >> 4;
+        (q(p[0]) << 8) | (q(p[1]) << 4) | q(p[2])
+    };
+    for p in px {
+        let k = key(p);
+        bins[k] = bins[k].saturating_add(1);
+    }
+    let (mode, _) = bins
+        .iter()
+        .enumerate()
+        .max_by_key(|&(i, &c)| (c, std::cmp::Reverse(i)))?;
+    let mut c = [
+        ((mode >> 8) * 16 + 8) as f32,
+        (((mode >> 4) & 15) * 16 + 8) as f32,
+        ((mode & 15) * 16 + 8) as f32,
+    ];
+    let mut share = 0.0;
+    for _ in 0..2 {
+        let (mut s, mut n) = ([0.0f32; 3], 0usize);
+        for p in px {
+            if dist(*p, c) <= radius {
+                (0..3).for_each(|i| s[i] += p[i]);
+                n += 1;
+            }
+        }
+        if n == 0 {
+            return None;
+        }
+        c = s.map(|v| v / n as f32);
+        share = n as f64 / px.len() as f64;
+    }
+    Some((c, share))
+}
+
+/// Otsu threshold of values in [0, 442) over 64 bins.
+fn otsu(values: &[f32]) -> f32 {
+    const BINS: usize = 64;
+    const TOP: f32 = 442.0;
+    let mut hist = [0usize; BINS];
+    for &v in values {
+        hist[((v / TOP * BINS as f32) as usize).min(BINS - 1)] += 1;
+    }
+    let total = values.len() as f64;
+    let sum_all: f64 = hist.iter().enumerate().map(|(i, &c)| i as f64 * c as f64).sum();
+    let (mut w0, mut sum0, mut best, mut best_t) = (0.0, 0.0, -1.0, 0usize);
+    for (t, &c) in hist.iter().enumerate() {
+        w0 += c as f64;
+        sum0 += t as f64 * c as f64;
+        let w1 = total - w0;
+        if w0 == 0.0 || w1 == 0.0 {
+            continue;
+        }
+        let (m0, m1) = (sum0 / w0, (sum_all - sum0) / w1);
+        let between = w0 * w1 * (m0 - m1) * (m0 - m1);
+        if between > best {
+            best = between;
+            best_t = t;
+        }
+    }
+    (best_t + 1) as f32 * TOP / BINS as f32
+}
+
+/// Cuts the torso window out of `img` and segments it; None when the window is off the image,
+/// too small, or has no dominant shirt colour.
+fn torso(img: &RgbImage, b: &ImageBox, digit_px: f64, p: &JerseyParams) -> Option<Torso> {
+    let (iw, ih) = (img.width() as f64, img.height() as f64);
+    let x0 = (b.x_px + p.torso_side_margin_of_box * b.w_px).floor().max(0.0);
+    let x1 = (b.x_px + (1.0 - p.torso_side_margin_of_box) * b.w_px)
+        .ceil()
+        .min(iw);
+    let y0 = (b.y_px + p.torso_top_of_box * b.h_px).floor().max(0.0);
+    let y1 = (b.y_px + p.torso_bottom_of_box * b.h_px).ceil().min(ih);
+    if x1 - x0 < 0.5 * digit_px || y1 - y0 < 1.5 * digit_px {
+        return None;
+    }
+    let (ox, oy) = (x0 as u32, y0 as u32);
+    let (w, h) = ((x1 - x0) as usize, (y1 - y0) as usize);
+    let mut px = Vec::with_capacity(w * h);
+    for y in 0..h {
+        for x in 0..w {
+            let q = img.get_pixel(ox + x as u32, oy + y as u32).0;
+            px.push([q[0] as f32, q[1] as f32, q[2] as f32]);
+        }
+    }
+    // Shirt colour from the central part of the window.
+    let cx = (w / 4, (3 * w).div_ceil(4));
+    let cy = (h / 8, (6 * h) / 8);
+    let central: Vec<[f32; 3]> = (cy.0..cy.1)
+        .flat_map(|y| (cx.0..cx.1).map(move |x| (x, y)))
+        .map(|(x, y)| px[y * w + x])
+        .collect();
+    let (shirt, share) = dominant_colour(&central, p.shirt_radius)?;
+    if share < p.min_shirt_share {
+        return None;
+    }
+    // Number colour: the dominant colour of the central pixels that are not shirt.
+    let d_shirt: Vec<f32> = px.iter().map(|q| dist(*q, shirt)).collect();
+    let threshold = otsu(&d_shirt).max(p.min_contrast);
+    let strong: Vec<[f32; 3]> = central
+        .iter()
+        .filter(|q| dist(**q, shirt) >= threshold)
+        .copied()
+        .collect();
+    if strong.len() < p.min_number_px {
+        return None;
+    }
+    let (number, _) = dominant_colour(&strong, p.shirt_radius)?;
+    let axis = [number[0] - shirt[0], number[1] - shirt[1], number[2] - shirt[2]];
+    let len2 = axis.iter().map(|v| v * v).sum::<f32>();
+    if len2.sqrt() < p.min_contrast {
+        return None;
+    }
+    let perp_max = (p.perp_tolerance * len2.sqrt()).max(p.min_perp_tolerance);
+    // Each pixel on the shirt -> number axis: its position t (0 shirt, 1 number) and its
+    // distance from the axis; pixels far from it (grass, skin, shorts) are outside.
+    let mut contrast = Raster::new(w, h);
+    let mut labels = vec![0u32; w * h];
+    let mut luma_diff = vec![0.0f32; w * h];
+    let shirt_luma = luma(shirt);
+    for (i, q) in px.iter().enumerate() {
+        let dq = [q[0] - shirt[0], q[1] - shirt[1], q[2] - shirt[2]];
+        let along = (dq[0] * axis[0] + dq[1] * axis[1] + dq[2] * axis[2]) / len2;
+        let d2 = dq.iter().map(|v| v * v).sum::<f32>();
+        let perp = (d2 - along * along * len2).max(0.0).sqrt();
+        luma_diff[i] = luma(*q) - shirt_luma;
+        if perp > perp_max {
+            labels[i] = OUTSIDE;
+        } else {
+            contrast.v[i] = along.clamp(0.0, 1.0);
+            if along >= 0.5 {
+                labels[i] = UNLABELLED;
+            }
+        }
+    }
+    let t = Torso {
+        w,
+        h,
+        top_of_box: (y0 - b.y_px) / b.h_px,
+        box_h_px: b.h_px,
+        contrast,
+        threshold,
+        labels,
+        luma_diff,
+    };
+    Some(t)
+}
+
+/// Labels the 8-connected foreground components of `t` (1, 2, ...).
+fn components(t: &mut Torso) -> Vec<Comp> {
+    let (w, h) = (t.w, t.h);
+    let mut comps = Vec::new();
+    let mut stack = Vec::new();
+    for start in 0..w * h {
+        if t.labels[start] != UNLABELLED {
+            continue;
+        }
+        let label = comps.len() as u32 + 1;
+        t.labels[start] = label;
+        stack.push(start);
+        let (sx, sy) = (start % w, start / w);
+        let mut c = Comp {
+            label,
+            bbox: PixBox {
+                x0: sx,
+                y0: sy,
+                x1: sx,
+                y1: sy,
+            },
+            count: 0,
+            touches_border: false,
+        };
+        while let Some(i) = stack.pop() {
+            let (x, y) = (i % w, i / w);
+            c.count += 1;
+            c.bbox.x0 = c.bbox.x0.min(x);
+            c.bbox.x1 = c.bbox.x1.max(x);
+            c.bbox.y0 = c.bbox.y0.min(y);
+            c.bbox.y1 = c.bbox.y1.max(y);
+            if x == 0 || y == 0 || x == w - 1 || y == h - 1 {
+                c.touches_border = true;
+            }
+            for dy in -1i64..=1 {
+                for dx in -1i64..=1 {
+                    let (nx, ny) = (x as i64 + dx, y as i64 + dy);
+                    if nx < 0 || ny < 0 || nx >= w as i64 || ny >= h as i64 {
+                        continue;
+                    }
+                    let j = ny as usize * w + nx as usize;
+                    if t.labels[j] == UNLABELLED {
+                        t.labels[j] = label;
+                        stack.push(j);
+                    }
+                }
+            }
+        }
+        comps.push(c);
+    }
+    comps
+}
+
+/// One digit of a hypothesis: its ink box and component label.
+#[derive(Debug, Clone, Copy)]
+struct DigitBox {
+    label: u32,
+    bbox: PixBox,
+}
+
+/// Tightens `b` vertically to the rows holding pixels of `label`.
+fn tighten(t: &Torso, label: u32, b: PixBox) -> Option<PixBox> {
+    let rows: Vec<usize> = (b.y0..=b.y1)
+        .filter(|&y| (b.x0..=b.x1).any(|x| t.labels[y * t.w + x] == label))
+        .collect();
+    Some(PixBox {
+        y0: *rows.first()?,
+        y1: *rows.last()?,
+        ..b
+    })
+}
+
+/// Splits a wide component at its thinnest column in the middle half.
+fn split(t: &Torso, c: &Comp) -> Option<[DigitBox; 2]> {
+    let b = c.bbox;
+    let w = b.w();
+    if w < 4 {
+        return None;
+    }
+    let col = |x: usize| {
+        (b.y0..=b.y1)
+            .filter(|&y| t.labels[y * t.w + x] == c.label)
+            .count()
+    };
+    let mid = b.x0 + w / 2;
+    let xs = (b.x0 + w / 4..=b.x0 + (3 * w) / 4)
+        .min_by_key(|&x| (col(x), x.abs_diff(mid)))?;
+    if xs <= b.x0 || xs >= b.x1 {
+        return None;
+    }
+    let left = tighten(t, c.label, PixBox { x1: xs - 1, ..b })?;
+    let right = tighten(t, c.label, PixBox { x0: xs + 1, ..b })?;
+    Some([
+        DigitBox {
+            label: c.label,
+            bbox: left,
+        },
+        DigitBox {
+            label: c.label,
+            bbox: right,
+        },
+    ])
+}
+
+/// Share of the ring of width `m` around `b` that is shirt (outside the window counts as not).
+fn ring_shirt_share(t: &Torso, b: &PixBox, m: usize) -> f64 {
+    let (mut shirt, mut n) = (0usize, 0usize);
+    let (x0, y0) = (b.x0 as i64 - m as i64, b.y0 as i64 - m as i64);
+    let (x1, y1) = (b.x1 as i64 + m as i64, b.y1 as i64 + m as i64);
+    for y in y0..=y1 {
+        for x in x0..=x1 {
+            let inside = x >= b.x0 as i64 && x <= b.x1 as i64 && y >= b.y0 as i64 && y <= b.y1 as i64;
+            if inside {
+                continue;
+            }
+            n += 1;
+            if x >= 0 && y >= 0 && (x as usize) < t.w && (y as usize) < t.h && !t.is_fg(x as usize, y as usize) {
+                shirt += 1;
+            }
+        }
+    }
+    if n == 0 {
+        0.0
+    } else {
+        shirt as f64 / n as f64
+    }
+}
+
+/// Whether both sides of a lone digit are plain shirt (else it may be half of a number whose
+/// other digit is broken, cut by the shirt's edge or out of the window).
+fn flanks_are_shirt(t: &Torso, b: &PixBox, p: &JerseyParams) -> bool {
+    let fw = ((p.flank_width_ratio * b.h() as f64).round() as i64).max(2);
+    let side = |from: i64, to: i64| {
+        let (mut shirt, mut n) = (0usize, 0usize);
+        for y in b.y0..=b.y1 {
+            for x in from..=to {
+                n += 1;
+                if x >= 0 && (x as usize) < t.w && t.labels[y * t.w + x as usize] == 0 {
+                    shirt += 1;
+                }
+            }
+        }
+        shirt as f64 >= p.min_flank_shirt_share * n as f64
+    };
+    side(b.x0 as i64 - fw, b.x0 as i64 - 1) && side(b.x1 as i64 + 1, b.x1 as i64 + fw)
+}
+
+/// Mean luma difference from the shirt of the pixels of `d` (its polarity and strength).
+fn polarity(t: &Torso, d: &DigitBox) -> f32 {
+    let (mut s, mut n) = (0.0, 0usize);
+    for y in d.bbox.y0..=d.bbox.y1 {
+        for x in d.bbox.x0..=d.bbox.x1 {
+            if t.labels[y * t.w + x] == d.label {
+                s += t.luma_diff[y * t.w + x];
+                n += 1;
+            }
+        }
+    }
+    if n == 0 {
+        0.0
+    } else {
+        s / n as f32
+    }
+}
+
+/// Classifies one digit: (digit, confidence), None when no digit matches well and clearly.
+fn classify(t: &Torso, d: &DigitBox, templates: &DigitTemplates, p: &JerseyParams) -> Option<(u8, f64)> {
+    let b = d.bbox;
+    let mut r = Raster::new(b.w(), b.h());
+    for y in 0..b.h() {
+        for x in 0..b.w() {
+            let i = (b.y0 + y) * t.w + b.x0 + x;
+            let l = t.labels[i];
+            // Foreground of another component is not part of this digit.
+            r.v[y * r.w + x] = if l != 0 && l != d.label { 0.0 } else { t.contrast.v[i] };
+        }
+    }
+    let full = PixBox {
+        x0: 0,
+        y0: 0,
+        x1: b.w() - 1,
+        y1: b.h() - 1,
+    };
+    let grid = to_grid(&r, &full)?;
+    let s = templates.scores(&grid, b.aspect(), p.squeeze_range);
+    let mut order: [usize; 10] = std::array::from_fn(|i| i);
+    order.sort_by(|&a, &b| s[b].total_cmp(&s[a]).then(a.cmp(&b)));
+    let (s1, s2) = (s[order[0]] as f64, s[order[1]] as f64);
+    if s1 < p.min_ncc || s1 - s2 < p.min_margin {
+        return None;
+    }
+    let a = ((s1 - p.min_ncc) / (1.0 - p.min_ncc)).clamp(0.0, 1.0);
+    let m = ((s1 - s2) / p.full_margin).clamp(0.0, 1.0);
+    Some((order[0] as u8, 0.5 * (a + m)))
+}
+
+/// Whether some component other than `own` stands beside `b` (vertically overlapping it by
+/// half, at least `min_height_ratio` of its height, within `gap_ratio` heights horizontally).
+fn has_tall_neighbour(comps: &[Comp], own: &[u32], b: &PixBox, p: &JerseyParams) -> bool {
+    let hh = b.h() as f64;
+    comps.iter().any(|c| {
+        if own.contains(&c.label) || (c.bbox.h() as f64) < p.neighbour_height_ratio * hh {
+            return false;
+        }
+        let ov = (c.bbox.y1.min(b.y1) as i64 - c.bbox.y0.max(b.y0) as i64 + 1) as f64;
+        if ov < 0.5 * hh.min(c.bbox.h() as f64) {
+            return false;
+        }
+        let gap = if c.bbox.x0 > b.x1 {
+            (c.bbox.x0 - b.x1) as f64
+        } else if b.x0 > c.bbox.x1 {
+            (b.x0 - c.bbox.x1) as f64
+        } else {
+            0.0
+        };
+        gap < p.neighbour_gap_ratio * hh
+    })
+}
+
+/// Scores one hypothesis (one or two digit boxes, left to right).
+fn read_hypothesis(
+    t: &Torso,
+    comps: &[Comp],
+    digits: &[DigitBox],
+    templates: &DigitTemplates,
+    p: &JerseyParams,
+) -> Option<JerseyRead> {
+    let u = digits.iter().skip(1).fold(digits[0].bbox, |u, d| u.union(&d.bbox));
+    let hh = u.h();
+    let m = ((p.ring_width_ratio * hh as f64).round() as usize).max(1);
+    if ring_shirt_share(t, &u, m) < p.min_ring_shirt_share {
+        return None;
+    }
+    let own: Vec<u32> = digits.iter().map(|d| d.label).collect();
+    if has_tall_neighbour(comps, &own, &u, p) {
+        return None;
+    }
+    if digits.len() == 1 && !flanks_are_shirt(t, &u, p) {
+        return None;
+    }
+    if digits.len() == 2 {
+        let (a, b) = (digits[0].bbox, digits[1].bbox);
+        let ratio = a.h().min(b.h()) as f64 / a.h().max(b.h()) as f64;
+        if ratio < p.pair_height_ratio {
+            return None;
+        }
+        let (pa, pb) = (polarity(t, &digits[0]), polarity(t, &digits[1]));
+        if pa * pb <= 0.0 {
+            return None;
+        }
+    }
+    let mut value = 0u16;
+    let mut conf = 1.0f64;
+    for d in digits {
+        if d.bbox.aspect() > p.max_digit_aspect {
+            return None;
+        }
+        let (digit, c) = classify(t, d, templates, p)?;
+        value = value * 10 + digit as u16;
+        conf = conf.min(c);
+    }
+    // "0" alone and leading zeros ("07") are not jersey numbers.
+    if digits.len() == 2 && value < 10 || value == 0 {
+        return None;
+    }
+    Some(JerseyRead {
+        number: JerseyNumber::new(value).ok()?,
+        confidence: conf,
+    })
+}
+
+/// See [`super::read_number`].
+pub fn read(
+    img: &RgbImage,
+    b: &ImageBox,
+    templates: &DigitTemplates,
+    p: &JerseyParams,
+) -> Option<JerseyRead> {
+    if !(b.h_px.is_finite() && b.w_px.is_finite() && b.x_px.is_finite() && b.y_px.is_finite()) {
+        return None;
+    }
+    let digit_px = p.digit_height_of_box * b.h_px;
+    if digit_px < p.min_digit_height_px || b.w_px < 2.0 {
+        return None;
+    }
+    let mut t = torso(img, b, digit_px, p)?;
+    let comps = components(&mut t);
+    let digit_like: Vec<&Comp> = comps
+        .iter()
+        .filter(|c| {
+            let h = c.bbox.h() as f64;
+            let cy = t.top_of_box + (c.bbox.y0 + c.bbox.y1) as f64 / 2.0 / t.box_h_px;
+            let fill = c.count as f64 / (c.bbox.w() * c.bbox.h()) as f64;
+            !c.touches_border
+                && h >= p.digit_height_range.0 * digit_px
+                && h <= p.digit_height_range.1 * digit_px
+                && cy >= p.centre_range_of_box.0
+                && cy <= p.centre_range_of_box.1
+                && fill >= p.fill_range.0
+                && fill <= p.fill_range.1
+        })
+        .collect();
+    let mut hyps: Vec<Vec<DigitBox>> = Vec::new();
+    for c in &digit_like {
+        let d = DigitBox {
+            label: c.label,
+            bbox: c.bbox,
+        };
+        if c.bbox.aspect() <= p.max_digit_aspect {
+            hyps.push(vec![d]);
+        }
+        if c.bbox.aspect() >= p.min_merged_aspect {
+            if let Some(pair) = split(&t, c) {
+                hyps.push(pair.to_vec());
+            }
+        }
+    }
+    for a in &digit_like {
+        for b in &digit_like {
+            if a.label == b.label || a.bbox.x0 >= b.bbox.x0 {
+                continue;
+            }
+            let hh = a.bbox.h().max(b.bbox.h()) as f64;
+            let gap = b.bbox.x0 as f64 - a.bbox.x1 as f64 - 1.0;
+            let (ca, cb) = (
+                (a.bbox.y0 + a.bbox.y1) as f64 / 2.0,
+                (b.bbox.y0 + b.bbox.y1) as f64 / 2.0,
+            );
+            if gap < -0.05 * hh || gap > p.pair_gap_ratio * hh || (ca - cb).abs() > 0.2 * hh {
+                continue;
+            }
+            hyps.push(vec![
+                DigitBox {
+                    label: a.label,
+                    bbox: a.bbox,
+                },
+                DigitBox {
+                    label: b.label,
+                    bbox: b.bbox,
+                },
+            ]);
+        }
+    }
+    if std::env::var("JERSEY_TRACE").is_ok() {
+        eprintln!("box {:?} dh {digit_px:.1} win {}x{} top {:.2} thr {:.0} comps {}", b, t.w, t.h, t.top_of_box, t.threshold, comps.len());
+        for c in &comps {
+            if c.count >= 4 {
+                let cy = t.top_of_box + (c.bbox.y0 + c.bbox.y1) as f64 / 2.0 / t.box_h_px;
+                eprintln!("  comp {:?} n {} border {} cy {cy:.2} digit_like {}", c.bbox, c.count, c.touches_border, digit_like.iter().any(|d| d.label == c.label));
+            }
+        }
+        for h in &hyps {
+            let u = h.iter().skip(1).fold(h[0].bbox, |u, d| u.union(&d.bbox));
+            let m = ((p.ring_width_ratio * u.h() as f64).round() as usize).max(1);
+            let own: Vec<u32> = h.iter().map(|d| d.label).collect();
+            let cls: Vec<_> = h.iter().map(|d| classify(&t, d, templates, p)).collect();
+            eprintln!("  hyp {:?} ring {:.2} neigh {} cls {:?} -> {:?}", h.iter().map(|d| d.bbox).collect::<Vec<_>>(), ring_shirt_share(&t, &u, m), has_tall_neighbour(&comps, &own, &u, p), cls, read_hypothesis(&t, &comps, h, templates, p));
+        }
+    }
+    let reads: Vec<JerseyRead> = hyps
+        .iter()
+        .filter_map(|h| read_hypothesis(&t, &comps, h, templates, p))
+        .collect();
+    let best = reads
+        .iter()
+        .copied()
+        .max_by(|a, b| a.confidence.total_cmp(&b.confidence))?;
+    let rival = reads
+        .iter()
+        .filter(|r| r.number != best.number)
+        .map(|r| r.confidence)
+        .fold(0.0, f64::max);
+    if rival >= p.rival_ratio * best.confidence {
+        return None;
+    }
+    Some(best)
+}

@@ -1,0 +1,276 @@
+//! Digit templates rendered from the embedded DejaVu fonts, and the fixed grid both templates
+//! and candidate digits are resampled onto before normalised cross-correlation.
+//!
+//! A template is the glyph's coverage inside its ink box (coverage >= 0.5), resampled by area
+//! averaging to `GRID_W x GRID_H` cells and normalised to zero mean and unit norm. Stretching
+//! the ink box to the grid absorbs the horizontal squeeze of an oblique back; the ink box's
+//! aspect ratio is kept beside the template to bound how much squeeze a match may imply.
+
+use ab_glyph::{point, Font, FontRef, PxScale};
+
+use super::JerseyParams;
+
+/// Grid width in cells.
+pub const GRID_W: usize = 10;
+/// Grid height in cells.
+pub const GRID_H: usize = 14;
+/// Cells in the grid.
+pub const GRID_N: usize = GRID_W * GRID_H;
+
+/// A grey raster: `w x h` values, row-major.
+#[derive(Debug, Clone)]
+pub struct Raster {
+    pub w: usize,
+    pub h: usize,
+    pub v: Vec<f32>,
+}
+
+impl Raster {
+    pub fn new(w: usize, h: usize) -> Self {
+        Raster {
+            w,
+            h,
+            v: vec![0.0; w * h],
+        }
+    }
+
+    #[inline]
+    pub fn at(&self, x: usize, y: usize) -> f32 {
+        self.v[y * self.w + x]
+    }
+
+    /// Bilinear sample at a pixel-centre coordinate, clamped to the raster.
+    fn bilinear(&self, x: f32, y: f32) -> f32 {
+        let x = x.clamp(0.0, (self.w - 1) as f32);
+        let y = y.clamp(0.0, (self.h - 1) as f32);
+        let (x0, y0) = (x.floor() as usize, y.floor() as usize);
+        let (x1, y1) = ((x0 + 1).min(self.w - 1), (y0 + 1).min(self.h - 1));
+        let (fx, fy) = (x - x0 as f32, y - y0 as f32);
+        let top = self.at(x0, y0) * (1.0 - fx) + self.at(x1, y0) * fx;
+        let bot = self.at(x0, y1) * (1.0 - fx) + self.at(x1, y1) * fx;
+        top * (1.0 - fy) + bot * fy
+    }
+}
+
+/// An inclusive pixel box `[x0, x1] x [y0, y1]`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct PixBox {
+    pub x0: usize,
+    pub y0: usize,
+    pub x1: usize,
+    pub y1: usize,
+}
+
+impl PixBox {
+    pub fn w(&self) -> usize {
+        self.x1 + 1 - self.x0
+    }
+    pub fn h(&self) -> usize {
+        self.y1 + 1 - self.y0
+    }
+    pub fn aspect(&self) -> f64 {
+        self.w() as f64 / self.h() as f64
+    }
+    pub fn union(&self, o: &PixBox) -> PixBox {
+        PixBox {
+            x0: self.x0.min(o.x0),
+            y0: self.y0.min(o.y0),
+            x1: self.x1.max(o.x1),
+            y1: self.y1.max(o.y1),
+        }
+    }
+}
+
+/// Resamples the box `b` of `r` onto the grid (3 x 3 bilinear sub-samples per cell) and
+/// normalises it to zero mean and unit norm; None when the patch is flat.
+pub fn to_grid(r: &Raster, b: &PixBox) -> Option<[f32; GRID_N]> {
+    const SUB: usize = 3;
+    let (bw, bh) = (b.w() as f32, b.h() as f32);
+    let mut g = [0.0f32; GRID_N];
+    for gy in 0..GRID_H {
+        for gx in 0..GRID_W {
+            let mut acc = 0.0;
+            for sy in 0..SUB {
+                let fy = (gy as f32 + (sy as f32 + 0.5) / SUB as f32) / GRID_H as f32;
+                let y = b.y0 as f32 - 0.5 + fy * bh;
+                for sx in 0..SUB {
+                    let fx = (gx as f32 + (sx as f32 + 0.5) / SUB as f32) / GRID_W as f32;
+                    let x = b.x0 as f32 - 0.5 + fx * bw;
+                    acc += r.bilinear(x, y);
+                }
+            }
+            g[gy * GRID_W + gx] = acc / (SUB * SUB) as f32;
+        }
+    }
+    normalise(&mut g).then_some(g)
+}
+
+fn normalise(g: &mut [f32; GRID_N]) -> bool {
+    let mean = g.iter().sum::<f32>() / GRID_N as f32;
+    let mut ss = 0.0;
+    for v in g.iter_mut() {
+        *v -= mean;
+        ss += *v * *v;
+    }
+    if ss < 1e-6 {
+        return false;
+    }
+    let inv = 1.0 / ss.sqrt();
+    g.iter_mut().for_each(|v| *v *= inv);
+    true
+}
+
+/// One rendered digit.
+#[derive(Debug, Clone)]
+pub struct Template {
+    pub digit: u8,
+    /// Ink-box width over height of the upright glyph.
+    pub aspect: f64,
+    pub grid: [f32; GRID_N],
+}
+
+/// Renders `digit` with digits about `height_px` tall; the coverage raster with a one-pixel
+/// margin, or None for a font without the glyph.
+pub fn render_digit(font: &FontRef, digit: u8, height_px: f32, x_phase_px: f32) -> Option<Raster> {
+    // DejaVu digits are about 0.63 of the pixel scale (ascent - descent).
+    let scale = PxScale::from(height_px / 0.63);
+    let glyph = font
+        .glyph_id(char::from(b'0' + digit))
+        .with_scale_and_position(scale, point(x_phase_px, 0.0));
+    let outlined = font.outline_glyph(glyph)?;
+    let bounds = outlined.px_bounds();
+    let (w, h) = (bounds.width() as usize + 2, bounds.height() as usize + 2);
+    let mut r = Raster::new(w, h);
+    outlined.draw(|x, y, c| {
+        let (x, y) = (x as usize + 1, y as usize + 1);
+        if x < w && y < h {
+            r.v[y * w + x] = c.min(1.0);
+        }
+    });
+    Some(r)
+}
+
+/// The box of the values >= `level`, or None when there are none.
+pub fn ink_box(r: &Raster, level: f32) -> Option<PixBox> {
+    let mut b: Option<PixBox> = None;
+    for y in 0..r.h {
+        for x in 0..r.w {
+            if r.at(x, y) >= level {
+                let p = PixBox {
+                    x0: x,
+                    y0: y,
+                    x1: x,
+                    y1: y,
+                };
+                b = Some(b.map_or(p, |b| b.union(&p)));
+            }
+        }
+    }
+    b
+}
+
+/// The fonts templates are made from (TTF bytes): bold, condensed bold, regular, serif bold and
+/// mono bold DejaVu.
+fn font_bytes() -> [&'static [u8]; 5] {
+    [
+        dejavu::sans::bold(),
+        dejavu::sans_condensed::bold(),
+        dejavu::sans::regular(),
+        dejavu::serif::bold(),
+        dejavu::sans_mono::bold(),
+    ]
+}
+
+/// Digit templates over fonts and render heights, built once per clip.
+#[derive(Debug, Clone)]
+pub struct DigitTemplates {
+    pub(crate) templates: Vec<Template>,
+}
+
+impl DigitTemplates {
+    /// Renders the digits 0-9 of every embedded font at each of `params.template_heights_px`.
+    pub fn new(params: &JerseyParams) -> Self {
+        let mut templates = Vec::new();
+        for bytes in font_bytes() {
+            let Ok(font) = FontRef::try_from_slice(bytes) else {
+                continue;
+            };
+            for &h in &params.template_heights_px {
+                for digit in 0..10u8 {
+                    let Some(r) = render_digit(&font, digit, h as f32, 0.3) else {
+                        continue;
+                    };
+                    let Some(b) = ink_box(&r, 0.5) else {
+                        continue;
+                    };
+                    if let Some(grid) = to_grid(&r, &b) {
+                        templates.push(Template {
+                            digit,
+                            aspect: b.aspect(),
+                            grid,
+                        });
+                    }
+                }
+            }
+        }
+        DigitTemplates { templates }
+    }
+
+    /// Number of templates.
+    pub fn len(&self) -> usize {
+        self.templates.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.templates.is_empty()
+    }
+
+    /// Best normalised cross-correlation per digit of `grid` (a candidate of ink aspect
+    /// `aspect`), over templates whose implied squeeze `aspect / template aspect` lies in
+    /// `squeeze_range`; -1 for digits with no admissible template.
+    pub fn scores(&self, grid: &[f32; GRID_N], aspect: f64, squeeze_range: (f64, f64)) -> [f32; 10] {
+        let mut best = [-1.0f32; 10];
+        for t in &self.templates {
+            let s = aspect / t.aspect;
+            if s < squeeze_range.0 || s > squeeze_range.1 {
+                continue;
+            }
+            let ncc: f32 = grid.iter().zip(t.grid.iter()).map(|(a, b)| a * b).sum();
+            let d = t.digit as usize;
+            if ncc > best[d] {
+                best[d] = ncc;
+            }
+        }
+        best
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn templates_cover_every_digit_of_every_font_and_height() {
+        let p = JerseyParams::default();
+        let t = DigitTemplates::new(&p);
+        assert_eq!(t.len(), 5 * 10 * p.template_heights_px.len());
+        for d in 0..10u8 {
+            assert!(t.templates.iter().any(|t| t.digit == d));
+        }
+        // Bold sans digits are narrower than tall; "1" is the narrowest.
+        let bold: Vec<&Template> = t.templates.iter().take(10).collect();
+        assert!(bold.iter().all(|t| t.aspect > 0.3 && t.aspect < 0.95));
+        assert!(bold[1].aspect < bold[0].aspect);
+    }
+
+    #[test]
+    fn a_template_matches_itself_best() {
+        let t = DigitTemplates::new(&JerseyParams::default());
+        for tpl in t.templates.iter().take(10) {
+            let s = t.scores(&tpl.grid, tpl.aspect, (0.4, 1.3));
+            let best = (0..10).max_by(|&a, &b| s[a].total_cmp(&s[b])).unwrap();
+            assert_eq!(best as u8, tpl.digit);
+            assert!(s[best] > 0.999);
+        }
+    }
+}

@@ -1,0 +1,3 @@
+//! Identification of athletes: jersey numbers (team and role are written on main).
+
+pub mod jersey;

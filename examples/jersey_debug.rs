@@ -11,7 +11,8 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use gsr::dataset::{read_frame, read_labels};
-use gsr::identify::jersey::{read_number, vote_number, DigitTemplates, JerseyParams, JerseyRead};
+use gsr::geom::ImageBox;
+use gsr::identify::jersey::{read_number, torso_occluded, vote_number, DigitTemplates, JerseyParams, JerseyRead};
 use gsr::state::{JerseyNumber, Role};
 use rayon::prelude::*;
 
@@ -66,6 +67,15 @@ fn main() {
                 }
             }
         }
+        // Every person box (players, goalkeepers, referees) can hide a player.
+        let mut all_boxes: BTreeMap<&str, Vec<ImageBox>> = BTreeMap::new();
+        for p in &labels.persons {
+            if p.attributes.role != Role::Ball {
+                if let Some(b) = &p.bbox_image {
+                    all_boxes.entry(p.image_id.as_str()).or_default().push(b.to_box());
+                }
+            }
+        }
         let name = seq.file_name().unwrap().to_string_lossy().to_string();
         let images: Vec<_> = labels.images.iter().step_by(step).collect();
         let per_frame: Vec<(Vec<BoxRead>, u128)> = images
@@ -76,11 +86,19 @@ fn main() {
                 };
                 let img = read_frame(&seq.join("img1").join(&info.file_name)).expect("frame");
                 let mut ns = 0u128;
+                let all: Vec<ImageBox> = all_boxes
+                    .get(info.image_id.as_str())
+                    .cloned()
+                    .unwrap_or_default();
                 let out = boxes
                     .iter()
                     .map(|(tid, gt, b)| {
                         let t = Instant::now();
-                        let r = read_number(&img, b, &templates, &params);
+                        let r = if torso_occluded(b, &all, &params) {
+                            None
+                        } else {
+                            read_number(&img, b, &templates, &params)
+                        };
                         ns += t.elapsed().as_nanos();
                         if let (Some(d), None, Some(g)) = (&dump, r, gt) {
                             if b.h_px >= 60.0 && info.image_id.ends_with("0") && *tid % 3 == 0 {

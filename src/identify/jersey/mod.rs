@@ -84,6 +84,8 @@ pub struct JerseyParams {
     /// A read is dropped when another hypothesis with a different number reaches this share of
     /// its confidence.
     pub rival_ratio: f64,
+    /// Largest share of the torso window another box in front may cover ([`torso_occluded`]).
+    pub max_occluded_share: f64,
     /// Vote: least number of reads, least summed confidence of the winner, least summed
     /// confidence per observation of the tracklet.
     pub min_vote_reads: usize,
@@ -98,7 +100,7 @@ impl Default for JerseyParams {
     fn default() -> Self {
         JerseyParams {
             digit_height_of_box: 0.16,
-            min_digit_height_px: 8.0,
+            min_digit_height_px: 9.0,
             digit_height_range: (0.6, 1.5),
             torso_top_of_box: 0.1,
             torso_bottom_of_box: 0.62,
@@ -127,6 +129,7 @@ impl Default for JerseyParams {
             min_margin: 0.04,
             full_margin: 0.2,
             rival_ratio: 0.8,
+            max_occluded_share: 0.05,
             min_vote_reads: 2,
             min_vote_total: 1.0,
             min_vote_per_observation: 0.0,
@@ -152,6 +155,30 @@ pub fn read_number(
     params: &JerseyParams,
 ) -> Option<JerseyRead> {
     read::read(img, image_box, templates, params)
+}
+
+/// Whether the torso window of `image_box` is partly hidden by one of `others` standing in front
+/// of it (its bottom edge lower in the image): a read there may be the front athlete's number.
+/// Callers skip such boxes; `others` may contain `image_box` itself (it is ignored).
+pub fn torso_occluded(image_box: &ImageBox, others: &[ImageBox], params: &JerseyParams) -> bool {
+    let b = image_box;
+    let (x0, x1) = (b.x_px, b.x_px + b.w_px);
+    let (y0, y1) = (
+        b.y_px + params.torso_top_of_box * b.h_px,
+        b.y_px + params.torso_bottom_of_box * b.h_px,
+    );
+    let area = (x1 - x0) * (y1 - y0);
+    if area <= 0.0 {
+        return false;
+    }
+    others.iter().any(|o| {
+        if o == b || o.y_px + o.h_px <= b.y_px + b.h_px {
+            return false;
+        }
+        let w = (x1.min(o.x_px + o.w_px) - x0.max(o.x_px)).max(0.0);
+        let h = (y1.min(o.y_px + o.h_px) - y0.max(o.y_px)).max(0.0);
+        w * h > params.max_occluded_share * area
+    })
 }
 
 /// The number of a tracklet from the reads of its detections (`observations` = how many

@@ -12,7 +12,9 @@ use std::time::Instant;
 
 use gsr::dataset::{read_frame, read_labels};
 use gsr::geom::ImageBox;
-use gsr::identify::jersey::{read_number, torso_occluded, vote_number, DigitTemplates, JerseyParams, JerseyRead};
+use gsr::identify::jersey::{
+    read_number, torso_occluded, vote_number, DigitTemplates, JerseyParams, JerseyRead,
+};
 use gsr::state::{JerseyNumber, Role};
 use rayon::prelude::*;
 
@@ -35,7 +37,30 @@ fn main() {
     if let Some(d) = &dump {
         std::fs::create_dir_all(d).expect("dump folder");
     }
-    let params = JerseyParams::default();
+    let mut params = JerseyParams::default();
+    // Tuning overrides: JERSEY_SET="name=value,..." for a few scalar parameters.
+    if let Ok(set) = std::env::var("JERSEY_SET") {
+        for kv in set.split(',').filter(|s| !s.is_empty()) {
+            let (k, v) = kv.split_once('=').expect("name=value");
+            let v: f64 = v.parse().expect("number");
+            match k {
+                "min_vote_reads" => params.min_vote_reads = v as usize,
+                "min_vote_total" => params.min_vote_total = v,
+                "vote_dominance" => params.vote_dominance = v,
+                "min_ncc" => params.min_ncc = v,
+                "min_margin" => params.min_margin = v,
+                "min_ring_shirt_share" => params.min_ring_shirt_share = v,
+                "min_flank_shirt_share" => params.min_flank_shirt_share = v,
+                "flank_width_ratio" => params.flank_width_ratio = v,
+                "min_contrast" => params.min_contrast = v as f32,
+                "perp_tolerance" => params.perp_tolerance = v as f32,
+                "rival_ratio" => params.rival_ratio = v,
+                "min_shirt_share" => params.min_shirt_share = v,
+                "max_occluded_share" => params.max_occluded_share = v,
+                _ => panic!("unknown parameter {k}"),
+            }
+        }
+    }
     let t0 = Instant::now();
     let templates = DigitTemplates::new(&params);
     println!(
@@ -44,7 +69,8 @@ fn main() {
         t0.elapsed().as_secs_f64() * 1e3
     );
     // Tracklet counters.
-    let (mut tr_given, mut tr_right, mut tr_gt, mut tr_gt_right, mut tr_null_false) = (0, 0, 0, 0, 0);
+    let (mut tr_given, mut tr_right, mut tr_gt, mut tr_gt_right, mut tr_null_false) =
+        (0, 0, 0, 0, 0);
     let (mut tr_wrong, mut tr_null) = (0, 0);
     // Detection-weighted counters.
     let (mut det_gt, mut det_right, mut det_wrong, mut det_null_missing) = (0usize, 0, 0, 0);
@@ -56,7 +82,9 @@ fn main() {
         let mut by_image: BTreeMap<&str, Vec<_>> = BTreeMap::new();
         for p in &labels.persons {
             let only = std::env::var("JERSEY_ONLY").ok();
-            let keep = only.as_ref().is_none_or(|o| *o == format!("{}:{}", p.image_id, p.track_id));
+            let keep = only
+                .as_ref()
+                .is_none_or(|o| *o == format!("{}:{}", p.image_id, p.track_id));
             if p.attributes.role == Role::Player && keep {
                 if let Some(b) = &p.bbox_image {
                     by_image.entry(p.image_id.as_str()).or_default().push((
@@ -72,7 +100,10 @@ fn main() {
         for p in &labels.persons {
             if p.attributes.role != Role::Ball {
                 if let Some(b) = &p.bbox_image {
-                    all_boxes.entry(p.image_id.as_str()).or_default().push(b.to_box());
+                    all_boxes
+                        .entry(p.image_id.as_str())
+                        .or_default()
+                        .push(b.to_box());
                 }
             }
         }
@@ -102,7 +133,10 @@ fn main() {
                         ns += t.elapsed().as_nanos();
                         if let (Some(d), None, Some(g)) = (&dump, r, gt) {
                             if b.h_px >= 60.0 && info.image_id.ends_with("0") && *tid % 3 == 0 {
-                                let file = d.join(format!("{name}_{}_t{tid}_gt{g}_unread.png", info.image_id));
+                                let file = d.join(format!(
+                                    "{name}_{}_t{tid}_gt{g}_unread.png",
+                                    info.image_id
+                                ));
                                 save_crop(&img, b, &file);
                             }
                         }
@@ -195,7 +229,13 @@ fn main() {
             tracks.len()
         );
     }
-    let pct = |a: usize, b: usize| if b == 0 { 0.0 } else { 100.0 * a as f64 / b as f64 };
+    let pct = |a: usize, b: usize| {
+        if b == 0 {
+            0.0
+        } else {
+            100.0 * a as f64 / b as f64
+        }
+    };
     println!("== tracklets");
     println!(
         "precision {:.1}% ({tr_right}/{tr_given}), recall {:.1}% ({tr_gt_right}/{tr_gt}), wrong {tr_wrong} (of which on null-gt tracklets {tr_null_false}), missed {tr_null}",

@@ -40,7 +40,6 @@ struct Torso {
     top_of_box: f64,
     box_h_px: f64,
     contrast: Raster,
-    threshold: f32,
     /// Component label per pixel (0 = shirt).
     labels: Vec<u32>,
     /// Luma minus shirt luma per pixel.
@@ -77,31 +76,37 @@ fn dominant_colour(px: &[[f32; 3]], radius: f32) -> Option<([f32; 3], f64)> {
         let k = key(p);
         bins[k] = bins[k].saturating_add(1);
     }
-    let (mode, _) = bins
-        .iter()
-        .enumerate()
-        .max_by_key(|&(i, &c)| (c, std::cmp::Reverse(i)))?;
-    let mut c = [
-        ((mode >> 8) * 16 + 8) as f32,
-        (((mode >> 4) & 15) * 16 + 8) as f32,
-        ((mode & 15) * 16 + 8) as f32,
-    ];
-    let mut share = 0.0;
-    for _ in 0..2 {
-        let (mut s, mut n) = ([0.0f32; 3], 0usize);
-        for p in px {
-            if dist(*p, c) <= radius {
-                (0..3).for_each(|i| s[i] += p[i]);
-                n += 1;
+    // The fullest bins seed a mean shift each (a colour split over bin borders is still
+    // found whole); the seed gathering the most pixels wins.
+    let mut order: Vec<usize> = (0..bins.len()).filter(|&i| bins[i] > 0).collect();
+    order.sort_by_key(|&i| (std::cmp::Reverse(bins[i]), i));
+    let mut best: Option<([f32; 3], f64)> = None;
+    for &mode in order.iter().take(4) {
+        let mut c = [
+            ((mode >> 8) * 16 + 8) as f32,
+            (((mode >> 4) & 15) * 16 + 8) as f32,
+            ((mode & 15) * 16 + 8) as f32,
+        ];
+        let mut share = 0.0;
+        for _ in 0..2 {
+            let (mut s, mut n) = ([0.0f32; 3], 0usize);
+            for p in px {
+                if dist(*p, c) <= radius {
+                    (0..3).for_each(|i| s[i] += p[i]);
+                    n += 1;
+                }
             }
+            if n == 0 {
+                break;
+            }
+            c = s.map(|v| v / n as f32);
+            share = n as f64 / px.len() as f64;
         }
-        if n == 0 {
-            return None;
+        if best.is_none_or(|b| share > b.1) {
+            best = Some((c, share));
         }
-        c = s.map(|v| v / n as f32);
-        share = n as f64 / px.len() as f64;
     }
-    Some((c, share))
+    best
 }
 
 /// Otsu threshold of values in [0, 442) over 64 bins.
@@ -113,7 +118,11 @@ fn otsu(values: &[f32]) -> f32 {
         hist[((v / TOP * BINS as f32) as usize).min(BINS - 1)] += 1;
     }
     let total = values.len() as f64;
-    let sum_all: f64 = hist.iter().enumerate().map(|(i, &c)| i as f64 * c as f64).sum();
+    let sum_all: f64 = hist
+        .iter()
+        .enumerate()
+        .map(|(i, &c)| i as f64 * c as f64)
+        .sum();
     let (mut w0, mut sum0, mut best, mut best_t) = (0.0, 0.0, -1.0, 0usize);
     for (t, &c) in hist.iter().enumerate() {
         w0 += c as f64;
@@ -136,7 +145,9 @@ fn otsu(values: &[f32]) -> f32 {
 /// too small, or has no dominant shirt colour.
 fn torso(img: &RgbImage, b: &ImageBox, digit_px: f64, p: &JerseyParams) -> Option<Torso> {
     let (iw, ih) = (img.width() as f64, img.height() as f64);
-    let x0 = (b.x_px + p.torso_side_margin_of_box * b.w_px).floor().max(0.0);
+    let x0 = (b.x_px + p.torso_side_margin_of_box * b.w_px)
+        .floor()
+        .max(0.0);
     let x1 = (b.x_px + (1.0 - p.torso_side_margin_of_box) * b.w_px)
         .ceil()
         .min(iw);
@@ -162,6 +173,7 @@ fn torso(img: &RgbImage, b: &ImageBox, digit_px: f64, p: &JerseyParams) -> Optio
         .map(|(x, y)| px[y * w + x])
         .collect();
     let (shirt, share) = dominant_colour(&central, p.shirt_radius)?;
+
     if share < p.min_shirt_share {
         return None;
     }
@@ -177,7 +189,11 @@ fn torso(img: &RgbImage, b: &ImageBox, digit_px: f64, p: &JerseyParams) -> Optio
         return None;
     }
     let (number, _) = dominant_colour(&strong, p.shirt_radius)?;
-    let axis = [number[0] - shirt[0], number[1] - shirt[1], number[2] - shirt[2]];
+    let axis = [
+        number[0] - shirt[0],
+        number[1] - shirt[1],
+        number[2] - shirt[2],
+    ];
     let len2 = axis.iter().map(|v| v * v).sum::<f32>();
     if len2.sqrt() < p.min_contrast {
         return None;
@@ -210,7 +226,6 @@ fn torso(img: &RgbImage, b: &ImageBox, digit_px: f64, p: &JerseyParams) -> Optio
         top_of_box: (y0 - b.y_px) / b.h_px,
         box_h_px: b.h_px,
         contrast,
-        threshold,
         labels,
         luma_diff,
     };
@@ -302,8 +317,7 @@ fn split(t: &Torso, c: &Comp) -> Option<[DigitBox; 2]> {
             .count()
     };
     let mid = b.x0 + w / 2;
-    let xs = (b.x0 + w / 4..=b.x0 + (3 * w) / 4)
-        .min_by_key(|&x| (col(x), x.abs_diff(mid)))?;
+    let xs = (b.x0 + w / 4..=b.x0 + (3 * w) / 4).min_by_key(|&x| (col(x), x.abs_diff(mid)))?;
     if xs <= b.x0 || xs >= b.x1 {
         return None;
     }
@@ -328,12 +342,18 @@ fn ring_shirt_share(t: &Torso, b: &PixBox, m: usize) -> f64 {
     let (x1, y1) = (b.x1 as i64 + m as i64, b.y1 as i64 + m as i64);
     for y in y0..=y1 {
         for x in x0..=x1 {
-            let inside = x >= b.x0 as i64 && x <= b.x1 as i64 && y >= b.y0 as i64 && y <= b.y1 as i64;
+            let inside =
+                x >= b.x0 as i64 && x <= b.x1 as i64 && y >= b.y0 as i64 && y <= b.y1 as i64;
             if inside {
                 continue;
             }
             n += 1;
-            if x >= 0 && y >= 0 && (x as usize) < t.w && (y as usize) < t.h && !t.is_fg(x as usize, y as usize) {
+            if x >= 0
+                && y >= 0
+                && (x as usize) < t.w
+                && (y as usize) < t.h
+                && !t.is_fg(x as usize, y as usize)
+            {
                 shirt += 1;
             }
         }
@@ -383,7 +403,12 @@ fn polarity(t: &Torso, d: &DigitBox) -> f32 {
 }
 
 /// Classifies one digit: (digit, confidence), None when no digit matches well and clearly.
-fn classify(t: &Torso, d: &DigitBox, templates: &DigitTemplates, p: &JerseyParams) -> Option<(u8, f64)> {
+fn classify(
+    t: &Torso,
+    d: &DigitBox,
+    templates: &DigitTemplates,
+    p: &JerseyParams,
+) -> Option<(u8, f64)> {
     let b = d.bbox;
     let mut r = Raster::new(b.w(), b.h());
     for y in 0..b.h() {
@@ -391,7 +416,11 @@ fn classify(t: &Torso, d: &DigitBox, templates: &DigitTemplates, p: &JerseyParam
             let i = (b.y0 + y) * t.w + b.x0 + x;
             let l = t.labels[i];
             // Foreground of another component is not part of this digit.
-            r.v[y * r.w + x] = if l != 0 && l != d.label { 0.0 } else { t.contrast.v[i] };
+            r.v[y * r.w + x] = if l != 0 && l != d.label {
+                0.0
+            } else {
+                t.contrast.v[i]
+            };
         }
     }
     let full = PixBox {
@@ -444,7 +473,10 @@ fn read_hypothesis(
     templates: &DigitTemplates,
     p: &JerseyParams,
 ) -> Option<JerseyRead> {
-    let u = digits.iter().skip(1).fold(digits[0].bbox, |u, d| u.union(&d.bbox));
+    let u = digits
+        .iter()
+        .skip(1)
+        .fold(digits[0].bbox, |u, d| u.union(&d.bbox));
     let hh = u.h();
     let m = ((p.ring_width_ratio * hh as f64).round() as usize).max(1);
     if ring_shirt_share(t, &u, m) < p.min_ring_shirt_share {
@@ -558,22 +590,6 @@ pub fn read(
                     bbox: b.bbox,
                 },
             ]);
-        }
-    }
-    if std::env::var("JERSEY_TRACE").is_ok() {
-        eprintln!("box {:?} dh {digit_px:.1} win {}x{} top {:.2} thr {:.0} comps {}", b, t.w, t.h, t.top_of_box, t.threshold, comps.len());
-        for c in &comps {
-            if c.count >= 4 {
-                let cy = t.top_of_box + (c.bbox.y0 + c.bbox.y1) as f64 / 2.0 / t.box_h_px;
-                eprintln!("  comp {:?} n {} border {} cy {cy:.2} digit_like {}", c.bbox, c.count, c.touches_border, digit_like.iter().any(|d| d.label == c.label));
-            }
-        }
-        for h in &hyps {
-            let u = h.iter().skip(1).fold(h[0].bbox, |u, d| u.union(&d.bbox));
-            let m = ((p.ring_width_ratio * u.h() as f64).round() as usize).max(1);
-            let own: Vec<u32> = h.iter().map(|d| d.label).collect();
-            let cls: Vec<_> = h.iter().map(|d| classify(&t, d, templates, p)).collect();
-            eprintln!("  hyp {:?} ring {:.2} neigh {} cls {:?} -> {:?}", h.iter().map(|d| d.bbox).collect::<Vec<_>>(), ring_shirt_share(&t, &u, m), has_tall_neighbour(&comps, &own, &u, p), cls, read_hypothesis(&t, &comps, h, templates, p));
         }
     }
     let reads: Vec<JerseyRead> = hyps

@@ -228,7 +228,12 @@ impl DigitTemplates {
     /// Best normalised cross-correlation per digit of `grid` (a candidate of ink aspect
     /// `aspect`), over templates whose implied squeeze `aspect / template aspect` lies in
     /// `squeeze_range`; -1 for digits with no admissible template.
-    pub fn scores(&self, grid: &[f32; GRID_N], aspect: f64, squeeze_range: (f64, f64)) -> [f32; 10] {
+    pub fn scores(
+        &self,
+        grid: &[f32; GRID_N],
+        aspect: f64,
+        squeeze_range: (f64, f64),
+    ) -> [f32; 10] {
         let mut best = [-1.0f32; 10];
         for t in &self.templates {
             let s = aspect / t.aspect;

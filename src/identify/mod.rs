@@ -122,10 +122,17 @@ pub fn identify_tracklets(tracklets: &[TrackletEvidence], p: &IdentifyParams) ->
         let out_kits: Vec<KitDescriptor> = outliers.iter().map(|&i| kits[i].unwrap()).collect();
         let out_places: Vec<Option<TrackletPlace>> = outliers.iter().map(|&i| places[i]).collect();
         let out_roles = role::assign_outlier_roles(&out_kits, &out_places, &p.role);
-        for (&i, r) in outliers.iter().zip(out_roles) {
-            roles[i] = r;
-        }
         team_index.clone_from(&c.team);
+        for (&i, r) in outliers.iter().zip(out_roles) {
+            match r {
+                Some(r) => roles[i] = r,
+                // Not an odd kit after all: the nearer team.
+                None => {
+                    let d = c.distances[i];
+                    team_index[i] = Some(if d[0] <= d[1] { 0 } else { 1 });
+                }
+            }
+        }
     }
     // Sides: the team whose athletes stand at smaller x defends the left goal.
     let side_points: Vec<(u32, usize, f64)> = tracklets

@@ -158,8 +158,37 @@ fn colour_groups(kits: &[KitDescriptor], p: &RoleParams) -> Vec<usize> {
 }
 
 /// Roles of outlier-kit tracklets (`kits[i]` with `places[i]`; a tracklet without a place is a
-/// referee if its colour group is the referees', else other).
+/// referee if its colour group is the referees', else other). The referees of a match share
+/// one kit: when referee-like tracklets fall into several colour groups, only the largest group
+/// (most tracklets, then most samples) is the referees'; the others get None: not an odd kit
+/// after all, but a team member whose colour came out wrong (they rejoin the nearer team).
 pub fn assign_outlier_roles(
+    kits: &[KitDescriptor],
+    places: &[Option<TrackletPlace>],
+    p: &RoleParams,
+) -> Vec<Option<Role>> {
+    let roles = first_roles(kits, places, p);
+    let groups = colour_groups(kits, p);
+    let mut size: std::collections::BTreeMap<usize, (usize, usize)> = Default::default();
+    for (i, r) in roles.iter().enumerate() {
+        if *r == Role::Referee {
+            let e = size.entry(groups[i]).or_default();
+            e.0 += 1;
+            e.1 += kits[i].samples;
+        }
+    }
+    let main = size
+        .iter()
+        .max_by_key(|(g, s)| (**s, std::cmp::Reverse(**g)))
+        .map(|(g, _)| *g);
+    roles
+        .into_iter()
+        .enumerate()
+        .map(|(i, r)| (r != Role::Referee || Some(groups[i]) == main).then_some(r))
+        .collect()
+}
+
+fn first_roles(
     kits: &[KitDescriptor],
     places: &[Option<TrackletPlace>],
     p: &RoleParams,
@@ -261,7 +290,7 @@ mod tests {
         let roles = assign_outlier_roles(&kits, &places, &RoleParams::default());
         assert_eq!(
             roles,
-            vec![
+            [
                 Role::Goalkeeper,
                 Role::Goalkeeper,
                 Role::Referee,
@@ -269,6 +298,7 @@ mod tests {
                 Role::Referee,
                 Role::Other
             ]
+            .map(Some)
         );
     }
 
@@ -285,7 +315,38 @@ mod tests {
             place(&walk(50.0, 51.0, 0.0)),   // keeper
         ];
         let roles = assign_outlier_roles(&kits, &places, &RoleParams::default());
-        assert_eq!(roles, vec![Role::Referee, Role::Referee, Role::Goalkeeper]);
+        assert_eq!(
+            roles,
+            [Role::Referee, Role::Referee, Role::Goalkeeper].map(Some)
+        );
+    }
+
+    #[test]
+    fn a_second_referee_colour_is_not_a_referee() {
+        // Three referees in black; a lone blue tracklet in open play is a misfit, not a
+        // referee.
+        let kits = [
+            kit(8.0, 0.0, 0.0),
+            kit(8.5, 0.0, 0.0),
+            kit(8.0, 0.5, 0.0),
+            kit(40.0, 10.0, -40.0),
+        ];
+        let places = [
+            place(&walk(-10.0, 10.0, 5.0)),
+            place(&walk(10.0, 40.0, -34.5)),
+            place(&walk(-40.0, -10.0, 34.5)),
+            place(&walk(0.0, 10.0, 10.0)),
+        ];
+        let roles = assign_outlier_roles(&kits, &places, &RoleParams::default());
+        assert_eq!(
+            roles,
+            vec![
+                Some(Role::Referee),
+                Some(Role::Referee),
+                Some(Role::Referee),
+                None
+            ]
+        );
     }
 
     #[test]

@@ -9,8 +9,8 @@ use std::process::Command;
 use gsr::dataset::{prediction_path, write_labels, write_predictions, Split, LABELS_FILE};
 use gsr::synth::eval_cases::{benchmark_case, labels_as_predictions, EvalCase};
 
-/// Renders a small `preset` clip (valid split, 25 frames/s, 960x540 unless given) under `root`
-/// and returns its sequence folder `root/valid/SNGS-<sequence>`.
+/// Renders a small `preset` clip (valid split, 25 frames/s, 960x540) under `root` and returns
+/// its sequence folder `root/valid/SNGS-<sequence>`.
 pub fn render_clip(
     root: &Path,
     sequence: u32,
@@ -18,13 +18,25 @@ pub fn render_clip(
     seed: u64,
     preset: gsr::synth::scene::Preset,
 ) -> PathBuf {
+    render_clip_sized(root, sequence, frames, seed, preset, (960, 540))
+}
+
+/// [`render_clip`] at a given frame size (width, height).
+pub fn render_clip_sized(
+    root: &Path,
+    sequence: u32,
+    frames: u32,
+    seed: u64,
+    preset: gsr::synth::scene::Preset,
+    size: (u32, u32),
+) -> PathBuf {
     let p = gsr::synth::clip::SynthParams {
         split: Split::Valid,
         sequence,
         frames,
         fps: 25.0,
-        width: 960,
-        height: 540,
+        width: size.0,
+        height: size.1,
         seed,
         preset,
     };

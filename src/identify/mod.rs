@@ -106,10 +106,7 @@ pub fn identify_tracklets(tracklets: &[TrackletEvidence], p: &IdentifyParams) ->
     let weights: Vec<f64> = tracklets.iter().map(|t| t.kits.len() as f64).collect();
     let places: Vec<Option<TrackletPlace>> = tracklets
         .iter()
-        .map(|t| {
-            let pts: Vec<[f64; 2]> = t.places.iter().map(|p| p.1).collect();
-            TrackletPlace::of(&pts, &p.role)
-        })
+        .map(|t| TrackletPlace::of(&t.places, &p.role))
         .collect();
     let clusters = team::cluster_teams(&kits, &weights, &p.team);
     // Roles: team members are players; outlier kits are named by role::assign_outlier_roles.

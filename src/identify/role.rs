@@ -78,6 +78,8 @@ pub struct TrackletPlace {
     pub open_play_share: f64,
     /// Range of x (5th to 95th percentile), metres.
     pub x_travel_m: f64,
+    /// First and last frame with a position.
+    pub frames: (u32, u32),
 }
 
 fn percentile(sorted: &[f64], q: f64) -> f64 {
@@ -86,16 +88,20 @@ fn percentile(sorted: &[f64], q: f64) -> f64 {
 }
 
 impl TrackletPlace {
-    /// None without points.
-    pub fn of(points: &[[f64; 2]], p: &RoleParams) -> Option<TrackletPlace> {
-        let pts: Vec<[f64; 2]> = points
+    /// The place of a tracklet from its (frame, pitch position) points; None without points.
+    pub fn of(points: &[(u32, [f64; 2])], p: &RoleParams) -> Option<TrackletPlace> {
+        let finite: Vec<&(u32, [f64; 2])> = points
             .iter()
-            .copied()
-            .filter(|q| q[0].is_finite() && q[1].is_finite())
+            .filter(|q| q.1[0].is_finite() && q.1[1].is_finite())
             .collect();
+        let pts: Vec<[f64; 2]> = finite.iter().map(|q| q.1).collect();
         if pts.is_empty() {
             return None;
         }
+        let frames = (
+            finite.iter().map(|q| q.0).min().unwrap_or(0),
+            finite.iter().map(|q| q.0).max().unwrap_or(0),
+        );
         let n = pts.len() as f64;
         let share = |f: &dyn Fn(&[f64; 2]) -> bool| pts.iter().filter(|q| f(q)).count() as f64 / n;
         let in_box = |q: &[f64; 2]| {
@@ -119,6 +125,7 @@ impl TrackletPlace {
                 q[1].abs() <= HALF_WIDTH_M - p.referee_inside_m && !in_box(q)
             }),
             x_travel_m: percentile(&xs, 0.95) - percentile(&xs, 0.05),
+            frames,
         })
     }
 
@@ -171,7 +178,7 @@ pub fn assign_outlier_roles(
     let groups = colour_groups(kits, p);
     let mut size: std::collections::BTreeMap<usize, (usize, usize)> = Default::default();
     for (i, r) in roles.iter().enumerate() {
-        if *r == Role::Referee {
+        if *r == Some(Role::Referee) {
             let e = size.entry(groups[i]).or_default();
             e.0 += 1;
             e.1 += kits[i].samples;
@@ -184,7 +191,7 @@ pub fn assign_outlier_roles(
     roles
         .into_iter()
         .enumerate()
-        .map(|(i, r)| (r != Role::Referee || Some(groups[i]) == main).then_some(r))
+        .map(|(i, r)| r.filter(|r| *r != Role::Referee || Some(groups[i]) == main))
         .collect()
 }
 
@@ -192,7 +199,7 @@ fn first_roles(
     kits: &[KitDescriptor],
     places: &[Option<TrackletPlace>],
     p: &RoleParams,
-) -> Vec<Role> {
+) -> Vec<Option<Role>> {
     let n = kits.len();
     let groups = colour_groups(kits, p);
     let referee_group: Vec<bool> = {
@@ -208,39 +215,49 @@ fn first_roles(
         }
         g
     };
-    // Goalkeeper colour per side: the group of the deepest goalkeeper-like tracklet.
-    let mut keeper_group: [Option<(usize, f64)>; 2] = [None, None];
-    for i in 0..n {
-        let Some(pl) = &places[i] else { continue };
-        if !pl.is_goalkeeper_like(p) || referee_group[groups[i]] {
-            continue;
-        }
-        let side = usize::from(pl.median_x_m > 0.0);
-        let depth = pl.median_x_m.abs();
-        if keeper_group[side].is_none_or(|(_, d)| depth > d) {
-            keeper_group[side] = Some((groups[i], depth));
+    // Goalkeepers per side: keeper-like tracklets (not of the referees' colour), deepest
+    // first, each kept unless its time span overlaps one already kept (a team has one keeper
+    // on the pitch; a fragmented keeper track gives disjoint spans).
+    let mut keeper = vec![false; n];
+    let mut misfit = vec![false; n];
+    for side in 0..2 {
+        let mut cands: Vec<(usize, f64)> = (0..n)
+            .filter_map(|i| {
+                let pl = places[i].as_ref()?;
+                let ok = pl.is_goalkeeper_like(p)
+                    && !referee_group[groups[i]]
+                    && usize::from(pl.median_x_m > 0.0) == side;
+                ok.then_some((i, pl.median_x_m.abs()))
+            })
+            .collect();
+        cands.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
+        let mut kept: Vec<(u32, u32)> = Vec::new();
+        for (i, _) in cands {
+            let span = places[i].as_ref().expect("filtered").frames;
+            if kept.iter().any(|k| span.0 <= k.1 && k.0 <= span.1) {
+                misfit[i] = true;
+            } else {
+                kept.push(span);
+                keeper[i] = true;
+            }
         }
     }
     (0..n)
         .map(|i| {
-            let g = groups[i];
-            if referee_group[g] {
-                return Role::Referee;
+            if referee_group[groups[i]] {
+                return Some(Role::Referee);
             }
             let Some(pl) = &places[i] else {
-                return Role::Other;
+                return Some(Role::Other);
             };
-            let side = usize::from(pl.median_x_m > 0.0);
-            if pl.is_goalkeeper_like(p) && keeper_group[side].map(|k| k.0) == Some(g) {
-                Role::Goalkeeper
+            if keeper[i] {
+                Some(Role::Goalkeeper)
+            } else if misfit[i] {
+                None
             } else if pl.outside_share >= p.other_outside_share {
-                Role::Other
-            } else if pl.is_goalkeeper_like(p) {
-                // A second keeper-like kit on one side: a keeper all the same if the other
-                // side's keeper has another colour group.
-                Role::Goalkeeper
+                Some(Role::Other)
             } else {
-                Role::Referee
+                Some(Role::Referee)
             }
         })
         .collect()
@@ -258,13 +275,14 @@ mod tests {
         }
     }
 
-    fn place(points: &[[f64; 2]]) -> Option<TrackletPlace> {
+    fn place(points: &[(u32, [f64; 2])]) -> Option<TrackletPlace> {
         TrackletPlace::of(points, &RoleParams::default())
     }
 
-    fn walk(x0: f64, x1: f64, y: f64) -> Vec<[f64; 2]> {
+    /// Twenty frames (1..=20) walking from x0 to x1 at y.
+    fn walk(x0: f64, x1: f64, y: f64) -> Vec<(u32, [f64; 2])> {
         (0..20)
-            .map(|i| [x0 + (x1 - x0) * i as f64 / 19.0, y])
+            .map(|i| (i + 1, [x0 + (x1 - x0) * i as f64 / 19.0, y]))
             .collect()
     }
 
@@ -350,10 +368,30 @@ mod tests {
     }
 
     #[test]
+    fn one_keeper_at_a_time_per_side() {
+        // Two keeper-like kits in the left box at the same time: the deeper is the keeper, the
+        // other a misfit; a later fragment of the keeper (disjoint span) is a keeper too.
+        let gk = kit(80.0, -60.0, 60.0);
+        let kits = [gk, kit(40.0, 10.0, -40.0), gk];
+        let later: Vec<(u32, [f64; 2])> = (30..40).map(|f| (f, [-50.0, 1.0])).collect();
+        let places = [
+            place(&walk(-51.0, -49.0, 0.0)),
+            place(&walk(-45.0, -40.0, 5.0)),
+            place(&later),
+        ];
+        let roles = assign_outlier_roles(&kits, &places, &RoleParams::default());
+        assert_eq!(
+            roles,
+            vec![Some(Role::Goalkeeper), None, Some(Role::Goalkeeper)]
+        );
+    }
+
+    #[test]
     fn place_shares() {
         let pl = place(&walk(-52.0, -40.0, 0.0)).unwrap();
         assert!(pl.box_share > 0.99 && pl.outside_share == 0.0);
         assert!((pl.x_travel_m - 12.0).abs() < 1.5);
-        assert!(place(&[[f64::NAN, 0.0]]).is_none());
+        assert_eq!(pl.frames, (1, 20));
+        assert!(place(&[(3, [f64::NAN, 0.0])]).is_none());
     }
 }

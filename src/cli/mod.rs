@@ -1,6 +1,7 @@
 //! The `gsr` commands, one file each.
 
 mod calib;
+mod demo;
 mod detect;
 mod eval;
 mod eval_calib;
@@ -8,6 +9,7 @@ mod eval_det;
 mod eval_id;
 mod gen_eval_cases;
 mod realism;
+mod render;
 mod run;
 mod synth;
 mod track;
@@ -26,6 +28,9 @@ struct Cli {
 
 #[derive(Subcommand, Debug)]
 enum Command {
+    /// Render the default synthetic clip, run the whole pipeline, score it and draw the
+    /// minimap (no data needed).
+    Demo(demo::DemoArgs),
     /// Calibrate the camera of images, frame folders or SoccerNet sequences.
     Calib(calib::CalibArgs),
     /// Detect the athletes of images, frame folders or SoccerNet sequences.
@@ -71,6 +76,7 @@ pub fn run() -> ExitCode {
         }
     };
     let result = match cli.command {
+        Command::Demo(a) => demo::run(a),
         Command::Calib(a) => calib::run(a),
         Command::Detect(a) => detect::run(a),
         Command::Track(a) => track::run(a),

@@ -1,90 +1,303 @@
 //! `gsr run`: the whole pipeline (calibration, detection, tracking, identification) over clips,
-//! written as SoccerNet-GSR predictions, with any stage replaceable by the ground truth of a
-//! SoccerNet sequence (`--oracle`). Frame numbers (and so image ids) are the frames' positions
-//! in name order, 1-based.
+//! written as SoccerNet-GSR predictions plus a summary per clip, with any stage replaceable by
+//! the ground truth of a SoccerNet sequence (`--oracle`). An input is a sequence folder
+//! (SNGS-XXX with img1/), a split root (a folder of sequence folders: every sequence, in
+//! parallel), a plain folder of frames, or a video file (decoded by an `ffmpeg` subprocess).
+//! Frame numbers (and so image ids) are the frames' positions in name order, 1-based.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
 
 use clap::Args;
+use rayon::prelude::*;
 
 use super::calib::{frame_bar, parse_aspect, stem_of, write_jpg};
+use super::render::{render_clip, RenderOptions};
 use super::track::sequence_of;
 use super::Failure;
 use gsr::dataset::{
-    game_state_records, list_frames, prediction_path, read_labels, write_predictions, Split,
-    LABELS_FILE,
+    game_state_records, list_frames, prediction_path, read_labels, write_atomic, write_predictions,
+    Split, LABELS_FILE,
 };
 use gsr::pipeline::calibration::FrameOptions;
 use gsr::pipeline::oracle::{GroundTruth, Oracles};
-use gsr::pipeline::run::{run_clip, RunParams};
+use gsr::pipeline::run::{run_clip, ClipRun, RunParams};
+use gsr::render::minimap::athlete_style;
 use gsr::render::overlay::draw_labelled_box;
-use gsr::state::{Attributes, GameState, Role, Team};
-use image::Rgb;
-use rayon::prelude::*;
+use gsr::state::{GameState, Role};
 
 #[derive(Args, Debug)]
 pub struct RunArgs {
-    /// SoccerNet sequence folders (SNGS-XXX, frames in img1/) or frame folders, one clip each.
+    /// Sequence folders (SNGS-XXX, frames in img1/), split roots (folders of sequence
+    /// folders), frame folders or video files; one clip each (every sequence of a split root).
     #[arg(required = true)]
-    inputs: Vec<PathBuf>,
-    /// Prediction root: writes ROOT/SoccerNetGS-<split>/<tracker>/<sequence>.json.
+    pub inputs: Vec<PathBuf>,
+    /// Prediction root: writes ROOT/SoccerNetGS-<split>/<tracker>/<sequence>.json and
+    /// ROOT/summary/<split>-<tracker>/<sequence>.json.
     #[arg(long)]
-    out: PathBuf,
+    pub out: PathBuf,
     /// Split the image ids are made for.
     #[arg(long, default_value = "valid")]
-    split: String,
+    pub split: String,
     /// Tracker folder name.
     #[arg(long, default_value = "gsr")]
-    tracker: String,
+    pub tracker: String,
     /// Frame rate of the clips (the tracker's frame-counted settings are scaled to it).
     #[arg(long, default_value_t = 25.0)]
-    fps: f64,
+    pub fps: f64,
     /// Display aspect of squashed frames (e.g. 16:9).
     #[arg(long, value_parser = parse_aspect)]
-    display_aspect: Option<f64>,
+    pub display_aspect: Option<f64>,
     /// Stages replaced by the sequence's ground truth, comma-separated: calibration,
     /// detection, tracking (implies detection), team, role, jersey.
     #[arg(long, default_value = "none")]
-    oracle: String,
+    pub oracle: String,
     /// The inputs' images are unrelated frames, not clips: each image is run as a clip of
     /// one frame (its own grass model, camera search and team split).
     #[arg(long)]
-    independent: bool,
+    pub independent: bool,
+    /// Run sequences again even when their predictions and summary exist.
+    #[arg(long)]
+    pub force: bool,
     /// Also write every frame with its athletes as DIR/<input folder name>/<stem>.jpg: boxes
     /// coloured by team (left blue, right red; goalkeepers lighter), referees yellow, other
     /// grey, labelled with track id, role/side and jersey number.
     #[arg(long)]
-    overlay: Option<PathBuf>,
+    pub overlay: Option<PathBuf>,
+    /// Write the minimap animation DIR/<sequence>.gif (frame with boxes beside the top view;
+    /// ground truth faint where the sequence has it) and PNGs of chosen frames.
+    #[arg(long)]
+    pub render: Option<PathBuf>,
+    /// Frames (1-based, comma-separated) written as PNG by --render (default: first, middle,
+    /// last).
+    #[arg(long, value_delimiter = ',')]
+    pub render_frames: Vec<u32>,
+    /// Every N-th frame goes into the animation.
+    #[arg(long, default_value_t = 2)]
+    pub render_step: usize,
     /// No progress bar.
     #[arg(long)]
-    quiet: bool,
+    pub quiet: bool,
 }
 
-/// Overlay colour and label of an athlete.
-fn look(track_id: u64, a: &Attributes) -> (Rgb<u8>, String) {
-    let side = match a.team {
-        Some(Team::Left) => "L",
-        Some(Team::Right) => "R",
-        None => "",
-    };
-    let (colour, role) = match (a.role, a.team) {
-        (Role::Player, Some(Team::Left)) => (Rgb([40, 120, 255]), ""),
-        (Role::Player, Some(Team::Right)) => (Rgb([255, 50, 50]), ""),
-        (Role::Player, None) => (Rgb([255, 255, 255]), ""),
-        (Role::Goalkeeper, Some(Team::Left)) => (Rgb([140, 220, 255]), "GK"),
-        (Role::Goalkeeper, _) => (Rgb([255, 160, 200]), "GK"),
-        (Role::Referee, _) => (Rgb([255, 230, 0]), "REF"),
-        _ => (Rgb([150, 150, 150]), "OTH"),
-    };
-    let number = a
-        .jersey
-        .map(|j| format!(" #{}", j.value()))
-        .unwrap_or_default();
-    (colour, format!("{track_id} {role}{side}{number}"))
+/// Video file extensions read through ffmpeg.
+const VIDEO_EXTENSIONS: [&str; 8] = ["mp4", "mkv", "avi", "mov", "webm", "ts", "m4v", "mpg"];
+
+fn is_video(p: &Path) -> bool {
+    p.is_file()
+        && p.extension()
+            .and_then(|e| e.to_str())
+            .is_some_and(|e| VIDEO_EXTENSIONS.contains(&e.to_ascii_lowercase().as_str()))
 }
 
-pub fn run(a: RunArgs) -> Result<(), Failure> {
-    let input_err = |e: anyhow::Error| Failure::Input(e);
+/// Where a clip's frames come from.
+#[derive(Debug, Clone)]
+enum Source {
+    Frames(Vec<PathBuf>),
+    Video(PathBuf),
+}
+
+/// One clip to run.
+#[derive(Debug, Clone)]
+struct Clip {
+    /// The input folder (or video file) the clip came from.
+    input: PathBuf,
+    /// Folder name for overlays.
+    folder: String,
+    source: Source,
+    name: String,
+    number: u32,
+}
+
+fn input_err(e: anyhow::Error) -> Failure {
+    Failure::Input(e)
+}
+
+/// The sequence folders of a split root (sorted), or None when `dir` is not one.
+fn split_root_sequences(dir: &Path) -> Option<Vec<PathBuf>> {
+    let mut seqs: Vec<PathBuf> = std::fs::read_dir(dir)
+        .ok()?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.is_dir() && p.join("img1").is_dir())
+        .collect();
+    seqs.sort();
+    (!seqs.is_empty()).then_some(seqs)
+}
+
+/// The clips of the inputs, in order.
+fn gather(a: &RunArgs) -> Result<Vec<Clip>, Failure> {
+    let mut clips = Vec::new();
+    let mut position = 0usize;
+    for input in &a.inputs {
+        let folder = input
+            .file_name()
+            .map(|s| s.to_string_lossy().to_string())
+            .unwrap_or_default();
+        if is_video(input) {
+            if a.independent {
+                return Err(input_err(anyhow::anyhow!(
+                    "{}: a video is a clip; --independent is for folders of unrelated images",
+                    input.display()
+                )));
+            }
+            position += 1;
+            let (name, number) = sequence_of(input, position);
+            let stem = input
+                .file_stem()
+                .map(|s| s.to_string_lossy().to_string())
+                .unwrap_or_else(|| name.clone());
+            clips.push(Clip {
+                input: input.clone(),
+                folder: stem,
+                source: Source::Video(input.clone()),
+                name,
+                number,
+            });
+            continue;
+        }
+        let single = input.is_dir() && !input.join("img1").is_dir();
+        if let Some(seqs) = single.then(|| split_root_sequences(input)).flatten() {
+            for s in seqs {
+                position += 1;
+                let frames = list_frames(&s).map_err(|e| input_err(e.into()))?;
+                let (name, number) = sequence_of(&s, position);
+                let folder = s
+                    .file_name()
+                    .map(|n| n.to_string_lossy().to_string())
+                    .unwrap_or_else(|| name.clone());
+                clips.push(Clip {
+                    input: s,
+                    folder,
+                    source: Source::Frames(frames),
+                    name,
+                    number,
+                });
+            }
+            continue;
+        }
+        let frames = list_frames(input).map_err(|e| input_err(e.into()))?;
+        if a.independent {
+            for f in frames {
+                position += 1;
+                clips.push(Clip {
+                    input: input.clone(),
+                    folder: folder.clone(),
+                    source: Source::Frames(vec![f]),
+                    name: format!("SNGS-{position:03}"),
+                    number: position as u32,
+                });
+            }
+        } else {
+            position += 1;
+            let (name, number) = sequence_of(input, position);
+            clips.push(Clip {
+                input: input.clone(),
+                folder,
+                source: Source::Frames(frames),
+                name,
+                number,
+            });
+        }
+    }
+    if clips.is_empty() {
+        return Err(input_err(anyhow::anyhow!("no clip in the inputs")));
+    }
+    let mut names = std::collections::BTreeSet::new();
+    let mut folders = std::collections::BTreeSet::new();
+    for c in &clips {
+        if !names.insert(c.name.clone()) {
+            return Err(input_err(anyhow::anyhow!(
+                "two inputs are sequence {}; give each clip its own name",
+                c.name
+            )));
+        }
+        if a.overlay.is_some() && !a.independent && !folders.insert(c.folder.clone()) {
+            return Err(input_err(anyhow::anyhow!(
+                "two inputs are folders named {}: their overlays would mix; run them apart",
+                c.folder
+            )));
+        }
+    }
+    Ok(clips)
+}
+
+/// Decodes a video into JPEG frames in `dir` with ffmpeg; a clear error when ffmpeg is not
+/// installed or fails.
+fn decode_video(video: &Path, dir: &Path) -> Result<Vec<PathBuf>, Failure> {
+    std::fs::create_dir_all(dir)
+        .map_err(|e| input_err(anyhow::anyhow!("cannot create {}: {e}", dir.display())))?;
+    let out = std::process::Command::new("ffmpeg")
+        .args(["-hide_banner", "-loglevel", "error", "-nostdin", "-y", "-i"])
+        .arg(video)
+        .args(["-q:v", "2"])
+        .arg(dir.join("%06d.jpg"))
+        .output();
+    match out {
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Err(input_err(anyhow::anyhow!(
+            "{}: video input needs ffmpeg, which is not installed (apt install ffmpeg), or give a folder of frames",
+            video.display()
+        ))),
+        Err(e) => Err(input_err(anyhow::anyhow!("{}: cannot run ffmpeg: {e}", video.display()))),
+        Ok(o) if !o.status.success() => Err(input_err(anyhow::anyhow!(
+            "{}: ffmpeg failed: {}",
+            video.display(),
+            String::from_utf8_lossy(&o.stderr).trim()
+        ))),
+        Ok(_) => list_frames(dir).map_err(|e| input_err(e.into())),
+    }
+}
+
+/// Summary file of a clip.
+pub fn summary_path(out: &Path, split: Split, tracker: &str, name: &str) -> PathBuf {
+    out.join("summary")
+        .join(format!("{}-{tracker}", split.as_str()))
+        .join(format!("{name}.json"))
+}
+
+fn summary_json(
+    clip_input: &Path,
+    name: &str,
+    r: &ClipRun,
+    predictions: usize,
+    oracles: &Oracles,
+) -> serde_json::Value {
+    let count = |role: Role| {
+        r.tracks
+            .iter()
+            .filter(|t| t.attributes.role == role)
+            .count()
+    };
+    let t = r.times;
+    let total = t.calibration_s + t.detection_s + t.tracking_s + t.identification_s;
+    serde_json::json!({
+        "sequence": name,
+        "input": clip_input.display().to_string(),
+        "frames": r.frames,
+        "calibrated_frames": r.calibrated,
+        "detections": r.detections,
+        "tracks": r.tracks.len(),
+        "tracks_by_role": {
+            "player": count(Role::Player),
+            "goalkeeper": count(Role::Goalkeeper),
+            "referee": count(Role::Referee),
+            "other": count(Role::Other),
+        },
+        "tracks_with_number": r.tracks.iter().filter(|t| t.attributes.jersey.is_some()).count(),
+        "predictions": predictions,
+        "oracles": oracles.to_string(),
+        "time_s": {
+            "calibration": t.calibration_s,
+            "detection": t.detection_s,
+            "tracking": t.tracking_s,
+            "identification": t.identification_s,
+            "total": total,
+        },
+        "frames_per_s": if total > 0.0 { r.frames as f64 / total } else { 0.0 },
+    })
+}
+
+/// Runs the given arguments; returns the number of clips run (finished ones skipped).
+pub fn run_args(a: &RunArgs) -> Result<usize, Failure> {
     let split: Split = a
         .split
         .parse()
@@ -93,6 +306,11 @@ pub fn run(a: RunArgs) -> Result<(), Failure> {
         return Err(input_err(anyhow::anyhow!(
             "--fps must be positive, got {}",
             a.fps
+        )));
+    }
+    if a.render_step == 0 {
+        return Err(input_err(anyhow::anyhow!(
+            "--render-step must be at least 1"
         )));
     }
     let oracles: Oracles = a
@@ -114,126 +332,169 @@ pub fn run(a: RunArgs) -> Result<(), Failure> {
         // One-frame clips: no offline linking or short-track removal.
         params.track.offline_enabled = false;
     }
-    let mut names = std::collections::BTreeSet::new();
-    let mut overlay_dirs = std::collections::BTreeSet::new();
-    // (input, its frames, clip name, sequence number)
-    let mut clips = Vec::new();
-    for (i, input) in a.inputs.iter().enumerate() {
-        let frames = list_frames(input).map_err(|e| input_err(e.into()))?;
-        let folder = input
-            .file_name()
-            .map(|s| s.to_string_lossy().to_string())
-            .unwrap_or_default();
-        if a.overlay.is_some() && !overlay_dirs.insert(folder.clone()) {
-            return Err(input_err(anyhow::anyhow!(
-                "two inputs are folders named {folder}: their overlays would mix; run them apart"
-            )));
-        }
-        if a.independent {
-            for f in frames {
-                let k = clips.len() + 1;
-                clips.push((
-                    input.clone(),
-                    folder.clone(),
-                    vec![f],
-                    format!("SNGS-{k:03}"),
-                    k as u32,
-                ));
-            }
-        } else {
-            let (name, number) = sequence_of(input, i + 1);
-            clips.push((input.clone(), folder, frames, name, number));
-        }
+    let clips = gather(a)?;
+    let todo: Vec<&Clip> = clips
+        .iter()
+        .filter(|c| {
+            a.force
+                || !(prediction_path(&a.out, split, &a.tracker, &c.name).is_file()
+                    && summary_path(&a.out, split, &a.tracker, &c.name).is_file())
+        })
+        .collect();
+    for c in clips
+        .iter()
+        .filter(|c| !todo.iter().any(|t| t.name == c.name))
+    {
+        println!("{}: done already (--force runs it again)", c.name);
     }
-    for (input, folder, frames, name, number) in clips {
-        let input = &input;
-        if !names.insert(name.clone()) {
-            return Err(input_err(anyhow::anyhow!(
-                "two inputs are sequence {name}; give each clip its own name"
-            )));
+    // One bar over all clips: twice the frames (calibration pass, detection pass).
+    let total: u64 = todo
+        .iter()
+        .map(|c| match &c.source {
+            Source::Frames(f) => 2 * f.len() as u64,
+            Source::Video(_) => 0,
+        })
+        .sum();
+    let bar = frame_bar(a.quiet, total, "gsr run");
+    let done = AtomicU64::new(0);
+    let results: Vec<Result<(), Failure>> = todo
+        .par_iter()
+        .map(|c| run_one(c, a, split, &params, &bar, &done))
+        .collect();
+    bar.finish_and_clear();
+    results.into_iter().collect::<Result<Vec<()>, Failure>>()?;
+    Ok(todo.len())
+}
+
+fn run_one(
+    c: &Clip,
+    a: &RunArgs,
+    split: Split,
+    params: &RunParams,
+    bar: &indicatif::ProgressBar,
+    done: &AtomicU64,
+) -> Result<(), Failure> {
+    let oracles = params.oracles;
+    let video_dir = a.out.join(".frames").join(&c.name);
+    let frames = match &c.source {
+        Source::Frames(f) => f.clone(),
+        Source::Video(v) => {
+            let f = decode_video(v, &video_dir)?;
+            bar.inc_length(2 * f.len() as u64);
+            f
         }
-        let gt = if oracles.any() {
-            let file = input.join(LABELS_FILE);
-            if !file.is_file() {
-                return Err(input_err(anyhow::anyhow!(
-                    "--oracle {oracles} needs ground truth, but {} does not exist",
-                    file.display()
-                )));
+    };
+    let labels_file = c.input.join(LABELS_FILE);
+    let gt = if labels_file.is_file() && !a.independent {
+        let labels = read_labels(&labels_file).map_err(|e| input_err(e.into()))?;
+        Some(GroundTruth::from_labels(&labels, frames.len()))
+    } else if oracles.any() {
+        return Err(input_err(anyhow::anyhow!(
+            "--oracle {oracles} needs ground truth, but {} does not exist",
+            labels_file.display()
+        )));
+    } else {
+        None
+    };
+    let last = AtomicU64::new(0);
+    let result = run_clip(
+        &frames,
+        gt.as_ref().filter(|_| oracles.any()),
+        params,
+        &|n| {
+            let prev = last.fetch_max(n, Ordering::Relaxed);
+            if n > prev {
+                bar.set_position(done.fetch_add(n - prev, Ordering::Relaxed) + n - prev);
             }
-            let labels = read_labels(&file).map_err(|e| input_err(e.into()))?;
-            Some(GroundTruth::from_labels(&labels, frames.len()))
-        } else {
-            None
-        };
-        let bar = frame_bar(a.quiet, 2 * frames.len() as u64, &name);
-        let result = run_clip(&frames, gt.as_ref(), &params, &|n| bar.set_position(n))
-            .map_err(|e| input_err(e.into()))?;
-        bar.finish_and_clear();
-        let state = GameState::from_tracks(&result.tracks);
-        let records = game_state_records(&state, split, number);
-        let out = prediction_path(&a.out, split, &a.tracker, &name);
-        write_predictions(&out, &records).map_err(|e| input_err(e.into()))?;
-        if let Some(dir) = &a.overlay {
-            let dir = dir.join(&folder);
-            std::fs::create_dir_all(&dir).map_err(|e| {
-                Failure::Input(anyhow::anyhow!("cannot create {}: {e}", dir.display()))
-            })?;
-            frames
-                .par_iter()
-                .enumerate()
-                .map(|(i, f)| {
-                    let mut img = gsr::dataset::read_frame(f).map_err(|e| input_err(e.into()))?;
-                    for t in &result.tracks {
-                        let Some(pt) = t.points.iter().find(|p| p.frame == i as u32 + 1) else {
-                            continue;
-                        };
-                        if let Some(b) = pt.image_box {
-                            let (colour, label) = look(t.track_id, &t.attributes);
-                            draw_labelled_box(&mut img, &b, &label, colour);
-                        }
+        },
+    )
+    .map_err(|e| input_err(e.into()))?;
+    let state = GameState::from_tracks(&result.tracks);
+    let records = game_state_records(&state, split, c.number);
+    let out = prediction_path(&a.out, split, &a.tracker, &c.name);
+    write_predictions(&out, &records).map_err(|e| input_err(e.into()))?;
+    if let Some(dir) = &a.overlay {
+        let dir = dir.join(&c.folder);
+        std::fs::create_dir_all(&dir)
+            .map_err(|e| Failure::Input(anyhow::anyhow!("cannot create {}: {e}", dir.display())))?;
+        frames
+            .par_iter()
+            .enumerate()
+            .map(|(i, f)| {
+                let mut img = gsr::dataset::read_frame(f).map_err(|e| input_err(e.into()))?;
+                for t in &result.tracks {
+                    let Some(pt) = t.points.iter().find(|p| p.frame == i as u32 + 1) else {
+                        continue;
+                    };
+                    if let Some(b) = pt.image_box {
+                        let (colour, label) = athlete_style(t.track_id, &t.attributes);
+                        draw_labelled_box(&mut img, &b, &label, colour);
                     }
-                    write_jpg(&dir.join(format!("{}.jpg", stem_of(f))), &img)
-                })
-                .collect::<Result<Vec<()>, Failure>>()?;
-        }
-        let count = |r: Role| {
-            result
-                .tracks
-                .iter()
-                .filter(|t| t.attributes.role == r)
-                .count()
+                }
+                write_jpg(&dir.join(format!("{}.jpg", stem_of(f))), &img)
+            })
+            .collect::<Result<Vec<()>, Failure>>()?;
+    }
+    let mut rendered = Vec::new();
+    if let Some(dir) = &a.render {
+        let opts = RenderOptions {
+            step: a.render_step,
+            pngs: a.render_frames.clone(),
+            fps: a.fps,
+            height_px: 360,
         };
-        let numbered = result
+        rendered = render_clip(&frames, &result.tracks, gt.as_ref(), dir, &c.name, &opts)?;
+    }
+    let summary = summary_json(&c.input, &c.name, &result, records.len(), &oracles);
+    let summary_file = summary_path(&a.out, split, &a.tracker, &c.name);
+    let text = serde_json::to_string_pretty(&summary).map_err(|e| Failure::Internal(e.into()))?;
+    write_atomic(&summary_file, text.as_bytes()).map_err(|e| input_err(e.into()))?;
+    if matches!(c.source, Source::Video(_)) {
+        let _ = std::fs::remove_dir_all(&video_dir);
+    }
+    let count = |r: Role| {
+        result
             .tracks
             .iter()
-            .filter(|t| t.attributes.jersey.is_some())
-            .count();
-        println!(
-            "{name}: {} frames ({} calibrated), {} detections, {} tracks ({} players, {} goalkeepers, {} referees, {} other; {numbered} with a number), {} predictions -> {}",
-            result.frames,
-            result.calibrated,
-            result.detections,
-            result.tracks.len(),
-            count(Role::Player),
-            count(Role::Goalkeeper),
-            count(Role::Referee),
-            count(Role::Other),
-            records.len(),
-            out.display()
-        );
-        let t = result.times;
-        println!(
-            "  time: calibration {:.2} s, detection {:.2} s, tracking {:.2} s, identification {:.2} s{}",
-            t.calibration_s,
-            t.detection_s,
-            t.tracking_s,
-            t.identification_s,
-            if oracles.any() {
-                format!(" (oracles: {oracles})")
-            } else {
-                String::new()
-            }
-        );
+            .filter(|t| t.attributes.role == r)
+            .count()
+    };
+    let numbered = result
+        .tracks
+        .iter()
+        .filter(|t| t.attributes.jersey.is_some())
+        .count();
+    let t = result.times;
+    let mut line = format!(
+        "{}: {} frames ({} calibrated), {} detections, {} tracks ({} players, {} goalkeepers, {} referees, {} other; {numbered} with a number), {} predictions -> {}\n  time: calibration {:.2} s, detection {:.2} s, tracking {:.2} s, identification {:.2} s{}",
+        c.name,
+        result.frames,
+        result.calibrated,
+        result.detections,
+        result.tracks.len(),
+        count(Role::Player),
+        count(Role::Goalkeeper),
+        count(Role::Referee),
+        count(Role::Other),
+        records.len(),
+        out.display(),
+        t.calibration_s,
+        t.detection_s,
+        t.tracking_s,
+        t.identification_s,
+        if oracles.any() {
+            format!(" (oracles: {oracles})")
+        } else {
+            String::new()
+        }
+    );
+    for r in &rendered {
+        line.push_str(&format!("\n  rendered {}", r.display()));
     }
+    bar.suspend(|| println!("{line}"));
     Ok(())
+}
+
+pub fn run(a: RunArgs) -> Result<(), Failure> {
+    run_args(&a).map(|_| ())
 }

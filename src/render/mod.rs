@@ -1,3 +1,5 @@
-//! Drawing for people: overlays of the projected pitch model and of detected markings.
+//! Drawing for people: overlays of the projected pitch model, detected markings and athletes;
+//! the minimap and its animation.
 
+pub mod minimap;
 pub mod overlay;

@@ -53,8 +53,7 @@ pub fn run(a: DemoArgs) -> Result<(), Failure> {
         preset,
     };
     let bar = super::calib::frame_bar(a.quiet, a.frames as u64, "render");
-    synth_clip(&gt, &params, &|n| bar.set_position(n))
-        .map_err(|e| Failure::Input(e.into()))?;
+    synth_clip(&gt, &params, &|n| bar.set_position(n)).map_err(|e| Failure::Input(e.into()))?;
     bar.finish_and_clear();
     let seq = gt.join("valid/SNGS-001");
     println!(
@@ -83,6 +82,7 @@ pub fn run(a: DemoArgs) -> Result<(), Failure> {
         render_frames: Vec::new(),
         render_step: 2,
         quiet: a.quiet,
+        silent: false,
     };
     run_args(&run)?;
     println!(

@@ -1,5 +1,7 @@
 //! The `gsr` commands, one file each.
 
+mod ablation;
+mod bench;
 mod calib;
 mod demo;
 mod detect;
@@ -31,6 +33,9 @@ enum Command {
     /// Render the default synthetic clip, run the whole pipeline, score it and draw the
     /// minimap (no data needed).
     Demo(demo::DemoArgs),
+    /// Clip-level benchmark: end-to-end frames/s, stage times, ratio to JPEG decoding, peak
+    /// memory.
+    Bench(bench::BenchArgs),
     /// Calibrate the camera of images, frame folders or SoccerNet sequences.
     Calib(calib::CalibArgs),
     /// Detect the athletes of images, frame folders or SoccerNet sequences.
@@ -40,6 +45,9 @@ enum Command {
     /// The whole pipeline (calibration, detection, tracking, identification) over clips, any
     /// stage replaceable by ground truth; writes SoccerNet-GSR predictions.
     Run(run::RunArgs),
+    /// The module ablation: GS-HOTA of the full pipeline and of each module alone (the
+    /// others from the ground truth) on a dataset split.
+    Ablation(ablation::AblationArgs),
     /// Score predictions against SoccerNet-GSR ground truth with GS-HOTA (official semantics).
     Eval(eval::EvalArgs),
     /// SoccerNet calibration accuracy of cameras fitted to line annotations or frames.
@@ -77,10 +85,12 @@ pub fn run() -> ExitCode {
     };
     let result = match cli.command {
         Command::Demo(a) => demo::run(a),
+        Command::Bench(a) => bench::run(a),
         Command::Calib(a) => calib::run(a),
         Command::Detect(a) => detect::run(a),
         Command::Track(a) => track::run(a),
         Command::Run(a) => run::run(a),
+        Command::Ablation(a) => ablation::run(a),
         Command::Eval(a) => eval::run(a),
         Command::EvalCalib(a) => eval_calib::run(a),
         Command::EvalDet(a) => eval_det::run(a),

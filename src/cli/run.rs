@@ -78,6 +78,9 @@ pub struct RunArgs {
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
+    /// No per-clip lines either (callers that print their own table).
+    #[arg(skip)]
+    pub silent: bool,
 }
 
 /// Video file extensions read through ffmpeg.
@@ -345,7 +348,9 @@ pub fn run_args(a: &RunArgs) -> Result<usize, Failure> {
         .iter()
         .filter(|c| !todo.iter().any(|t| t.name == c.name))
     {
-        println!("{}: done already (--force runs it again)", c.name);
+        if !a.silent {
+            println!("{}: done already (--force runs it again)", c.name);
+        }
     }
     // One bar over all clips: twice the frames (calibration pass, detection pass).
     let total: u64 = todo
@@ -491,7 +496,9 @@ fn run_one(
     for r in &rendered {
         line.push_str(&format!("\n  rendered {}", r.display()));
     }
-    bar.suspend(|| println!("{line}"));
+    if !a.silent {
+        bar.suspend(|| println!("{line}"));
+    }
     Ok(())
 }
 

@@ -13,13 +13,19 @@ use std::time::Instant;
 use gsr::dataset::{read_frame, read_labels};
 use gsr::geom::ImageBox;
 use gsr::identify::jersey::{
-    read_number, torso_occluded, vote_number, DigitTemplates, JerseyParams, JerseyRead,
+    read_number_diag, torso_occluded, vote_number, DigitTemplates, JerseyParams, JerseyRead, Stage,
 };
 use gsr::state::{JerseyNumber, Role};
 use rayon::prelude::*;
 
 /// One read box: (track id, ground truth, expected digit height, read).
-type BoxRead = (u64, Option<JerseyNumber>, f64, Option<JerseyRead>);
+type BoxRead = (
+    u64,
+    Option<JerseyNumber>,
+    f64,
+    Option<JerseyRead>,
+    Option<Stage>,
+);
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -42,6 +48,10 @@ fn main() {
     if let Ok(set) = std::env::var("JERSEY_SET") {
         for kv in set.split(',').filter(|s| !s.is_empty()) {
             let (k, v) = kv.split_once('=').expect("name=value");
+            if k == "fg_levels" {
+                params.fg_levels = v.split('/').map(|x| x.parse().expect("number")).collect();
+                continue;
+            }
             let v: f64 = v.parse().expect("number");
             match k {
                 "min_vote_reads" => params.min_vote_reads = v as usize,
@@ -57,6 +67,21 @@ fn main() {
                 "rival_ratio" => params.rival_ratio = v,
                 "min_shirt_share" => params.min_shirt_share = v,
                 "max_occluded_share" => params.max_occluded_share = v,
+                "torso_side_margin_of_box" => params.torso_side_margin_of_box = v,
+                "torso_top_of_box" => params.torso_top_of_box = v,
+                "torso_bottom_of_box" => params.torso_bottom_of_box = v,
+                "digit_height_of_box" => params.digit_height_of_box = v,
+                "min_digit_height_px" => params.min_digit_height_px = v,
+                "neighbour_gap_ratio" => params.neighbour_gap_ratio = v,
+                "neighbour_height_ratio" => params.neighbour_height_ratio = v,
+                "ring_width_ratio" => params.ring_width_ratio = v,
+                "min_merged_aspect" => params.min_merged_aspect = v,
+                "max_digit_aspect" => params.max_digit_aspect = v,
+                "pair_gap_ratio" => params.pair_gap_ratio = v,
+                "centre_lo" => params.centre_range_of_box.0 = v,
+                "centre_hi" => params.centre_range_of_box.1 = v,
+                "height_lo" => params.digit_height_range.0 = v,
+                "height_hi" => params.digit_height_range.1 = v,
                 _ => panic!("unknown parameter {k}"),
             }
         }
@@ -77,6 +102,8 @@ fn main() {
     // Per-read counters by expected digit height bucket: (boxes, reads, right).
     let mut by_h: BTreeMap<u32, (usize, usize, usize)> = BTreeMap::new();
     let (mut read_ns, mut reads_n) = (0u128, 0usize);
+    // Unread boxes of numbered tracklets by the stage where the furthest hypothesis stopped.
+    let mut stages: BTreeMap<String, usize> = BTreeMap::new();
     for seq in &seqs {
         let labels = read_labels(&seq.join("Labels-GameState.json")).expect("labels");
         let mut by_image: BTreeMap<&str, Vec<_>> = BTreeMap::new();
@@ -125,17 +152,20 @@ fn main() {
                     .iter()
                     .map(|(tid, gt, b)| {
                         let t = Instant::now();
-                        let r = if torso_occluded(b, &all, &params) {
-                            None
+                        let (r, stage) = if torso_occluded(b, &all, &params) {
+                            (None, None)
                         } else {
-                            read_number(&img, b, &templates, &params)
+                            match read_number_diag(&img, b, &templates, &params) {
+                                Ok(r) => (Some(r), None),
+                                Err(s) => (None, Some(s)),
+                            }
                         };
                         ns += t.elapsed().as_nanos();
                         if let (Some(d), None, Some(g)) = (&dump, r, gt) {
                             if b.h_px >= 60.0 && info.image_id.ends_with("0") && *tid % 3 == 0 {
                                 let file = d.join(format!(
-                                    "{name}_{}_t{tid}_gt{g}_unread.png",
-                                    info.image_id
+                                    "{name}_{}_t{tid}_gt{g}_unread_{:?}.png",
+                                    info.image_id, stage
                                 ));
                                 save_crop(&img, b, &file);
                             }
@@ -150,7 +180,7 @@ fn main() {
                                 save_crop(&img, b, &file);
                             }
                         }
-                        (*tid, *gt, 0.16 * b.h_px, r)
+                        (*tid, *gt, 0.16 * b.h_px, r, stage)
                     })
                     .collect();
                 (out, ns)
@@ -160,7 +190,11 @@ fn main() {
             BTreeMap::new();
         for (rows, ns) in &per_frame {
             read_ns += ns;
-            for &(tid, gt, dh, r) in rows {
+            for &(tid, gt, dh, r, stage) in rows {
+                if gt.is_some() {
+                    let key = stage.map_or("occluded-or-read".to_string(), |s| format!("{s:?}"));
+                    *stages.entry(key).or_default() += 1;
+                }
                 reads_n += 1;
                 let e = tracks.entry(tid).or_insert((gt, Vec::new(), 0));
                 e.2 += 1;
@@ -256,6 +290,10 @@ fn main() {
             pct(*r, *n),
             pct(*ok, *r)
         );
+    }
+    println!("== boxes of numbered tracklets by stage of rejection");
+    for (k, n) in &stages {
+        println!("  {k:>18}: {n}");
     }
     println!(
         "mean time per read {:.4} ms over {reads_n} boxes",

@@ -16,6 +16,7 @@ mod templates;
 
 use std::collections::BTreeMap;
 
+pub use read::Stage;
 pub use templates::DigitTemplates;
 
 use crate::geom::ImageBox;
@@ -35,7 +36,9 @@ pub struct JerseyParams {
     /// Top and bottom of the torso window, shares of the box height from its top.
     pub torso_top_of_box: f64,
     pub torso_bottom_of_box: f64,
-    /// Margin left out on each side of the box, share of the box width.
+    /// Margin left out on each side of the box, share of the box width; negative widens the
+    /// window beyond the box (a number reaching the box edge is then not cut by the window's
+    /// border). The shirt colour is always taken from the middle half of the box.
     pub torso_side_margin_of_box: f64,
     /// Accepted vertical range of a digit's centre, shares of the box height from its top.
     pub centre_range_of_box: (f64, f64),
@@ -51,6 +54,10 @@ pub struct JerseyParams {
     /// `min_perp_tolerance`, RGB) from the shirt-number colour axis are neither.
     pub perp_tolerance: f32,
     pub min_perp_tolerance: f32,
+    /// Foreground levels on the shirt-number axis (0 shirt, 1 number): the window is segmented
+    /// at each in turn and the hypotheses of all levels compete (a higher level parts digits
+    /// that blur joins to each other or to the shorts, a lower one keeps faint strokes).
+    pub fg_levels: Vec<f64>,
     /// Accepted ink-box fill of a digit component (pixels over box area).
     pub fill_range: (f64, f64),
     /// Widest single digit (ink width over height).
@@ -104,7 +111,7 @@ impl Default for JerseyParams {
             digit_height_range: (0.6, 1.5),
             torso_top_of_box: 0.1,
             torso_bottom_of_box: 0.62,
-            torso_side_margin_of_box: 0.0,
+            torso_side_margin_of_box: -0.1,
             centre_range_of_box: (0.18, 0.52),
             shirt_radius: 40.0,
             min_shirt_share: 0.25,
@@ -112,6 +119,7 @@ impl Default for JerseyParams {
             min_number_px: 6,
             perp_tolerance: 0.45,
             min_perp_tolerance: 30.0,
+            fg_levels: vec![0.5, 0.8],
             fill_range: (0.15, 0.92),
             max_digit_aspect: 1.0,
             min_merged_aspect: 0.65,
@@ -154,6 +162,18 @@ pub fn read_number(
     templates: &DigitTemplates,
     params: &JerseyParams,
 ) -> Option<JerseyRead> {
+    read::read(img, image_box, templates, params).ok()
+}
+
+/// [`read_number`] that also tells, when nothing is read, the stage at which the furthest
+/// hypothesis was given up (a measurement aid).
+#[doc(hidden)]
+pub fn read_number_diag(
+    img: &image::RgbImage,
+    image_box: &ImageBox,
+    templates: &DigitTemplates,
+    params: &JerseyParams,
+) -> Result<JerseyRead, Stage> {
     read::read(img, image_box, templates, params)
 }
 

@@ -23,6 +23,30 @@ const UNLABELLED: u32 = u32::MAX;
 /// Label of pixels outside the shirt.
 const OUTSIDE: u32 = u32::MAX - 1;
 
+/// Where a read was given up, in pipeline order (a later stage got further); for measurement.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Stage {
+    TooSmall,
+    NoWindow,
+    NoShirt,
+    FewStrong,
+    LowContrast,
+    CompHeight,
+    CompCentre,
+    CompBorder,
+    CompFill,
+    Ring,
+    Neighbour,
+    Flank,
+    PairHeight,
+    Polarity,
+    Aspect,
+    Ncc,
+    Margin,
+    Zero,
+    Rival,
+}
+
 /// A connected component of the foreground mask.
 #[derive(Debug, Clone, Copy)]
 struct Comp {
@@ -143,7 +167,7 @@ fn otsu(values: &[f32]) -> f32 {
 
 /// Cuts the torso window out of `img` and segments it; None when the window is off the image,
 /// too small, or has no dominant shirt colour.
-fn torso(img: &RgbImage, b: &ImageBox, digit_px: f64, p: &JerseyParams) -> Option<Torso> {
+fn torso(img: &RgbImage, b: &ImageBox, digit_px: f64, p: &JerseyParams) -> Result<Torso, Stage> {
     let (iw, ih) = (img.width() as f64, img.height() as f64);
     let x0 = (b.x_px + p.torso_side_margin_of_box * b.w_px)
         .floor()
@@ -154,7 +178,7 @@ fn torso(img: &RgbImage, b: &ImageBox, digit_px: f64, p: &JerseyParams) -> Optio
     let y0 = (b.y_px + p.torso_top_of_box * b.h_px).floor().max(0.0);
     let y1 = (b.y_px + p.torso_bottom_of_box * b.h_px).ceil().min(ih);
     if x1 - x0 < 0.5 * digit_px || y1 - y0 < 1.5 * digit_px {
-        return None;
+        return Err(Stage::NoWindow);
     }
     let (ox, oy) = (x0 as u32, y0 as u32);
     let (w, h) = ((x1 - x0) as usize, (y1 - y0) as usize);
@@ -166,16 +190,19 @@ fn torso(img: &RgbImage, b: &ImageBox, digit_px: f64, p: &JerseyParams) -> Optio
         }
     }
     // Shirt colour from the central part of the window.
-    let cx = (w / 4, (3 * w).div_ceil(4));
+    let bx0 = (b.x_px - x0).max(0.0);
+    let cx = (
+        ((bx0 + 0.25 * b.w_px) as usize).min(w - 1),
+        ((bx0 + 0.75 * b.w_px).ceil() as usize).clamp(1, w),
+    );
     let cy = (h / 8, (6 * h) / 8);
     let central: Vec<[f32; 3]> = (cy.0..cy.1)
         .flat_map(|y| (cx.0..cx.1).map(move |x| (x, y)))
         .map(|(x, y)| px[y * w + x])
         .collect();
-    let (shirt, share) = dominant_colour(&central, p.shirt_radius)?;
-
+    let (shirt, share) = dominant_colour(&central, p.shirt_radius).ok_or(Stage::NoShirt)?;
     if share < p.min_shirt_share {
-        return None;
+        return Err(Stage::NoShirt);
     }
     // Number colour: the dominant colour of the central pixels that are not shirt.
     let d_shirt: Vec<f32> = px.iter().map(|q| dist(*q, shirt)).collect();
@@ -186,9 +213,9 @@ fn torso(img: &RgbImage, b: &ImageBox, digit_px: f64, p: &JerseyParams) -> Optio
         .copied()
         .collect();
     if strong.len() < p.min_number_px {
-        return None;
+        return Err(Stage::FewStrong);
     }
-    let (number, _) = dominant_colour(&strong, p.shirt_radius)?;
+    let (number, _) = dominant_colour(&strong, p.shirt_radius).ok_or(Stage::FewStrong)?;
     let axis = [
         number[0] - shirt[0],
         number[1] - shirt[1],
@@ -196,7 +223,7 @@ fn torso(img: &RgbImage, b: &ImageBox, digit_px: f64, p: &JerseyParams) -> Optio
     ];
     let len2 = axis.iter().map(|v| v * v).sum::<f32>();
     if len2.sqrt() < p.min_contrast {
-        return None;
+        return Err(Stage::LowContrast);
     }
     let perp_max = (p.perp_tolerance * len2.sqrt()).max(p.min_perp_tolerance);
     // Each pixel on the shirt -> number axis: its position t (0 shirt, 1 number) and its
@@ -229,7 +256,7 @@ fn torso(img: &RgbImage, b: &ImageBox, digit_px: f64, p: &JerseyParams) -> Optio
         labels,
         luma_diff,
     };
-    Some(t)
+    Ok(t)
 }
 
 /// Labels the 8-connected foreground components of `t` (1, 2, ...).
@@ -408,7 +435,7 @@ fn classify(
     d: &DigitBox,
     templates: &DigitTemplates,
     p: &JerseyParams,
-) -> Option<(u8, f64)> {
+) -> Result<(u8, f64), Stage> {
     let b = d.bbox;
     let mut r = Raster::new(b.w(), b.h());
     for y in 0..b.h() {
@@ -429,17 +456,20 @@ fn classify(
         x1: b.w() - 1,
         y1: b.h() - 1,
     };
-    let grid = to_grid(&r, &full)?;
+    let grid = to_grid(&r, &full).ok_or(Stage::Ncc)?;
     let s = templates.scores(&grid, b.aspect(), p.squeeze_range);
     let mut order: [usize; 10] = std::array::from_fn(|i| i);
     order.sort_by(|&a, &b| s[b].total_cmp(&s[a]).then(a.cmp(&b)));
     let (s1, s2) = (s[order[0]] as f64, s[order[1]] as f64);
-    if s1 < p.min_ncc || s1 - s2 < p.min_margin {
-        return None;
+    if s1 < p.min_ncc {
+        return Err(Stage::Ncc);
+    }
+    if s1 - s2 < p.min_margin {
+        return Err(Stage::Margin);
     }
     let a = ((s1 - p.min_ncc) / (1.0 - p.min_ncc)).clamp(0.0, 1.0);
     let m = ((s1 - s2) / p.full_margin).clamp(0.0, 1.0);
-    Some((order[0] as u8, 0.5 * (a + m)))
+    Ok((order[0] as u8, 0.5 * (a + m)))
 }
 
 /// Whether some component other than `own` stands beside `b` (vertically overlapping it by
@@ -472,7 +502,7 @@ fn read_hypothesis(
     digits: &[DigitBox],
     templates: &DigitTemplates,
     p: &JerseyParams,
-) -> Option<JerseyRead> {
+) -> Result<JerseyRead, Stage> {
     let u = digits
         .iter()
         .skip(1)
@@ -480,31 +510,31 @@ fn read_hypothesis(
     let hh = u.h();
     let m = ((p.ring_width_ratio * hh as f64).round() as usize).max(1);
     if ring_shirt_share(t, &u, m) < p.min_ring_shirt_share {
-        return None;
+        return Err(Stage::Ring);
     }
     let own: Vec<u32> = digits.iter().map(|d| d.label).collect();
     if has_tall_neighbour(comps, &own, &u, p) {
-        return None;
+        return Err(Stage::Neighbour);
     }
     if digits.len() == 1 && !flanks_are_shirt(t, &u, p) {
-        return None;
+        return Err(Stage::Flank);
     }
     if digits.len() == 2 {
         let (a, b) = (digits[0].bbox, digits[1].bbox);
         let ratio = a.h().min(b.h()) as f64 / a.h().max(b.h()) as f64;
         if ratio < p.pair_height_ratio {
-            return None;
+            return Err(Stage::PairHeight);
         }
         let (pa, pb) = (polarity(t, &digits[0]), polarity(t, &digits[1]));
         if pa * pb <= 0.0 {
-            return None;
+            return Err(Stage::Polarity);
         }
     }
     let mut value = 0u16;
     let mut conf = 1.0f64;
     for d in digits {
         if d.bbox.aspect() > p.max_digit_aspect {
-            return None;
+            return Err(Stage::Aspect);
         }
         let (digit, c) = classify(t, d, templates, p)?;
         value = value * 10 + digit as u16;
@@ -512,10 +542,10 @@ fn read_hypothesis(
     }
     // "0" alone and leading zeros ("07") are not jersey numbers.
     if digits.len() == 2 && value < 10 || value == 0 {
-        return None;
+        return Err(Stage::Zero);
     }
-    Some(JerseyRead {
-        number: JerseyNumber::new(value).ok()?,
+    Ok(JerseyRead {
+        number: JerseyNumber::new(value).map_err(|_| Stage::Zero)?,
         confidence: conf,
     })
 }
@@ -526,31 +556,78 @@ pub fn read(
     b: &ImageBox,
     templates: &DigitTemplates,
     p: &JerseyParams,
-) -> Option<JerseyRead> {
+) -> Result<JerseyRead, Stage> {
     if !(b.h_px.is_finite() && b.w_px.is_finite() && b.x_px.is_finite() && b.y_px.is_finite()) {
-        return None;
+        return Err(Stage::TooSmall);
     }
     let digit_px = p.digit_height_of_box * b.h_px;
     if digit_px < p.min_digit_height_px || b.w_px < 2.0 {
-        return None;
+        return Err(Stage::TooSmall);
     }
     let mut t = torso(img, b, digit_px, p)?;
-    let comps = components(&mut t);
+    let mut furthest = Stage::CompHeight;
+    let mut reads: Vec<JerseyRead> = Vec::new();
+    for &level in &p.fg_levels {
+        for (l, &c) in t.labels.iter_mut().zip(&t.contrast.v) {
+            if *l != OUTSIDE {
+                *l = if c as f64 >= level { UNLABELLED } else { 0 };
+            }
+        }
+        read_level(&mut t, digit_px, templates, p, &mut reads, &mut furthest);
+    }
+    let best = reads
+        .iter()
+        .copied()
+        .max_by(|a, b| a.confidence.total_cmp(&b.confidence))
+        .ok_or(furthest)?;
+    let rival = reads
+        .iter()
+        .filter(|r| r.number != best.number)
+        .map(|r| r.confidence)
+        .fold(0.0, f64::max);
+    if rival >= p.rival_ratio * best.confidence {
+        return Err(Stage::Rival);
+    }
+    Ok(best)
+}
+
+/// Finds and reads the hypotheses of one foreground level of `t` into `reads`; `furthest` is
+/// the furthest stage a failed hypothesis reached.
+fn read_level(
+    t: &mut Torso,
+    digit_px: f64,
+    templates: &DigitTemplates,
+    p: &JerseyParams,
+    reads: &mut Vec<JerseyRead>,
+    furthest: &mut Stage,
+) {
+    let comps = components(t);
+    let t = &*t;
     let digit_like: Vec<&Comp> = comps
         .iter()
         .filter(|c| {
             let h = c.bbox.h() as f64;
             let cy = t.top_of_box + (c.bbox.y0 + c.bbox.y1) as f64 / 2.0 / t.box_h_px;
             let fill = c.count as f64 / (c.bbox.w() * c.bbox.h()) as f64;
-            !c.touches_border
-                && h >= p.digit_height_range.0 * digit_px
-                && h <= p.digit_height_range.1 * digit_px
-                && cy >= p.centre_range_of_box.0
-                && cy <= p.centre_range_of_box.1
-                && fill >= p.fill_range.0
-                && fill <= p.fill_range.1
+            let stage =
+                if h < p.digit_height_range.0 * digit_px || h > p.digit_height_range.1 * digit_px {
+                    Stage::CompHeight
+                } else if cy < p.centre_range_of_box.0 || cy > p.centre_range_of_box.1 {
+                    Stage::CompCentre
+                } else if c.touches_border {
+                    Stage::CompBorder
+                } else if fill < p.fill_range.0 || fill > p.fill_range.1 {
+                    Stage::CompFill
+                } else {
+                    return true;
+                };
+            *furthest = (*furthest).max(stage);
+            false
         })
         .collect();
+    if !digit_like.is_empty() {
+        *furthest = (*furthest).max(Stage::Ring);
+    }
     let mut hyps: Vec<Vec<DigitBox>> = Vec::new();
     for c in &digit_like {
         let d = DigitBox {
@@ -561,7 +638,7 @@ pub fn read(
             hyps.push(vec![d]);
         }
         if c.bbox.aspect() >= p.min_merged_aspect {
-            if let Some(pair) = split(&t, c) {
+            if let Some(pair) = split(t, c) {
                 hyps.push(pair.to_vec());
             }
         }
@@ -592,21 +669,10 @@ pub fn read(
             ]);
         }
     }
-    let reads: Vec<JerseyRead> = hyps
-        .iter()
-        .filter_map(|h| read_hypothesis(&t, &comps, h, templates, p))
-        .collect();
-    let best = reads
-        .iter()
-        .copied()
-        .max_by(|a, b| a.confidence.total_cmp(&b.confidence))?;
-    let rival = reads
-        .iter()
-        .filter(|r| r.number != best.number)
-        .map(|r| r.confidence)
-        .fold(0.0, f64::max);
-    if rival >= p.rival_ratio * best.confidence {
-        return None;
+    for h in &hyps {
+        match read_hypothesis(t, &comps, h, templates, p) {
+            Ok(r) => reads.push(r),
+            Err(s) => *furthest = (*furthest).max(s),
+        }
     }
-    Some(best)
 }

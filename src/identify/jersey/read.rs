@@ -396,12 +396,19 @@ fn ring_shirt_share(t: &Torso, b: &PixBox, m: usize) -> f64 {
 /// other digit is broken, cut by the shirt's edge or out of the window).
 fn flanks_are_shirt(t: &Torso, b: &PixBox, p: &JerseyParams) -> bool {
     let fw = ((p.flank_width_ratio * b.h() as f64).round() as i64).max(2);
+    // Judged at the lowest foreground level: a stroke too faint for the current level still
+    // shows that the digit has a neighbour.
+    let low = p.fg_levels.iter().copied().fold(f64::INFINITY, f64::min) as f32;
     let side = |from: i64, to: i64| {
         let (mut shirt, mut n) = (0usize, 0usize);
         for y in b.y0..=b.y1 {
             for x in from..=to {
                 n += 1;
-                if x >= 0 && (x as usize) < t.w && t.labels[y * t.w + x as usize] == 0 {
+                if x < 0 || x as usize >= t.w {
+                    continue;
+                }
+                let i = y * t.w + x as usize;
+                if t.labels[i] != OUTSIDE && t.contrast.v[i] < low {
                     shirt += 1;
                 }
             }

@@ -119,7 +119,7 @@ impl Default for JerseyParams {
             min_number_px: 6,
             perp_tolerance: 0.45,
             min_perp_tolerance: 30.0,
-            fg_levels: vec![0.5, 0.8],
+            fg_levels: vec![0.5, 0.85],
             fill_range: (0.15, 0.92),
             max_digit_aspect: 1.0,
             min_merged_aspect: 0.65,

@@ -43,6 +43,8 @@ fn main() {
     if let Some(d) = &dump {
         std::fs::create_dir_all(d).expect("dump folder");
     }
+    // JERSEY_DUMP_ALL: dump the unread boxes of every track (else one track in three).
+    let dump_all = std::env::var("JERSEY_DUMP_ALL").is_ok();
     let mut params = JerseyParams::default();
     // Tuning overrides: JERSEY_SET="name=value,..." for a few scalar parameters.
     if let Ok(set) = std::env::var("JERSEY_SET") {
@@ -162,7 +164,10 @@ fn main() {
                         };
                         ns += t.elapsed().as_nanos();
                         if let (Some(d), None, Some(g)) = (&dump, r, gt) {
-                            if b.h_px >= 60.0 && info.image_id.ends_with("0") && *tid % 3 == 0 {
+                            if b.h_px >= 60.0
+                                && info.image_id.ends_with("0")
+                                && (*tid % 3 == 0 || dump_all)
+                            {
                                 let file = d.join(format!(
                                     "{name}_{}_t{tid}_gt{g}_unread_{:?}.png",
                                     info.image_id, stage
@@ -188,12 +193,14 @@ fn main() {
             .collect();
         let mut tracks: BTreeMap<u64, (Option<JerseyNumber>, Vec<JerseyRead>, usize)> =
             BTreeMap::new();
+        let mut track_stages: BTreeMap<u64, BTreeMap<String, usize>> = BTreeMap::new();
         for (rows, ns) in &per_frame {
             read_ns += ns;
             for &(tid, gt, dh, r, stage) in rows {
                 if gt.is_some() {
                     let key = stage.map_or("occluded-or-read".to_string(), |s| format!("{s:?}"));
-                    *stages.entry(key).or_default() += 1;
+                    *stages.entry(key.clone()).or_default() += 1;
+                    *track_stages.entry(tid).or_default().entry(key).or_default() += 1;
                 }
                 reads_n += 1;
                 let e = tracks.entry(tid).or_insert((gt, Vec::new(), 0));
@@ -246,14 +253,18 @@ fn main() {
                     if gt.is_some() {
                         tr_null += 1;
                         det_null_missing += obs;
-                        if !reads.is_empty() {
-                            println!(
-                                "  {name} track {tid}: gt {:?} not voted, {} reads of {obs}: {}",
-                                gt.map(|g| g.value()),
-                                reads.len(),
-                                summary(reads)
-                            );
-                        }
+                        let st = track_stages.get(tid).map_or(String::new(), |m| {
+                            m.iter()
+                                .map(|(k, n)| format!("{k}:{n}"))
+                                .collect::<Vec<_>>()
+                                .join(" ")
+                        });
+                        println!(
+                            "  {name} track {tid}: gt {:?} not voted, {} reads of {obs}: {} [{st}]",
+                            gt.map(|g| g.value()),
+                            reads.len(),
+                            summary(reads)
+                        );
                     }
                 }
             }

@@ -487,6 +487,17 @@ fn has_tall_neighbour(comps: &[Comp], own: &[u32], b: &PixBox, p: &JerseyParams)
         if own.contains(&c.label) || (c.bbox.h() as f64) < p.neighbour_height_ratio * hh {
             return false;
         }
+        // Around a two-digit number, a component whose box encloses the number's on all four
+        // sides is the outline of the shirt (its blurred edge against grass or skin), not a
+        // third digit (around a lone digit it may hold the other digit, merged into it).
+        if own.len() == 2
+            && c.bbox.x0 < b.x0
+            && c.bbox.x1 > b.x1
+            && c.bbox.y0 < b.y0
+            && c.bbox.y1 > b.y1
+        {
+            return false;
+        }
         let ov = (c.bbox.y1.min(b.y1) as i64 - c.bbox.y0.max(b.y0) as i64 + 1) as f64;
         if ov < 0.5 * hh.min(c.bbox.h() as f64) {
             return false;

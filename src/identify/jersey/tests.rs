@@ -230,3 +230,70 @@ fn vote_needs_enough_consistent_reads() {
     // Too little confidence in total.
     assert_eq!(vote_number(&[read(9, 0.2), read(9, 0.2)], 100, &p), None);
 }
+
+/// A 3x3 box blur of `img`, `times` times (motion blur and JPEG soften digit edges).
+fn blur(img: &RgbImage, times: usize) -> RgbImage {
+    let mut cur = img.clone();
+    for _ in 0..times {
+        let mut next = cur.clone();
+        let (w, h) = (cur.width() as i64, cur.height() as i64);
+        for y in 0..h {
+            for x in 0..w {
+                let mut s = [0u32; 3];
+                let mut n = 0;
+                for dy in -1..=1 {
+                    for dx in -1..=1 {
+                        let (xx, yy) = (x + dx, y + dy);
+                        if xx >= 0 && yy >= 0 && xx < w && yy < h {
+                            let q = cur.get_pixel(xx as u32, yy as u32).0;
+                            (0..3).for_each(|k| s[k] += q[k] as u32);
+                            n += 1;
+                        }
+                    }
+                }
+                next.put_pixel(x as u32, y as u32, Rgb(s.map(|v| (v / n) as u8)));
+            }
+        }
+        cur = next;
+    }
+    cur
+}
+
+#[test]
+fn blurred_numbers_are_read_at_small_sizes() {
+    let (p, t) = setup();
+    let kits: [([u8; 3], [u8; 3]); 4] = [
+        ([200, 30, 40], [245, 245, 245]),
+        ([240, 240, 240], [25, 25, 30]),
+        ([30, 40, 120], [245, 245, 245]),
+        ([240, 210, 40], [25, 25, 30]),
+    ];
+    // One blur pass: a dark number's light shirt gets a blurred outline that encloses the
+    // number. Two passes: the strokes of "35" and "66" run into each other at the middle
+    // level of the shirt-number axis and part only at the higher one.
+    let cases = [
+        ("35", 11.0, 0.8, 1),
+        ("12", 12.0, 0.7, 1),
+        ("27", 10.0, 0.8, 1),
+        ("35", 11.0, 0.8, 2),
+        ("66", 12.0, 0.6, 2),
+    ];
+    let mut single = p.clone();
+    single.fg_levels = vec![0.5];
+    let (mut failures, mut single_right) = (Vec::new(), 0);
+    for (k, (shirt, ink)) in kits.iter().enumerate() {
+        for (text, dh, sq, times) in cases {
+            let (img, b) = athlete(text, dh, sq, *shirt, *ink);
+            let img = blur(&img, times);
+            let r = read_number(&img, &b, &t, &p).map(|r| r.number.to_string());
+            if r.as_deref() != Some(text) {
+                failures.push(format!("kit {k} {text} {dh}px x{sq} blur {times}: {r:?}"));
+            }
+            let s = read_number(&img, &b, &t, &single).map(|r| r.number.to_string());
+            single_right += usize::from(s.as_deref() == Some(text));
+        }
+    }
+    assert!(failures.len() <= 1, "{failures:#?}");
+    // The middle level alone reads far fewer of them.
+    assert!(single_right <= 12, "{single_right}");
+}

@@ -109,7 +109,7 @@ impl Default for JerseyParams {
             digit_height_of_box: 0.16,
             min_digit_height_px: 9.0,
             digit_height_range: (0.6, 1.5),
-            torso_top_of_box: 0.1,
+            torso_top_of_box: 0.08,
             torso_bottom_of_box: 0.62,
             torso_side_margin_of_box: -0.1,
             centre_range_of_box: (0.18, 0.52),

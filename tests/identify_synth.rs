@@ -34,9 +34,9 @@ fn clip() -> &'static Clip {
     })
 }
 
-/// Measured on this clip (seed 3): team 99.2% and role 100% of 544 matched detections; 3
+/// Measured on this clip (seed 3): team 99.2% and role 100% of 544 matched detections; 6
 /// tracklets given a number, all right, of 11 numbered; no number on an unnumbered player.
-/// Asserted with margin: team and role >= 95%, no wrong number, at least 2 right tracklets.
+/// Asserted with margin: team and role >= 95%, no wrong number, at least 4 right tracklets.
 #[test]
 fn run_with_oracles_identifies_the_athletes_of_a_rendered_clip() {
     let c = clip();
@@ -67,7 +67,7 @@ fn run_with_oracles_identifies_the_athletes_of_a_rendered_clip() {
     assert!(counts.role_accuracy() >= 0.95, "{counts:?}");
     assert_eq!(counts.numbered_wrong, 0, "{counts:?}");
     assert_eq!(counts.unnumbered_given, 0, "{counts:?}");
-    assert!(counts.tracks_given_right >= 2, "{counts:?}");
+    assert!(counts.tracks_given_right >= 4, "{counts:?}");
     assert_eq!(counts.tracks_given, counts.tracks_given_right, "{counts:?}");
 
     // The command prints the same figures.
@@ -87,7 +87,8 @@ fn run_with_oracles_identifies_the_athletes_of_a_rendered_clip() {
     let given = format!("{}/{}", counts.tracks_given_right, counts.tracks_given);
     assert!(combined.contains(&given), "{combined} vs {given}");
 
-    // Without identification the same run scores much lower under GS-HOTA: the stage matters.
+    // GS-HOTA: with our identification above 40 (measured 74.75 on this clip); taking the roles
+    // from the ground truth cannot make it worse; taking every attribute from it gives 100.
     let full = gs_hota(&c.dir.path().join("gt"), &out);
     let blind_out = c.dir.path().join("blind");
     let r = gsr(&[
@@ -106,6 +107,20 @@ fn run_with_oracles_identifies_the_athletes_of_a_rendered_clip() {
         with_role_oracle >= full - 1.0,
         "the role oracle cannot make it worse: {with_role_oracle} vs {full}"
     );
+    let all_out = c.dir.path().join("all");
+    let r = gsr(&[
+        "run",
+        c.seq.to_str().unwrap(),
+        "--out",
+        all_out.to_str().unwrap(),
+        "--oracle",
+        "calibration,tracking,team,role,jersey",
+        "--quiet",
+    ]);
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let ceiling = gs_hota(&c.dir.path().join("gt"), &all_out);
+    assert!(ceiling > 99.99, "all oracles: {ceiling}");
+    assert!(full < ceiling, "{full} vs {ceiling}");
 }
 
 fn gs_hota(gt: &std::path::Path, pred: &std::path::Path) -> f64 {

@@ -11,7 +11,7 @@ use super::Failure;
 use gsr::dataset::read_frame;
 use gsr::pipeline::oracle::GroundTruth;
 use gsr::render::minimap::{
-    athlete_style, draw_minimap, side_by_side, write_gif, FrameBox, MinimapDot, MinimapParams,
+    athlete_style, draw_minimap, side_by_side, FrameBox, GifWriter, MinimapDot, MinimapParams,
 };
 use gsr::state::Track;
 
@@ -61,7 +61,7 @@ fn compose(
             });
         }
     }
-    if let Some(f) = gt.and_then(|g| g.frames.get(frame as usize - 1)) {
+    if let Some(f) = gt.and_then(|g| g.frames.get((frame as usize).checked_sub(1)?)) {
         for p in &f.persons {
             if let Some(q) = p.pitch {
                 let (colour, _) = athlete_style(p.track_id, &p.attributes);
@@ -78,7 +78,7 @@ fn compose(
     Ok(side_by_side(&img, &boxes, &draw_minimap(&dots, map)))
 }
 
-/// Writes `DIR/<name>.gif` and the PNGs `DIR/<name>_<frame>.png`; returns their paths.
+/// Writes `DIR/<name>.gif` and the PNGs `DIR/<name>_<frame, 6 digits>.png`; returns their paths.
 pub fn render_clip(
     frames: &[PathBuf],
     tracks: &[Track],
@@ -99,13 +99,22 @@ pub fn render_clip(
     };
     let step = o.step.max(1);
     let picks: Vec<usize> = (0..n).step_by(step).collect();
-    let images: Vec<image::RgbImage> = picks
-        .par_iter()
-        .map(|&i| compose(&frames[i], i as u32 + 1, tracks, gt, &map))
-        .collect::<Result<_, _>>()?;
     let gif = dir.join(format!("{name}.gif"));
-    write_gif(&gif, &images, o.fps / step as f64)
-        .map_err(|e| Failure::Internal(anyhow::anyhow!("cannot write {}: {e}", gif.display())))?;
+    let gif_err = |e: std::io::Error| {
+        Failure::Internal(anyhow::anyhow!("cannot write {}: {e}", gif.display()))
+    };
+    let mut writer = GifWriter::create(&gif, o.fps / step as f64).map_err(gif_err)?;
+    // Composed in parallel a chunk at a time, encoded in order: memory stays bounded.
+    for chunk in picks.chunks(2 * rayon::current_num_threads().max(1)) {
+        let images: Vec<image::RgbImage> = chunk
+            .par_iter()
+            .map(|&i| compose(&frames[i], i as u32 + 1, tracks, gt, &map))
+            .collect::<Result<_, _>>()?;
+        for img in &images {
+            writer.add(img).map_err(gif_err)?;
+        }
+    }
+    writer.finish().map_err(gif_err)?;
     let mut written = vec![gif];
     let pngs: Vec<u32> = if o.pngs.is_empty() {
         let mut v = vec![1, (n as u32).div_ceil(2), n as u32];

@@ -131,11 +131,17 @@ fn split_root_sequences(dir: &Path) -> Option<Vec<PathBuf>> {
 fn gather(a: &RunArgs) -> Result<Vec<Clip>, Failure> {
     let mut clips = Vec::new();
     let mut position = 0usize;
+    let mut input_folders = std::collections::BTreeSet::new();
     for input in &a.inputs {
         let folder = input
             .file_name()
             .map(|s| s.to_string_lossy().to_string())
             .unwrap_or_default();
+        if a.overlay.is_some() && a.independent && !input_folders.insert(folder.clone()) {
+            return Err(input_err(anyhow::anyhow!(
+                "two inputs are folders named {folder}: their overlays would mix; run them apart"
+            )));
+        }
         if is_video(input) {
             if a.independent {
                 return Err(input_err(anyhow::anyhow!(
@@ -205,6 +211,12 @@ fn gather(a: &RunArgs) -> Result<Vec<Clip>, Failure> {
     if clips.is_empty() {
         return Err(input_err(anyhow::anyhow!("no clip in the inputs")));
     }
+    if let Some(c) = clips.iter().find(|c| c.number > 999) {
+        return Err(input_err(anyhow::anyhow!(
+            "{}: more than 999 clips in one run (image ids hold a 3-digit sequence number); split the inputs",
+            c.input.display()
+        )));
+    }
     let mut names = std::collections::BTreeSet::new();
     let mut folders = std::collections::BTreeSet::new();
     for c in &clips {
@@ -227,6 +239,11 @@ fn gather(a: &RunArgs) -> Result<Vec<Clip>, Failure> {
 /// Decodes a video into JPEG frames in `dir` with ffmpeg; a clear error when ffmpeg is not
 /// installed or fails.
 fn decode_video(video: &Path, dir: &Path) -> Result<Vec<PathBuf>, Failure> {
+    // Frames of an earlier decode under the same name must not join this clip.
+    if dir.exists() {
+        std::fs::remove_dir_all(dir)
+            .map_err(|e| input_err(anyhow::anyhow!("cannot clear {}: {e}", dir.display())))?;
+    }
     std::fs::create_dir_all(dir)
         .map_err(|e| input_err(anyhow::anyhow!("cannot create {}: {e}", dir.display())))?;
     let out = std::process::Command::new("ffmpeg")
@@ -257,12 +274,37 @@ pub fn summary_path(out: &Path, split: Split, tracker: &str, name: &str) -> Path
         .join(format!("{name}.json"))
 }
 
+/// The settings a clip's predictions depend on: a finished clip is skipped only when they are
+/// the same.
+fn settings_json(a: &RunArgs, oracles: &Oracles) -> serde_json::Value {
+    serde_json::json!({
+        "oracles": oracles.to_string(),
+        "fps": a.fps,
+        "display_aspect": a.display_aspect,
+        "independent": a.independent,
+    })
+}
+
+/// True when the clip's predictions and summary exist, were made with the same settings, and
+/// the asked-for render exists.
+fn finished(a: &RunArgs, split: Split, oracles: &Oracles, name: &str) -> bool {
+    let summary = summary_path(&a.out, split, &a.tracker, name);
+    let same = std::fs::read_to_string(&summary)
+        .ok()
+        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+        .is_some_and(|v| v["settings"] == settings_json(a, oracles));
+    same && prediction_path(&a.out, split, &a.tracker, name).is_file()
+        && a.render
+            .as_ref()
+            .is_none_or(|d| d.join(format!("{name}.gif")).is_file())
+}
+
 fn summary_json(
     clip_input: &Path,
     name: &str,
     r: &ClipRun,
     predictions: usize,
-    oracles: &Oracles,
+    settings: serde_json::Value,
 ) -> serde_json::Value {
     let count = |role: Role| {
         r.tracks
@@ -287,7 +329,7 @@ fn summary_json(
         },
         "tracks_with_number": r.tracks.iter().filter(|t| t.attributes.jersey.is_some()).count(),
         "predictions": predictions,
-        "oracles": oracles.to_string(),
+        "settings": settings,
         "time_s": {
             "calibration": t.calibration_s,
             "detection": t.detection_s,
@@ -336,13 +378,25 @@ pub fn run_args(a: &RunArgs) -> Result<usize, Failure> {
         params.track.offline_enabled = false;
     }
     let clips = gather(a)?;
+    // Frames asked for as PNG must be in every clip of frames (videos are checked once decoded).
+    for c in &clips {
+        if let Source::Frames(f) = &c.source {
+            if let Some(bad) = a
+                .render_frames
+                .iter()
+                .find(|&&k| k == 0 || k as usize > f.len())
+            {
+                return Err(input_err(anyhow::anyhow!(
+                    "--render-frames: frame {bad} is not in {} (1..={})",
+                    c.name,
+                    f.len()
+                )));
+            }
+        }
+    }
     let todo: Vec<&Clip> = clips
         .iter()
-        .filter(|c| {
-            a.force
-                || !(prediction_path(&a.out, split, &a.tracker, &c.name).is_file()
-                    && summary_path(&a.out, split, &a.tracker, &c.name).is_file())
-        })
+        .filter(|c| a.force || !finished(a, split, &oracles, &c.name))
         .collect();
     for c in clips
         .iter()
@@ -361,10 +415,9 @@ pub fn run_args(a: &RunArgs) -> Result<usize, Failure> {
         })
         .sum();
     let bar = frame_bar(a.quiet, total, "gsr run");
-    let done = AtomicU64::new(0);
     let results: Vec<Result<(), Failure>> = todo
         .par_iter()
-        .map(|c| run_one(c, a, split, &params, &bar, &done))
+        .map(|c| run_one(c, a, split, &params, &bar))
         .collect();
     bar.finish_and_clear();
     results.into_iter().collect::<Result<Vec<()>, Failure>>()?;
@@ -377,20 +430,48 @@ fn run_one(
     split: Split,
     params: &RunParams,
     bar: &indicatif::ProgressBar,
-    done: &AtomicU64,
 ) -> Result<(), Failure> {
     let oracles = params.oracles;
     let video_dir = a.out.join(".frames").join(&c.name);
+    // Removes the decoded frames of a video on every way out of this function.
+    struct Cleanup<'a>(Option<&'a Path>);
+    impl Drop for Cleanup<'_> {
+        fn drop(&mut self) {
+            if let Some(d) = self.0 {
+                let _ = std::fs::remove_dir_all(d);
+            }
+        }
+    }
+    let _cleanup = Cleanup(matches!(c.source, Source::Video(_)).then_some(video_dir.as_path()));
     let frames = match &c.source {
         Source::Frames(f) => f.clone(),
         Source::Video(v) => {
+            if oracles.any() {
+                return Err(input_err(anyhow::anyhow!(
+                    "{}: --oracle needs a sequence folder with {LABELS_FILE}, not a video",
+                    v.display()
+                )));
+            }
             let f = decode_video(v, &video_dir)?;
+            if let Some(bad) = a
+                .render_frames
+                .iter()
+                .find(|&&k| k == 0 || k as usize > f.len())
+            {
+                return Err(input_err(anyhow::anyhow!(
+                    "--render-frames: frame {bad} is not in {} (1..={})",
+                    c.name,
+                    f.len()
+                )));
+            }
             bar.inc_length(2 * f.len() as u64);
             f
         }
     };
+    // Ground truth: needed by the oracles, and drawn faint by --render when there is one.
     let labels_file = c.input.join(LABELS_FILE);
-    let gt = if labels_file.is_file() && !a.independent {
+    let wanted = oracles.any() || a.render.is_some();
+    let gt = if wanted && labels_file.is_file() && !a.independent {
         let labels = read_labels(&labels_file).map_err(|e| input_err(e.into()))?;
         Some(GroundTruth::from_labels(&labels, frames.len()))
     } else if oracles.any() {
@@ -409,7 +490,7 @@ fn run_one(
         &|n| {
             let prev = last.fetch_max(n, Ordering::Relaxed);
             if n > prev {
-                bar.set_position(done.fetch_add(n - prev, Ordering::Relaxed) + n - prev);
+                bar.inc(n - prev);
             }
         },
     )
@@ -450,13 +531,16 @@ fn run_one(
         };
         rendered = render_clip(&frames, &result.tracks, gt.as_ref(), dir, &c.name, &opts)?;
     }
-    let summary = summary_json(&c.input, &c.name, &result, records.len(), &oracles);
+    let summary = summary_json(
+        &c.input,
+        &c.name,
+        &result,
+        records.len(),
+        settings_json(a, &oracles),
+    );
     let summary_file = summary_path(&a.out, split, &a.tracker, &c.name);
     let text = serde_json::to_string_pretty(&summary).map_err(|e| Failure::Internal(e.into()))?;
     write_atomic(&summary_file, text.as_bytes()).map_err(|e| input_err(e.into()))?;
-    if matches!(c.source, Source::Video(_)) {
-        let _ = std::fs::remove_dir_all(&video_dir);
-    }
     let count = |r: Role| {
         result
             .tracks

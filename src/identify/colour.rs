@@ -33,7 +33,7 @@ pub struct KitParams {
     /// Pixels are read on a grid with about this many per window side at most; default 40
     /// (large boxes are subsampled).
     pub max_samples_per_side: usize,
-    /// Mean-shift radius around the mode in 8-bit sRGB units; default 38.
+    /// Mean-shift radius around the mode in 8-bit sRGB units; default 24.
     pub mode_radius: f32,
     /// Width of the grass strips beside the box, share of the box width; default 0.5.
     pub grass_strip_share: f64,
@@ -270,17 +270,22 @@ impl KitSampler {
         if members < self.params.min_mode_pixels {
             return None;
         }
-        // Mean in linear light of the members.
+        // Mean in linear light of the members around the final centre.
         let mut sum = [0f32; 3];
+        let mut count = 0usize;
         for p in &used {
             let d2: f32 = (0..3).map(|k| (p[k] as f32 - centre[k]).powi(2)).sum();
             if d2 <= radius2 {
                 for k in 0..3 {
                     sum[k] += self.linear[p[k] as usize];
                 }
+                count += 1;
             }
         }
-        Some((sum.map(|s| s / members as f32), members))
+        if count < self.params.min_mode_pixels {
+            return None;
+        }
+        Some((sum.map(|s| s / count as f32), count))
     }
 
     /// Mean linear luminance of the grass pixels in strips left and right of the lower half of

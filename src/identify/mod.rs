@@ -96,8 +96,14 @@ pub fn kit_descriptor(samples: &[KitSample], reference: Option<f32>) -> Option<K
     })
 }
 
-/// The attributes of every tracklet of one clip (same order as `tracklets`).
-pub fn identify_tracklets(tracklets: &[TrackletEvidence], p: &IdentifyParams) -> Vec<Attributes> {
+/// The attributes of every tracklet of one clip (same order as `tracklets`). `roles`, when
+/// given, fixes the role of each tracklet (a role oracle): teams and numbers are then found for
+/// those roles, so the team and jersey steps are measured without role errors.
+pub fn identify_tracklets(
+    tracklets: &[TrackletEvidence],
+    roles_given: Option<&[Role]>,
+    p: &IdentifyParams,
+) -> Vec<Attributes> {
     let reference = reference_grass_luminance(tracklets);
     let kits: Vec<Option<KitDescriptor>> = tracklets
         .iter()
@@ -128,6 +134,17 @@ pub fn identify_tracklets(tracklets: &[TrackletEvidence], p: &IdentifyParams) ->
                     let d = c.distances[i];
                     team_index[i] = Some(if d[0] <= d[1] { 0 } else { 1 });
                 }
+            }
+        }
+    }
+    if let Some(given) = roles_given {
+        for (i, r) in given.iter().enumerate().take(roles.len()) {
+            roles[i] = *r;
+            if *r == Role::Player && team_index[i].is_none() {
+                team_index[i] = clusters
+                    .as_ref()
+                    .filter(|_| kits[i].is_some())
+                    .map(|c| usize::from(c.distances[i][1] < c.distances[i][0]));
             }
         }
     }
@@ -164,11 +181,12 @@ pub fn identify_tracklets(tracklets: &[TrackletEvidence], p: &IdentifyParams) ->
                     (Some(k), Some(l)) => Some(if k == l { Team::Left } else { Team::Right }),
                     _ => None,
                 },
+                // The side of the goal he stands in (role.rs: x > 0 is the right side).
                 Role::Goalkeeper => places[i].map(|pl| {
-                    if pl.median_x_m < 0.0 {
-                        Team::Left
-                    } else {
+                    if pl.median_x_m > 0.0 {
                         Team::Right
+                    } else {
+                        Team::Left
                     }
                 }),
                 _ => None,

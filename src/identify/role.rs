@@ -174,8 +174,8 @@ pub fn assign_outlier_roles(
     places: &[Option<TrackletPlace>],
     p: &RoleParams,
 ) -> Vec<Option<Role>> {
-    let roles = first_roles(kits, places, p);
     let groups = colour_groups(kits, p);
+    let roles = first_roles(&groups, places, p);
     let mut size: std::collections::BTreeMap<usize, (usize, usize)> = Default::default();
     for (i, r) in roles.iter().enumerate() {
         if *r == Some(Role::Referee) {
@@ -196,12 +196,11 @@ pub fn assign_outlier_roles(
 }
 
 fn first_roles(
-    kits: &[KitDescriptor],
+    groups: &[usize],
     places: &[Option<TrackletPlace>],
     p: &RoleParams,
 ) -> Vec<Option<Role>> {
-    let n = kits.len();
-    let groups = colour_groups(kits, p);
+    let n = groups.len();
     let referee_group: Vec<bool> = {
         let mut g = vec![false; n];
         for i in 0..n {

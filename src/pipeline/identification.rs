@@ -41,15 +41,9 @@ impl Observer {
     pub fn observe(&self, img: &RgbImage, boxes: &[ImageBox]) -> Vec<DetectionEvidence> {
         boxes
             .iter()
-            .enumerate()
-            .map(|(i, b)| {
-                let others: Vec<ImageBox> = boxes
-                    .iter()
-                    .enumerate()
-                    .filter(|(j, _)| *j != i)
-                    .map(|(_, o)| *o)
-                    .collect();
-                let hidden = torso_occluded(b, &others, &self.params.jersey);
+            .map(|b| {
+                // `torso_occluded` skips the box itself among all the frame's boxes.
+                let hidden = torso_occluded(b, boxes, &self.params.jersey);
                 DetectionEvidence {
                     kit: self.sampler.as_ref().and_then(|s| s.sample(img, b)),
                     read: (!hidden)
@@ -73,11 +67,12 @@ pub struct SourcedTrack {
     pub sources: Vec<Option<usize>>,
 }
 
-/// Gathers each track's evidence (`evidence[frame - 1][detection]`) and sets its attributes.
-/// Returns the attributes given, in track order.
+/// Gathers each track's evidence (`evidence[frame - 1][detection]`) and sets its attributes
+/// (`roles`, when given, fixes each track's role). Returns the attributes given, in track order.
 pub fn identify_tracks(
     tracks: &mut [SourcedTrack],
     evidence: &[Vec<DetectionEvidence>],
+    roles: Option<&[crate::state::Role]>,
     params: &IdentifyParams,
 ) -> Vec<Attributes> {
     let gathered: Vec<TrackletEvidence> = tracks
@@ -110,7 +105,7 @@ pub fn identify_tracks(
             e
         })
         .collect();
-    let attrs = identify_tracklets(&gathered, params);
+    let attrs = identify_tracklets(&gathered, roles, params);
     for (t, a) in tracks.iter_mut().zip(&attrs) {
         t.track.attributes = *a;
     }

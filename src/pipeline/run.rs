@@ -10,7 +10,7 @@ use rayon::prelude::*;
 use super::calibration::{calibrate_clip_files, fit_clip_grass, FrameOptions};
 use super::detection::{detect_files_with, track_frames_sourced, DetectedFrame};
 use super::identification::{identify_tracks, DetectionEvidence, Observer, SourcedTrack};
-use super::oracle::{apply_attribute_oracles, GroundTruth, Oracles};
+use super::oracle::{apply_attribute_oracles, track_attributes, GroundTruth, Oracles};
 use crate::calib::CalibParams;
 use crate::dataset::{read_frame, DatasetError};
 use crate::detect::{AthleteDetection, DetectParams};
@@ -74,11 +74,11 @@ pub struct ClipRun {
     pub times: StageTimes,
 }
 
-/// The ground-truth boxes of each frame as detections (score 1), placed on the pitch by the
-/// annotation when calibration is an oracle, else through the frame's camera.
 /// Per frame: the annotated track id and pitch box of each ground-truth detection.
 type GtIds = Vec<Vec<(u64, Option<PitchBox>)>>;
 
+/// The ground-truth boxes of each frame as detections (score 1), placed on the pitch by the
+/// annotation when calibration is an oracle, else through the frame's camera.
 fn gt_detections(
     gt: &GroundTruth,
     cameras: &[Option<Camera>],
@@ -134,6 +134,17 @@ pub fn run_clip(
     progress: &(dyn Fn(u64) + Sync),
 ) -> Result<ClipRun, RunError> {
     let o = p.oracles;
+    if let Some(g) = gt.filter(|g| g.frames.len() != frames.len()) {
+        return Err(RunError::Dataset(DatasetError::Invalid {
+            file: frames.first().cloned().unwrap_or_default(),
+            path: "frames".into(),
+            reason: format!(
+                "{} frames but ground truth for {}: the labels are of another clip",
+                frames.len(),
+                g.frames.len()
+            ),
+        }));
+    }
     let gt = match gt {
         Some(g) => Some(g),
         None if o.any() => {
@@ -221,7 +232,18 @@ pub fn run_clip(
     // 4. Identification.
     let evidence: Vec<Vec<DetectionEvidence>> =
         detected.iter().map(|d| d.evidence.clone()).collect();
-    identify_tracks(&mut tracks, &evidence, &p.identify);
+    // Under the role oracle the team and jersey steps work with the true roles.
+    let given_roles: Option<Vec<Role>> = gt.filter(|_| o.role).map(|g| {
+        tracks
+            .iter()
+            .map(|t| {
+                track_attributes(&t.track, g, o.tracking)
+                    .map(|a| a.role)
+                    .unwrap_or(Role::Player)
+            })
+            .collect()
+    });
+    identify_tracks(&mut tracks, &evidence, given_roles.as_deref(), &p.identify);
     let mut tracks: Vec<Track> = tracks.into_iter().map(|t| t.track).collect();
     if let Some(g) = gt {
         apply_attribute_oracles(&mut tracks, g, &o);

@@ -11,7 +11,8 @@ use crate::pitch::{PitchClass, HALF_LENGTH_M, HALF_WIDTH_M};
 use crate::state::{Attributes, Role, Team};
 
 /// Colour and label of an athlete in overlays and on the minimap: left team blue, right team
-/// red (goalkeepers lighter), referees yellow, other grey, players without a team white; the
+/// red (goalkeepers lighter), referees yellow, other grey, players and goalkeepers without a
+/// team white / light grey; the
 /// label is the track id, role/side and jersey number.
 pub fn athlete_style(track_id: u64, a: &Attributes) -> (Rgb<u8>, String) {
     let side = match a.team {
@@ -24,7 +25,8 @@ pub fn athlete_style(track_id: u64, a: &Attributes) -> (Rgb<u8>, String) {
         (Role::Player, Some(Team::Right)) => (Rgb([255, 50, 50]), ""),
         (Role::Player, None) => (Rgb([255, 255, 255]), ""),
         (Role::Goalkeeper, Some(Team::Left)) => (Rgb([140, 220, 255]), "GK"),
-        (Role::Goalkeeper, _) => (Rgb([255, 160, 200]), "GK"),
+        (Role::Goalkeeper, Some(Team::Right)) => (Rgb([255, 160, 200]), "GK"),
+        (Role::Goalkeeper, None) => (Rgb([220, 220, 220]), "GK"),
         (Role::Referee, _) => (Rgb([255, 230, 0]), "REF"),
         _ => (Rgb([150, 150, 150]), "OTH"),
     };
@@ -210,37 +212,95 @@ pub fn side_by_side(frame: &RgbImage, boxes: &[FrameBox], map: &RgbImage) -> Rgb
     out
 }
 
-/// Writes `frames` as an animated GIF at `fps` (looping), atomically (temporary file, then
-/// rename). All frames must have the first one's size.
-pub fn write_gif(path: &Path, frames: &[RgbImage], fps: f64) -> std::io::Result<()> {
-    use image::codecs::gif::{GifEncoder, Repeat};
-    use image::{Delay, Frame};
-    let bad = |e: image::ImageError| std::io::Error::other(e.to_string());
-    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir)?;
-    }
-    let tmp = path.with_extension("gif.tmp.partial");
-    {
+/// An animated GIF written frame by frame (so a long clip is never held in memory whole) to a
+/// temporary file renamed into place by [`GifWriter::finish`]; dropped unfinished (an error on
+/// the way), it removes the temporary file.
+pub struct GifWriter {
+    path: std::path::PathBuf,
+    tmp: std::path::PathBuf,
+    encoder: Option<image::codecs::gif::GifEncoder<std::io::BufWriter<std::fs::File>>>,
+    delay_ms: u32,
+    size: Option<(u32, u32)>,
+    frames: usize,
+}
+
+impl GifWriter {
+    /// A looping GIF at `fps` frames per second.
+    pub fn create(path: &Path, fps: f64) -> std::io::Result<GifWriter> {
+        use image::codecs::gif::{GifEncoder, Repeat};
+        if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+            std::fs::create_dir_all(dir)?;
+        }
+        let tmp = path.with_extension("gif.tmp.partial");
         let file = std::io::BufWriter::new(std::fs::File::create(&tmp)?);
-        let mut enc = GifEncoder::new_with_speed(file, 30);
-        enc.set_repeat(Repeat::Infinite).map_err(bad)?;
-        let delay_ms = (1000.0 / fps.max(0.1)).round() as u32;
-        let size = frames.first().map(|f| f.dimensions());
-        for f in frames {
-            if Some(f.dimensions()) != size {
-                return Err(std::io::Error::other("GIF frames of different sizes"));
-            }
-            let rgba = image::DynamicImage::ImageRgb8(f.clone()).to_rgba8();
-            enc.encode_frame(Frame::from_parts(
-                rgba,
-                0,
-                0,
-                Delay::from_numer_denom_ms(delay_ms, 1),
-            ))
-            .map_err(bad)?;
+        let mut encoder = GifEncoder::new_with_speed(file, 30);
+        let mut w = GifWriter {
+            path: path.to_path_buf(),
+            tmp,
+            encoder: None,
+            delay_ms: (1000.0 / fps.max(0.1)).round() as u32,
+            size: None,
+            frames: 0,
+        };
+        encoder
+            .set_repeat(Repeat::Infinite)
+            .map_err(|e| std::io::Error::other(e.to_string()))?;
+        w.encoder = Some(encoder);
+        Ok(w)
+    }
+
+    /// Appends a frame; every frame must have the first one's size.
+    pub fn add(&mut self, frame: &RgbImage) -> std::io::Result<()> {
+        use image::{Delay, Frame};
+        let dims = frame.dimensions();
+        if *self.size.get_or_insert(dims) != dims {
+            return Err(std::io::Error::other(format!(
+                "frame {} is {}x{}, the first was {}x{}",
+                self.frames + 1,
+                dims.0,
+                dims.1,
+                self.size.map_or(0, |s| s.0),
+                self.size.map_or(0, |s| s.1)
+            )));
+        }
+        let rgba = image::DynamicImage::ImageRgb8(frame.clone()).to_rgba8();
+        let enc = self
+            .encoder
+            .as_mut()
+            .ok_or_else(|| std::io::Error::other("GIF already finished"))?;
+        enc.encode_frame(Frame::from_parts(
+            rgba,
+            0,
+            0,
+            Delay::from_numer_denom_ms(self.delay_ms, 1),
+        ))
+        .map_err(|e| std::io::Error::other(e.to_string()))?;
+        self.frames += 1;
+        Ok(())
+    }
+
+    /// Flushes the file and renames it into place.
+    pub fn finish(mut self) -> std::io::Result<()> {
+        drop(self.encoder.take());
+        std::fs::rename(&self.tmp, &self.path)
+    }
+}
+
+impl Drop for GifWriter {
+    fn drop(&mut self) {
+        if self.encoder.take().is_some() {
+            let _ = std::fs::remove_file(&self.tmp);
         }
     }
-    std::fs::rename(&tmp, path)
+}
+
+/// Writes `frames` as an animated GIF at `fps` (looping), atomically.
+pub fn write_gif(path: &Path, frames: &[RgbImage], fps: f64) -> std::io::Result<()> {
+    let mut w = GifWriter::create(path, fps)?;
+    for f in frames {
+        w.add(f)?;
+    }
+    w.finish()
 }
 
 #[cfg(test)]
@@ -304,6 +364,10 @@ mod tests {
         assert_eq!(&bytes[..3], b"GIF");
         assert!(!dir.path().join("a/b.gif.tmp.partial").exists());
         let bad = vec![RgbImage::new(8, 6), RgbImage::new(4, 4)];
-        assert!(write_gif(&dir.path().join("c.gif"), &bad, 25.0).is_err());
+        let e = write_gif(&dir.path().join("c.gif"), &bad, 25.0).unwrap_err();
+        assert!(e.to_string().contains("frame 2 is 4x4"), "{e}");
+        // The failed one leaves neither the GIF nor its temporary file.
+        assert!(!dir.path().join("c.gif").exists());
+        assert!(!dir.path().join("c.gif.tmp.partial").exists());
     }
 }

@@ -399,6 +399,21 @@ pub fn synth_clip(
     let seq_name = format!("SNGS-{:03}", p.sequence);
     let seq_dir = root.join(p.split.as_str()).join(&seq_name);
     let img_dir = seq_dir.join("img1");
+    // Frames of an earlier, longer render into the same folder would join this clip.
+    if let Ok(entries) = std::fs::read_dir(&img_dir) {
+        for e in entries.flatten() {
+            let path = e.path();
+            let stale = path.extension().is_some_and(|x| x == "jpg")
+                && path
+                    .file_stem()
+                    .and_then(|s| s.to_str())
+                    .and_then(|s| s.parse::<u64>().ok())
+                    .is_some_and(|n| n == 0 || n > p.frames as u64);
+            if stale {
+                std::fs::remove_file(&path).map_err(|e| DatasetError::io(&path, e))?;
+            }
+        }
+    }
     let done = std::sync::atomic::AtomicU64::new(0);
     let outs: Vec<FrameOut> = (0..p.frames as usize)
         .into_par_iter()

@@ -64,7 +64,7 @@ fn main() {
                 "min_ring_shirt_share" => params.min_ring_shirt_share = v,
                 "min_flank_shirt_share" => params.min_flank_shirt_share = v,
                 "flank_width_ratio" => params.flank_width_ratio = v,
-                "min_contrast" => params.min_contrast = v as f32,
+                "min_contrast_rgb" => params.min_contrast_rgb = v as f32,
                 "perp_tolerance" => params.perp_tolerance = v as f32,
                 "rival_ratio" => params.rival_ratio = v,
                 "min_shirt_share" => params.min_shirt_share = v,

@@ -34,7 +34,7 @@ pub struct KitParams {
     /// (large boxes are subsampled).
     pub max_samples_per_side: usize,
     /// Mean-shift radius around the mode in 8-bit sRGB units; default 24.
-    pub mode_radius: f32,
+    pub mode_radius_srgb: f32,
     /// Width of the grass strips beside the box, share of the box width; default 0.5.
     pub grass_strip_share: f64,
     /// Fewer grass pixels than this beside the box: no shadow reference; default 8.
@@ -51,7 +51,7 @@ impl Default for KitParams {
             min_height_px: 14.0,
             min_mode_pixels: 12,
             max_samples_per_side: 40,
-            mode_radius: 24.0,
+            mode_radius_srgb: 24.0,
             grass_strip_share: 0.5,
             min_grass_pixels: 8,
         }
@@ -248,7 +248,7 @@ impl KitSampler {
         }
         let centre_of = |k: usize| ((k as f32 + 0.5) * 256.0 / LEVELS as f32).min(255.0);
         let mut centre = [centre_of(best.1), centre_of(best.2), centre_of(best.3)];
-        let radius2 = self.params.mode_radius * self.params.mode_radius;
+        let radius2 = self.params.mode_radius_srgb * self.params.mode_radius_srgb;
         let mut members = 0;
         for _ in 0..3 {
             let mut sum = [0f32; 3];

@@ -15,7 +15,7 @@ use crate::state::Role;
 #[derive(Debug, Clone, PartialEq)]
 pub struct RoleParams {
     /// Outlier kits closer than this are one colour group, delta E; default 14.
-    pub group_distance: f32,
+    pub group_distance_delta_e: f32,
     /// Weight of the shorts in the grouping distance; default 0.5.
     pub shorts_weight: f32,
     /// The penalty areas grown by this margin count as "in the box", metres; default 2.
@@ -42,7 +42,7 @@ pub struct RoleParams {
 impl Default for RoleParams {
     fn default() -> Self {
         RoleParams {
-            group_distance: 14.0,
+            group_distance_delta_e: 14.0,
             shorts_weight: 0.5,
             box_margin_m: 2.0,
             goalkeeper_box_share: 0.6,
@@ -155,7 +155,7 @@ fn colour_groups(kits: &[KitDescriptor], p: &RoleParams) -> Vec<usize> {
     }
     for i in 0..n {
         for j in i + 1..n {
-            if kit_distance(&kits[i], &kits[j], p.shorts_weight) < p.group_distance {
+            if kit_distance(&kits[i], &kits[j], p.shorts_weight) < p.group_distance_delta_e {
                 let (a, b) = (root(&mut group, i), root(&mut group, j));
                 group[a.max(b)] = a.min(b);
             }

@@ -19,11 +19,11 @@ pub struct TeamParams {
     pub shorts_weight: f32,
     /// Distances are capped at this radius in the start search and only points inside it move
     /// the centres, delta E; default 14.
-    pub trim_radius: f32,
+    pub trim_radius_delta_e: f32,
     /// A tracklet at least this far from both team centres is an outlier kit, delta E (the
     /// larger of this and `outlier_spread_factor` times the team's median spread); default 8.
-    pub outlier_distance: f32,
-    /// See `outlier_distance`; default 3.5.
+    pub outlier_distance_delta_e: f32,
+    /// See `outlier_distance_delta_e`; default 3.5.
     pub outlier_spread_factor: f32,
     /// Tracklets with fewer kit samples are never outliers (their colour is too uncertain):
     /// they join the nearer team; default 5 (capped at the longest tracklet's count, so that
@@ -37,8 +37,8 @@ impl Default for TeamParams {
     fn default() -> Self {
         TeamParams {
             shorts_weight: 0.5,
-            trim_radius: 14.0,
-            outlier_distance: 8.0,
+            trim_radius_delta_e: 14.0,
+            outlier_distance_delta_e: 8.0,
             outlier_spread_factor: 3.5,
             min_samples_for_outlier: 5,
             refine_steps: 10,
@@ -137,7 +137,7 @@ pub fn cluster_teams(
     let kit = |i: usize| kits[i].as_ref().expect("filtered");
     let w = |i: usize| weights.get(i).copied().unwrap_or(1.0).max(0.0);
     let dist = |a: &KitDescriptor, b: &KitDescriptor| kit_distance(a, b, p.shorts_weight);
-    let cap2 = p.trim_radius * p.trim_radius;
+    let cap2 = p.trim_radius_delta_e * p.trim_radius_delta_e;
     // Exhaustive start: the pair of tracklets that best explains the others.
     let mut best: Option<(f64, usize, usize)> = None;
     for (a_pos, &a) in idx.iter().enumerate() {
@@ -164,7 +164,7 @@ pub fn cluster_teams(
         for &k in &idx {
             let d = [dist(kit(k), &centres[0]), dist(kit(k), &centres[1])];
             let t = if d[0] <= d[1] { 0 } else { 1 };
-            if d[t] <= p.trim_radius {
+            if d[t] <= p.trim_radius_delta_e {
                 members[t].push((kit(k), w(k)));
             }
         }
@@ -192,7 +192,7 @@ pub fn cluster_teams(
                 idx.iter()
                     .filter(|&&k| {
                         let d = distances[k];
-                        (if d[0] <= d[1] { 0 } else { 1 }) == t && d[t] <= p.trim_radius
+                        (if d[0] <= d[1] { 0 } else { 1 }) == t && d[t] <= p.trim_radius_delta_e
                     })
                     .map(|&k| (distances[k][t], w(k)))
                     .collect(),
@@ -211,7 +211,9 @@ pub fn cluster_teams(
             let k = k.as_ref()?;
             let d = distances[i];
             let t = if d[0] <= d[1] { 0 } else { 1 };
-            let limit = p.outlier_distance.max(p.outlier_spread_factor * spread[t]);
+            let limit = p
+                .outlier_distance_delta_e
+                .max(p.outlier_spread_factor * spread[t]);
             (d[t] < limit || k.samples < min_samples).then_some(t)
         })
         .collect();

@@ -28,78 +28,114 @@ use crate::state::JerseyNumber;
 pub struct JerseyParams {
     /// Back-number digit height as a share of the box height (a back number is about 0.16 of
     /// the athlete's height).
+    /// Default: `0.16`.
     pub digit_height_of_box: f64,
     /// Boxes whose expected digit height is below this are not read (pixels).
+    /// Default: `9.0`.
     pub min_digit_height_px: f64,
     /// Accepted component heights, as multiples of the expected digit height.
+    /// Default: `(0.6, 1.5)`.
     pub digit_height_range: (f64, f64),
     /// Top and bottom of the torso window, shares of the box height from its top.
+    /// Default: `0.08`.
     pub torso_top_of_box: f64,
+    /// Default: `0.62`.
     pub torso_bottom_of_box: f64,
     /// Margin left out on each side of the box, share of the box width; negative widens the
     /// window beyond the box (a number reaching the box edge is then not cut by the window's
     /// border). The shirt colour is always taken from the middle half of the box.
+    /// Default: `-0.1`.
     pub torso_side_margin_of_box: f64,
     /// Accepted vertical range of a digit's centre, shares of the box height from its top.
+    /// Default: `(0.18, 0.52)`.
     pub centre_range_of_box: (f64, f64),
     /// Radius of the shirt colour cluster (RGB distance, 0-255 scale).
-    pub shirt_radius: f32,
+    /// Default: `40.0`.
+    pub shirt_radius_rgb: f32,
     /// Least share of the window centre that must be shirt-coloured.
+    /// Default: `0.25`.
     pub min_shirt_share: f64,
     /// Least RGB distance from the shirt colour for a number pixel.
-    pub min_contrast: f32,
+    /// Default: `60.0`.
+    pub min_contrast_rgb: f32,
     /// Least number of non-shirt pixels in the window centre to look for a number.
+    /// Default: `6`.
     pub min_number_px: usize,
     /// Pixels farther than this share of the shirt-number colour distance (and than
-    /// `min_perp_tolerance`, RGB) from the shirt-number colour axis are neither.
+    /// `min_perp_tolerance_rgb`, RGB) from the shirt-number colour axis are neither.
+    /// Default: `0.45`.
     pub perp_tolerance: f32,
-    pub min_perp_tolerance: f32,
+    /// Default: `30.0`.
+    pub min_perp_tolerance_rgb: f32,
     /// Foreground levels on the shirt-number axis (0 shirt, 1 number): the window is segmented
     /// at each in turn and the hypotheses of all levels compete (a higher level parts digits
     /// that blur joins to each other or to the shorts, a lower one keeps faint strokes).
+    /// Default: `vec![0.5, 0.85]`.
     pub fg_levels: Vec<f64>,
     /// Accepted ink-box fill of a digit component (pixels over box area).
+    /// Default: `(0.15, 0.92)`.
     pub fill_range: (f64, f64),
     /// Widest single digit (ink width over height).
+    /// Default: `1.0`.
     pub max_digit_aspect: f64,
     /// Components at least this wide (width over height) are also read as two touching digits.
+    /// Default: `0.65`.
     pub min_merged_aspect: f64,
     /// Largest gap between the two digits of a number, in digit heights.
+    /// Default: `0.5`.
     pub pair_gap_ratio: f64,
     /// Least height ratio between the two digits of a number.
+    /// Default: `0.75`.
     pub pair_height_ratio: f64,
     /// Ring around the number that must be mostly shirt: width in digit heights, least share.
+    /// Default: `0.2`.
     pub ring_width_ratio: f64,
+    /// Default: `0.6`.
     pub min_ring_shirt_share: f64,
     /// A component at least this tall (in digit heights), overlapping the number's rows and
     /// closer than `neighbour_gap_ratio` digit heights, makes the read ambiguous.
+    /// Default: `0.5`.
     pub neighbour_height_ratio: f64,
+    /// Default: `0.5`.
     pub neighbour_gap_ratio: f64,
     /// A lone digit needs plain shirt on both sides: flank width in digit heights, least share
     /// of shirt pixels in each flank.
+    /// Default: `0.35`.
     pub flank_width_ratio: f64,
+    /// Default: `0.85`.
     pub min_flank_shirt_share: f64,
     /// Accepted implied squeeze (candidate aspect over template aspect).
+    /// Default: `(0.4, 1.3)`.
     pub squeeze_range: (f64, f64),
     /// Digit heights (pixels) the templates are rendered at.
+    /// Default: `vec![9.0, 12.0, 16.0, 24.0]`.
     pub template_heights_px: Vec<f64>,
     /// Least normalised cross-correlation of a digit with its best template.
+    /// Default: `0.62`.
     pub min_ncc: f64,
     /// Least margin of the best digit over the runner-up, and the margin of full confidence.
+    /// Default: `0.04`.
     pub min_margin: f64,
+    /// Default: `0.2`.
     pub full_margin: f64,
     /// A read is dropped when another hypothesis with a different number reaches this share of
     /// its confidence.
+    /// Default: `0.8`.
     pub rival_ratio: f64,
     /// Largest share of the torso window another box in front may cover ([`torso_occluded`]).
+    /// Default: `0.05`.
     pub max_occluded_share: f64,
     /// Vote: least number of reads, least summed confidence of the winner, least summed
     /// confidence per observation of the tracklet.
+    /// Default: `2`.
     pub min_vote_reads: usize,
+    /// Default: `1.0`.
     pub min_vote_total: f64,
+    /// Default: `0.0`.
     pub min_vote_per_observation: f64,
     /// Vote: the winner's summed confidence must be at least this multiple of all other
     /// numbers' together.
+    /// Default: `3.0`.
     pub vote_dominance: f64,
 }
 
@@ -113,12 +149,12 @@ impl Default for JerseyParams {
             torso_bottom_of_box: 0.62,
             torso_side_margin_of_box: -0.1,
             centre_range_of_box: (0.18, 0.52),
-            shirt_radius: 40.0,
+            shirt_radius_rgb: 40.0,
             min_shirt_share: 0.25,
-            min_contrast: 60.0,
+            min_contrast_rgb: 60.0,
             min_number_px: 6,
             perp_tolerance: 0.45,
-            min_perp_tolerance: 30.0,
+            min_perp_tolerance_rgb: 30.0,
             fg_levels: vec![0.5, 0.85],
             fill_range: (0.15, 0.92),
             max_digit_aspect: 1.0,

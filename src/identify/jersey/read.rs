@@ -2,7 +2,7 @@
 //!
 //! The torso window of the box is compared with the shirt colour (the mode of its central
 //! part): the colour distance from the shirt is a contrast map that holds the number whatever
-//! its polarity or hue. An Otsu threshold (never below `min_contrast`) splits it into shirt and
+//! its polarity or hue. An Otsu threshold (never below `min_contrast_rgb`) splits it into shirt and
 //! foreground, 8-connected components of the foreground of plausible digit height and place are
 //! grouped into one-digit and two-digit hypotheses (two components side by side, or one wide
 //! component split at its thinnest column when two digits touch), and each digit is classified
@@ -200,13 +200,13 @@ fn torso(img: &RgbImage, b: &ImageBox, digit_px: f64, p: &JerseyParams) -> Resul
         .flat_map(|y| (cx.0..cx.1).map(move |x| (x, y)))
         .map(|(x, y)| px[y * w + x])
         .collect();
-    let (shirt, share) = dominant_colour(&central, p.shirt_radius).ok_or(Stage::NoShirt)?;
+    let (shirt, share) = dominant_colour(&central, p.shirt_radius_rgb).ok_or(Stage::NoShirt)?;
     if share < p.min_shirt_share {
         return Err(Stage::NoShirt);
     }
     // Number colour: the dominant colour of the central pixels that are not shirt.
     let d_shirt: Vec<f32> = px.iter().map(|q| dist(*q, shirt)).collect();
-    let threshold = otsu(&d_shirt).max(p.min_contrast);
+    let threshold = otsu(&d_shirt).max(p.min_contrast_rgb);
     let strong: Vec<[f32; 3]> = central
         .iter()
         .filter(|q| dist(**q, shirt) >= threshold)
@@ -215,17 +215,17 @@ fn torso(img: &RgbImage, b: &ImageBox, digit_px: f64, p: &JerseyParams) -> Resul
     if strong.len() < p.min_number_px {
         return Err(Stage::FewStrong);
     }
-    let (number, _) = dominant_colour(&strong, p.shirt_radius).ok_or(Stage::FewStrong)?;
+    let (number, _) = dominant_colour(&strong, p.shirt_radius_rgb).ok_or(Stage::FewStrong)?;
     let axis = [
         number[0] - shirt[0],
         number[1] - shirt[1],
         number[2] - shirt[2],
     ];
     let len2 = axis.iter().map(|v| v * v).sum::<f32>();
-    if len2.sqrt() < p.min_contrast {
+    if len2.sqrt() < p.min_contrast_rgb {
         return Err(Stage::LowContrast);
     }
-    let perp_max = (p.perp_tolerance * len2.sqrt()).max(p.min_perp_tolerance);
+    let perp_max = (p.perp_tolerance * len2.sqrt()).max(p.min_perp_tolerance_rgb);
     // Each pixel on the shirt -> number axis: its position t (0 shirt, 1 number) and its
     // distance from the axis; pixels far from it (grass, skin, shorts) are outside.
     let mut contrast = Raster::new(w, h);

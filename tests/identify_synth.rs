@@ -41,15 +41,7 @@ fn clip() -> &'static Clip {
 fn run_with_oracles_identifies_the_athletes_of_a_rendered_clip() {
     let c = clip();
     let out = c.dir.path().join("pred");
-    let r = gsr(&[
-        "run",
-        c.seq.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--oracle",
-        "calibration,tracking",
-        "--quiet",
-    ]);
+    let r = run_with_oracle(&c.seq, &out, "calibration,tracking");
     assert_eq!(r.code, 0, "{}", r.stderr);
     assert!(
         r.stdout.contains("oracles: calibration,tracking"),
@@ -91,15 +83,7 @@ fn run_with_oracles_identifies_the_athletes_of_a_rendered_clip() {
     // from the ground truth cannot make it worse; taking every attribute from it gives 100.
     let full = gs_hota(&c.dir.path().join("gt"), &out);
     let blind_out = c.dir.path().join("blind");
-    let r = gsr(&[
-        "run",
-        c.seq.to_str().unwrap(),
-        "--out",
-        blind_out.to_str().unwrap(),
-        "--oracle",
-        "calibration,tracking,role",
-        "--quiet",
-    ]);
+    let r = run_with_oracle(&c.seq, &blind_out, "calibration,tracking,role");
     assert_eq!(r.code, 0, "{}", r.stderr);
     let with_role_oracle = gs_hota(&c.dir.path().join("gt"), &blind_out);
     assert!(full > 40.0, "GS-HOTA {full}");
@@ -108,19 +92,24 @@ fn run_with_oracles_identifies_the_athletes_of_a_rendered_clip() {
         "the role oracle cannot make it worse: {with_role_oracle} vs {full}"
     );
     let all_out = c.dir.path().join("all");
-    let r = gsr(&[
-        "run",
-        c.seq.to_str().unwrap(),
-        "--out",
-        all_out.to_str().unwrap(),
-        "--oracle",
-        "calibration,tracking,team,role,jersey",
-        "--quiet",
-    ]);
+    let r = run_with_oracle(&c.seq, &all_out, "calibration,tracking,team,role,jersey");
     assert_eq!(r.code, 0, "{}", r.stderr);
     let ceiling = gs_hota(&c.dir.path().join("gt"), &all_out);
     assert!(ceiling > 99.99, "all oracles: {ceiling}");
     assert!(full < ceiling, "{full} vs {ceiling}");
+}
+
+/// `gsr run INPUT --out OUT --oracle ORACLE --quiet`.
+fn run_with_oracle(input: &std::path::Path, out: &std::path::Path, oracle: &str) -> common::Run {
+    gsr(&[
+        "run",
+        input.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--oracle",
+        oracle,
+        "--quiet",
+    ])
 }
 
 fn gs_hota(gt: &std::path::Path, pred: &std::path::Path) -> f64 {
@@ -147,26 +136,10 @@ fn bad_oracle_lists_and_missing_ground_truth_are_clear_errors() {
     let dir = tempfile::tempdir().unwrap();
     let frames = common::grey_frame_folder(dir.path());
     let out = dir.path().join("out");
-    let r = gsr(&[
-        "run",
-        frames.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--oracle",
-        "calibration,teams",
-        "--quiet",
-    ]);
+    let r = run_with_oracle(&frames, &out, "calibration,teams");
     assert_eq!(r.code, 2, "{}", r.stderr);
     assert!(r.stderr.contains("\"teams\""), "{}", r.stderr);
-    let r = gsr(&[
-        "run",
-        frames.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--oracle",
-        "jersey",
-        "--quiet",
-    ]);
+    let r = run_with_oracle(&frames, &out, "jersey");
     assert_eq!(r.code, 2, "{}", r.stderr);
     assert!(r.stderr.contains(LABELS_FILE), "{}", r.stderr);
     // Without oracles a frame without a pitch gives an empty prediction file, not an error.

@@ -74,21 +74,13 @@ pub fn run(a: AblationArgs) -> Result<(), Failure> {
     for (row, classical, oracle) in ROWS {
         let pred = a.out.join(row);
         let args = RunArgs {
-            inputs: vec![split_dir.clone()],
-            out: pred.clone(),
             split: a.split.clone(),
-            tracker: "gsr".into(),
             fps: a.fps,
-            display_aspect: None,
             oracle: oracle.into(),
-            independent: false,
             force: a.force,
-            overlay: None,
-            render: None,
-            render_frames: Vec::new(),
-            render_step: 1,
             quiet: true,
             silent: true,
+            ..RunArgs::with_defaults(std::slice::from_ref(&split_dir), &pred)
         };
         if !a.quiet {
             eprintln!("ablation: {row} (classical: {classical})");

@@ -68,21 +68,10 @@ pub fn run(a: DemoArgs) -> Result<(), Failure> {
     let pred = a.out.join("pred");
     let render = a.out.join("render");
     let run = RunArgs {
-        inputs: vec![seq.clone()],
-        out: pred.clone(),
-        split: "valid".into(),
-        tracker: "gsr".into(),
-        fps: 25.0,
-        display_aspect: None,
-        oracle: "none".into(),
-        independent: false,
         force: true,
-        overlay: None,
         render: Some(render.clone()),
-        render_frames: Vec::new(),
-        render_step: 2,
         quiet: a.quiet,
-        silent: false,
+        ..RunArgs::with_defaults(std::slice::from_ref(&seq), &pred)
     };
     run_args(&run)?;
     println!(

@@ -17,23 +17,30 @@ pub enum SpaceArg {
     Image,
 }
 
+/// Which ground truth and predictions a scoring command reads (`gsr eval`, `gsr eval-id`).
 #[derive(Args, Debug)]
-pub struct EvalArgs {
+pub struct EvalInputs {
     /// Ground-truth root holding <split>/SNGS-XXX/Labels-GameState.json.
     #[arg(long)]
-    gt: PathBuf,
+    pub gt: PathBuf,
     /// Prediction root holding SoccerNetGS-<split>/<tracker>/SNGS-XXX.json.
     #[arg(long)]
-    pred: PathBuf,
+    pub pred: PathBuf,
     /// Split: train, valid, test or challenge.
     #[arg(long, default_value = "valid")]
-    split: String,
+    pub split: String,
     /// Tracker folder name (default: the only one there).
     #[arg(long)]
-    tracker: Option<String>,
+    pub tracker: Option<String>,
     /// Comma-separated sequence names (default: every sequence of the split).
     #[arg(long, value_delimiter = ',')]
-    seqs: Option<Vec<String>>,
+    pub seqs: Option<Vec<String>>,
+}
+
+#[derive(Args, Debug)]
+pub struct EvalArgs {
+    #[command(flatten)]
+    inputs: EvalInputs,
     /// Distance tolerance in metres: the similarity is 0.05 at this distance.
     #[arg(long, default_value_t = 5.0)]
     tau: f64,
@@ -58,7 +65,8 @@ pub struct EvalArgs {
 }
 
 pub fn run(a: EvalArgs) -> Result<(), Failure> {
-    let split: Split = a
+    let i = &a.inputs;
+    let split: Split = i
         .split
         .parse()
         .map_err(|e: String| Failure::Input(anyhow::anyhow!(e)))?;
@@ -74,11 +82,11 @@ pub fn run(a: EvalArgs) -> Result<(), Failure> {
         match_threshold: a.match_threshold,
     };
     let rep = evaluate_dataset(
-        &a.gt,
-        &a.pred,
+        &i.gt,
+        &i.pred,
         split,
-        a.tracker.as_deref(),
-        a.seqs.as_deref(),
+        i.tracker.as_deref(),
+        i.seqs.as_deref(),
         &params,
     )
     .map_err(|e| Failure::Input(e.into()))?;

@@ -2,33 +2,19 @@
 //! and role accuracy over matched detections, jersey precision and recall per tracklet
 //! (see [`gsr::eval::attributes`]).
 
-use std::path::PathBuf;
-
 use clap::Args;
 use rayon::prelude::*;
 
+use super::eval::EvalInputs;
 use super::Failure;
-use gsr::dataset::{prediction_path, read_labels, read_predictions, sequence_dirs, Split};
+use gsr::dataset::{read_labels, read_predictions, Split};
 use gsr::eval::attributes::{attribute_counts, AttributeCounts};
-use gsr::eval::gs_hota::resolve_tracker;
+use gsr::eval::gs_hota::{find_predictions, resolve_tracker, select_sequences};
 
 #[derive(Args, Debug)]
 pub struct EvalIdArgs {
-    /// Ground-truth root holding <split>/SNGS-XXX/Labels-GameState.json.
-    #[arg(long)]
-    gt: PathBuf,
-    /// Prediction root holding SoccerNetGS-<split>/<tracker>/SNGS-XXX.json.
-    #[arg(long)]
-    pred: PathBuf,
-    /// Split: train, valid, test or challenge.
-    #[arg(long, default_value = "valid")]
-    split: String,
-    /// Tracker folder name (default: the only one there).
-    #[arg(long)]
-    tracker: Option<String>,
-    /// Comma-separated sequence names (default: every sequence of the split).
-    #[arg(long, value_delimiter = ',')]
-    seqs: Option<Vec<String>>,
+    #[command(flatten)]
+    inputs: EvalInputs,
 }
 
 fn pct(x: f64) -> String {
@@ -59,6 +45,7 @@ fn row(name: &str, c: &AttributeCounts) -> String {
 }
 
 pub fn run(a: EvalIdArgs) -> Result<(), Failure> {
+    let a = &a.inputs;
     let input = |e: anyhow::Error| Failure::Input(e);
     let split: Split = a
         .split
@@ -66,23 +53,13 @@ pub fn run(a: EvalIdArgs) -> Result<(), Failure> {
         .map_err(|e: String| input(anyhow::anyhow!(e)))?;
     let tracker =
         resolve_tracker(&a.pred, split, a.tracker.as_deref()).map_err(|e| input(e.into()))?;
-    let mut dirs = sequence_dirs(&a.gt, split).map_err(|e| input(e.into()))?;
-    if let Some(wanted) = &a.seqs {
-        for w in wanted {
-            if !dirs.iter().any(|d| &d.name == w) {
-                return Err(input(anyhow::anyhow!(
-                    "no sequence {w} in {}",
-                    a.gt.join(split.as_str()).display()
-                )));
-            }
-        }
-        dirs.retain(|d| wanted.contains(&d.name));
-    }
+    let dirs = select_sequences(&a.gt, split, a.seqs.as_deref()).map_err(|e| input(e.into()))?;
     let per_seq: Vec<(String, AttributeCounts)> = dirs
         .par_iter()
         .map(|d| {
             let labels = read_labels(&d.labels_path()).map_err(|e| input(e.into()))?;
-            let file = prediction_path(&a.pred, split, &tracker, &d.name);
+            let file =
+                find_predictions(&a.pred, split, &tracker, &d.name).map_err(|e| input(e.into()))?;
             let preds = read_predictions(&file).map_err(|e| input(e.into()))?;
             Ok((
                 d.name.clone(),

@@ -6,13 +6,14 @@ use std::path::{Path, PathBuf};
 
 use rayon::prelude::*;
 
-use super::calib::write_png;
+use super::calib::{stem_of, write_jpg, write_png};
 use super::Failure;
 use gsr::dataset::read_frame;
 use gsr::pipeline::oracle::GroundTruth;
 use gsr::render::minimap::{
     athlete_style, draw_minimap, side_by_side, FrameBox, GifWriter, MinimapDot, MinimapParams,
 };
+use gsr::render::overlay::draw_labelled_box;
 use gsr::state::Track;
 
 /// What to render.
@@ -26,6 +27,45 @@ pub struct RenderOptions {
     pub fps: f64,
     /// Height of the animation, pixels.
     pub height_px: u32,
+}
+
+/// The boxes of the tracks at `frame` (1-based), in their team colours with their labels.
+pub fn frame_boxes(tracks: &[Track], frame: u32) -> Vec<FrameBox> {
+    tracks
+        .iter()
+        .filter_map(|t| {
+            let b = t.points.iter().find(|p| p.frame == frame)?.image_box?;
+            let (colour, label) = athlete_style(t.track_id, &t.attributes);
+            Some(FrameBox {
+                image_box: b,
+                colour,
+                label,
+            })
+        })
+        .collect()
+}
+
+/// Writes every frame (frame `i + 1` is `frames[i]`) with the boxes `boxes_of(frame)` drawn on
+/// it as `DIR/<stem>.jpg` (`--overlay` of `gsr run` and `gsr track`).
+pub fn write_overlays(
+    frames: &[PathBuf],
+    dir: &Path,
+    boxes_of: &(dyn Fn(u32) -> Vec<FrameBox> + Sync),
+) -> Result<(), Failure> {
+    std::fs::create_dir_all(dir)
+        .map_err(|e| Failure::Input(anyhow::anyhow!("cannot create {}: {e}", dir.display())))?;
+    frames
+        .par_iter()
+        .enumerate()
+        .map(|(i, f)| {
+            let mut img = read_frame(f).map_err(|e| Failure::Input(e.into()))?;
+            for b in boxes_of(i as u32 + 1) {
+                draw_labelled_box(&mut img, &b.image_box, &b.label, b.colour);
+            }
+            write_jpg(&dir.join(format!("{}.jpg", stem_of(f))), &img)
+        })
+        .collect::<Result<Vec<()>, Failure>>()
+        .map(|_| ())
 }
 
 /// The side-by-side image of frame `frame` (1-based).

@@ -11,8 +11,8 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use clap::Args;
 use rayon::prelude::*;
 
-use super::calib::{frame_bar, parse_aspect, stem_of, write_jpg};
-use super::render::{render_clip, RenderOptions};
+use super::calib::{frame_bar, parse_aspect};
+use super::render::{frame_boxes, render_clip, write_overlays, RenderOptions};
 use super::track::sequence_of;
 use super::Failure;
 use gsr::dataset::{
@@ -22,8 +22,6 @@ use gsr::dataset::{
 use gsr::pipeline::calibration::FrameOptions;
 use gsr::pipeline::oracle::{GroundTruth, Oracles};
 use gsr::pipeline::run::{run_clip, ClipRun, RunParams};
-use gsr::render::minimap::athlete_style;
-use gsr::render::overlay::draw_labelled_box;
 use gsr::state::{GameState, Role};
 
 #[derive(Args, Debug)]
@@ -81,6 +79,21 @@ pub struct RunArgs {
     /// No per-clip lines either (callers that print their own table).
     #[arg(skip)]
     pub silent: bool,
+}
+
+impl RunArgs {
+    /// The arguments of `gsr run --out OUT -- INPUTS...` with every other option at its
+    /// command-line default (parsed by the same definition, so the two cannot drift apart).
+    pub fn with_defaults(inputs: &[PathBuf], out: &Path) -> RunArgs {
+        use clap::FromArgMatches;
+        let mut argv: Vec<std::ffi::OsString> = vec!["run".into(), "--out".into(), out.into()];
+        argv.push("--".into());
+        argv.extend(inputs.iter().map(|p| p.clone().into_os_string()));
+        let matches = <RunArgs as Args>::augment_args(clap::Command::new("run"))
+            .try_get_matches_from(argv)
+            .expect("fixed arguments of gsr run parse");
+        RunArgs::from_arg_matches(&matches).expect("matches of RunArgs' own definition")
+    }
 }
 
 /// Video file extensions read through ffmpeg.
@@ -500,26 +513,9 @@ fn run_one(
     let out = prediction_path(&a.out, split, &a.tracker, &c.name);
     write_predictions(&out, &records).map_err(|e| input_err(e.into()))?;
     if let Some(dir) = &a.overlay {
-        let dir = dir.join(&c.folder);
-        std::fs::create_dir_all(&dir)
-            .map_err(|e| Failure::Input(anyhow::anyhow!("cannot create {}: {e}", dir.display())))?;
-        frames
-            .par_iter()
-            .enumerate()
-            .map(|(i, f)| {
-                let mut img = gsr::dataset::read_frame(f).map_err(|e| input_err(e.into()))?;
-                for t in &result.tracks {
-                    let Some(pt) = t.points.iter().find(|p| p.frame == i as u32 + 1) else {
-                        continue;
-                    };
-                    if let Some(b) = pt.image_box {
-                        let (colour, label) = athlete_style(t.track_id, &t.attributes);
-                        draw_labelled_box(&mut img, &b, &label, colour);
-                    }
-                }
-                write_jpg(&dir.join(format!("{}.jpg", stem_of(f))), &img)
-            })
-            .collect::<Result<Vec<()>, Failure>>()?;
+        write_overlays(&frames, &dir.join(&c.folder), &|f| {
+            frame_boxes(&result.tracks, f)
+        })?;
     }
     let mut rendered = Vec::new();
     if let Some(dir) = &a.render {

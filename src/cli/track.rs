@@ -8,19 +8,19 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use clap::Args;
-use rayon::prelude::*;
 
-use super::calib::{frame_bar, parse_aspect, stem_of, write_jpg};
+use super::calib::{frame_bar, parse_aspect};
+use super::render::write_overlays;
 use super::Failure;
 use gsr::calib::CalibParams;
 use gsr::dataset::{
-    game_state_records, list_frames, prediction_path, read_frame, sequence_number,
-    write_predictions, Split,
+    game_state_records, list_frames, prediction_path, sequence_number, write_predictions, Split,
 };
 use gsr::detect::DetectParams;
 use gsr::pipeline::calibration::{calibrate_clip_files, FrameOptions};
 use gsr::pipeline::detection::{detect_files, track_frames};
-use gsr::render::overlay::{draw_labelled_box, id_colour};
+use gsr::render::minimap::FrameBox;
+use gsr::render::overlay::id_colour;
 use gsr::state::GameState;
 use gsr::track::TrackParams;
 
@@ -127,25 +127,22 @@ pub fn run(a: TrackArgs) -> Result<(), Failure> {
         let out = prediction_path(&a.out, split, &a.tracker, &name);
         write_predictions(&out, &records).map_err(|e| Failure::Input(e.into()))?;
         if let Some(dir) = &a.overlay {
-            let dir = dir.join(&folder);
-            std::fs::create_dir_all(&dir).map_err(|e| {
-                Failure::Input(anyhow::anyhow!("cannot create {}: {e}", dir.display()))
+            write_overlays(&frames, &dir.join(&folder), &|f| {
+                let frame = state.frames.iter().find(|s| s.frame == f);
+                frame
+                    .map(|s| s.athletes.as_slice())
+                    .unwrap_or_default()
+                    .iter()
+                    .filter_map(|athlete| {
+                        let id = athlete.track_id;
+                        Some(FrameBox {
+                            image_box: athlete.image_box?,
+                            colour: id_colour(id),
+                            label: id.to_string(),
+                        })
+                    })
+                    .collect()
             })?;
-            frames
-                .par_iter()
-                .enumerate()
-                .map(|(i, f)| {
-                    let mut img = read_frame(f).map_err(|e| Failure::Input(e.into()))?;
-                    let frame = state.frames.iter().find(|s| s.frame == i as u32 + 1);
-                    for athlete in frame.map(|s| s.athletes.as_slice()).unwrap_or_default() {
-                        if let Some(b) = athlete.image_box {
-                            let id = athlete.track_id;
-                            draw_labelled_box(&mut img, &b, &id.to_string(), id_colour(id));
-                        }
-                    }
-                    write_jpg(&dir.join(format!("{}.jpg", stem_of(f))), &img)
-                })
-                .collect::<Result<Vec<()>, Failure>>()?;
         }
         let calibrated = detected.iter().filter(|d| d.camera.is_some()).count();
         let dets: usize = detected.iter().map(|d| d.detections.len()).sum();

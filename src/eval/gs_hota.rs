@@ -441,6 +441,57 @@ pub fn resolve_tracker(
     }
 }
 
+/// The sequences of a ground-truth split, or the named ones (each once, in the order named; an
+/// unknown name is an error).
+pub fn select_sequences(
+    gt_root: &Path,
+    split: Split,
+    seqs: Option<&[String]>,
+) -> Result<Vec<crate::dataset::SequenceDir>, EvalError> {
+    let dirs = sequence_dirs(gt_root, split)?;
+    let Some(wanted) = seqs else {
+        return Ok(dirs);
+    };
+    let split_dir = gt_root.join(split.as_str());
+    let mut chosen: Vec<crate::dataset::SequenceDir> = Vec::new();
+    for name in wanted {
+        if chosen.iter().any(|d| &d.name == name) {
+            continue; // named twice: evaluated once, as the official evaluator does
+        }
+        match dirs.iter().find(|d| &d.name == name) {
+            Some(d) => chosen.push(d.clone()),
+            None => {
+                return Err(EvalError::UnknownSequence {
+                    name: name.clone(),
+                    dir: split_dir,
+                })
+            }
+        }
+    }
+    Ok(chosen)
+}
+
+/// The prediction file of a sequence: `<tracker>/<seq>.json`, or `<tracker>/data/<seq>.json`
+/// (the official evaluator's default TRACKER_SUB_FOLDER).
+pub fn find_predictions(
+    pred_root: &Path,
+    split: Split,
+    tracker: &str,
+    seq: &str,
+) -> Result<std::path::PathBuf, EvalError> {
+    let pred_file = prediction_path(pred_root, split, tracker, seq);
+    if pred_file.is_file() {
+        return Ok(pred_file);
+    }
+    match pred_file
+        .parent()
+        .map(|p| p.join("data").join(format!("{seq}.json")))
+    {
+        Some(f) if f.is_file() => Ok(f),
+        _ => Err(EvalError::MissingPredictions { file: pred_file }),
+    }
+}
+
 /// Evaluates the predictions of one tracker against a ground-truth split, sequences in
 /// parallel. `seqs` restricts the evaluation to the named sequences (default: all of the split).
 pub fn evaluate_dataset(
@@ -458,41 +509,12 @@ pub fn evaluate_dataset(
         return Err(EvalError::BadThreshold(params.match_threshold));
     }
     let tracker = resolve_tracker(pred_root, split, tracker)?;
-    let mut dirs = sequence_dirs(gt_root, split)?;
-    if let Some(wanted) = seqs {
-        let split_dir = gt_root.join(split.as_str());
-        let mut chosen: Vec<crate::dataset::SequenceDir> = Vec::new();
-        for name in wanted {
-            if chosen.iter().any(|d| &d.name == name) {
-                continue; // named twice: evaluated once, as the official evaluator does
-            }
-            match dirs.iter().find(|d| &d.name == name) {
-                Some(d) => chosen.push(d.clone()),
-                None => {
-                    return Err(EvalError::UnknownSequence {
-                        name: name.clone(),
-                        dir: split_dir,
-                    })
-                }
-            }
-        }
-        dirs = chosen;
-    }
+    let dirs = select_sequences(gt_root, split, seqs)?;
     let sequences: Vec<SequenceScore> = dirs
         .par_iter()
         .map(|d| -> Result<SequenceScore, EvalError> {
             let gt_file = d.labels_path();
-            let mut pred_file = prediction_path(pred_root, split, &tracker, &d.name);
-            if !pred_file.is_file() {
-                // The official evaluator's default TRACKER_SUB_FOLDER is "data".
-                let with_data = pred_file
-                    .parent()
-                    .map(|p| p.join("data").join(format!("{}.json", d.name)));
-                match with_data {
-                    Some(f) if f.is_file() => pred_file = f,
-                    _ => return Err(EvalError::MissingPredictions { file: pred_file }),
-                }
-            }
+            let pred_file = find_predictions(pred_root, split, &tracker, &d.name)?;
             let (labels, preds) = rayon::join(
                 || dataset::read_labels(&gt_file),
                 || dataset::read_predictions(&pred_file),

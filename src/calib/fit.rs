@@ -15,6 +15,7 @@ use std::cmp::Ordering;
 
 use nalgebra::Vector3;
 
+use super::hypotheses::{line_hypotheses, HypothesisParams};
 use super::lm::{huber_cost, minimise, LmParams};
 use super::model::{elements, Element};
 use super::view::{CameraParams, View};
@@ -83,6 +84,12 @@ pub struct FitParams {
     pub prior_k1: f64,
     /// Fit k1 in the final refinement. Default true.
     pub fit_k1: bool,
+    /// Viewpoint-free hypotheses from line quadruples ([`line_hypotheses`]), beside the
+    /// main-stand grid.
+    pub hypotheses: HypothesisParams,
+    /// The best this many distinct line hypotheses join the grid's starts. Default 12; 0
+    /// turns the line hypotheses off.
+    pub line_starts: usize,
 }
 
 impl Default for FitParams {
@@ -111,6 +118,8 @@ impl Default for FitParams {
             prior_roll_deg: 3.0,
             prior_k1: 0.1,
             fit_k1: true,
+            hypotheses: HypothesisParams::default(),
+            line_starts: 12,
         }
     }
 }
@@ -792,6 +801,38 @@ pub fn fit_camera(
         });
         if !close {
             starts.push(*c);
+        }
+    }
+    // Viewpoint-free hypotheses from line quadruples, scored like the grid's.
+    if p.line_starts > 0 {
+        let mut line_hyps: Vec<(f64, CameraParams)> = line_hypotheses(&obs, w, h, &p.hypotheses)
+            .into_iter()
+            .map(|c| (spr.score(&View::new(c), true).0, c))
+            .collect();
+        line_hyps.sort_by(|a, b| a.0.total_cmp(&b.0));
+        if std::env::var("GSR_DEBUG_HYP").is_ok() {
+            eprintln!(
+                "line hypotheses: {} (best {:?}); grid best {:?}",
+                line_hyps.len(),
+                line_hyps.first(),
+                hyps.first()
+            );
+        }
+        let mut added = 0;
+        for (_, c) in &line_hyps {
+            if added >= p.line_starts {
+                break;
+            }
+            let close = starts.iter().any(|s| {
+                (s.pan_deg - c.pan_deg).abs() < 1.0
+                    && (s.tilt_deg - c.tilt_deg).abs() < 1.0
+                    && (s.focal_px / c.focal_px).ln().abs() < 0.05
+                    && (0..3).all(|k| (s.position_m[k] - c.position_m[k]).abs() < 3.0)
+            });
+            if !close {
+                starts.push(*c);
+                added += 1;
+            }
         }
     }
     let free = FreeParams {

@@ -129,6 +129,9 @@ pub struct FrameCalib {
     pub rms_px: Option<f64>,
     pub n_classes: usize,
     pub inliers: usize,
+    /// Share of the marking points within twice the Huber threshold of their class (0 when
+    /// nothing was fitted).
+    pub inlier_fraction: f64,
 }
 
 impl FrameCalib {
@@ -145,6 +148,7 @@ impl FrameCalib {
             rms_px: None,
             n_classes: 0,
             inliers: 0,
+            inlier_fraction: 0.0,
         }
     }
 }
@@ -275,6 +279,7 @@ fn finish_frame(
         rms_px: Some(rms),
         n_classes: fit.n_classes,
         inliers,
+        inlier_fraction: inl_frac,
     };
     let checked = Fit {
         params,

@@ -4,6 +4,7 @@
 
 pub mod fit;
 pub mod frame;
+pub mod hypotheses;
 pub mod lm;
 pub mod model;
 pub mod view;

@@ -375,13 +375,16 @@ fn eval_known(cases: &[KnownCase], json: Option<&Path>) -> Result<(), Failure> {
             let calib = calibrate_image(&c.image, &params);
             let (w, h) = (c.image.width() as f64, c.image.height() as f64);
             let mut row = serde_json::json!({ "image": c.name });
-            match calib.camera {
-                None => {
-                    row["status"] = "rejected".into();
-                    if let FrameStatus::Rejected { reason } = &calib.status {
-                        row["reason"] = reason.clone().into();
-                    }
-                }
+            row["fit_rms_px"] = calib.rms_px.map(|r| r * 960.0 / w).into();
+            row["n_classes"] = calib.n_classes.into();
+            row["inliers"] = calib.inliers.into();
+            row["inlier_fraction"] = calib.inlier_fraction.into();
+            if let FrameStatus::Rejected { reason } = &calib.status {
+                row["status"] = "rejected".into();
+                row["reason"] = reason.clone().into();
+            }
+            match calib.camera.or(calib.refused) {
+                None => {}
                 Some(cam) => {
                     let view = View::new(cam);
                     // The homography's overall sign is free: make the visible pitch positive.
@@ -410,10 +413,15 @@ fn eval_known(cases: &[KnownCase], json: Option<&Path>) -> Result<(), Failure> {
                         }
                     }
                     let (mean, median) = mean_median(&errs).unwrap_or((f64::NAN, f64::NAN));
-                    row["status"] = "ok".into();
-                    row["ground_error_mean_m"] = mean.into();
-                    row["ground_error_median_m"] = median.into();
-                    row["points"] = errs.len().into();
+                    if calib.camera.is_some() {
+                        row["status"] = "ok".into();
+                        row["ground_error_mean_m"] = mean.into();
+                        row["ground_error_median_m"] = median.into();
+                        row["points"] = errs.len().into();
+                    } else {
+                        // The refused camera's error: how right the refusal was.
+                        row["refused_ground_error_mean_m"] = mean.into();
+                    }
                 }
             }
             row

@@ -109,7 +109,44 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             ev.groups.len(),
             err.map(|e| format!("{e:.2} m")).unwrap_or("-".into()),
         );
+        let fp = p.fit.clone();
+        let model = gsr::calib::Model::new();
+        if let Some(h) = truth.as_ref() {
+            match gsr::calib::hypotheses::camera_from_homography(h, [960.0, 540.0], 0.5) {
+                Some(t) => {
+                    let (s, _) =
+                        gsr::calib::fit::score_camera(&model, &ev.groups, 1920, 1080, &t, &fp);
+                    let refined = gsr::calib::refine_camera(
+                        &model,
+                        &ev.groups,
+                        1920,
+                        1080,
+                        t,
+                        gsr::calib::FreeParams {
+                            position: true,
+                            k1: true,
+                        },
+                        &fp,
+                    );
+                    let rs = refined.as_ref().map(|r| {
+                        gsr::calib::fit::score_camera(
+                            &model, &ev.groups, 1920, 1080, &r.params, &fp,
+                        )
+                        .0
+                    });
+                    println!(
+                        "  truth camera score {s:.3} (refined from it {:?}, rms {:?}); truth pan {:.1} tilt {:.1} f {:.0} pos ({:.1}, {:.1}, {:.1})",
+                        rs,
+                        refined.map(|r| r.rms_px / 2.0),
+                        t.pan_deg, t.tilt_deg, t.focal_px, t.position_m[0], t.position_m[1], t.position_m[2]
+                    );
+                }
+                None => println!("  truth homography is no square-pixel camera"),
+            }
+        }
         if let Some(c) = cam {
+            let (s, _) = gsr::calib::fit::score_camera(&model, &ev.groups, 1920, 1080, &c, &fp);
+            println!("  found camera score {s:.3}");
             println!(
                 "  camera pan {:.1} tilt {:.1} roll {:.1} f {:.0} pos ({:.1}, {:.1}, {:.1}) k1 {:.3}",
                 c.pan_deg,

@@ -44,7 +44,7 @@ pub struct FitParams {
     /// The coarse search keeps cameras whose optical axis meets the ground within this margin
     /// of the pitch (metres). Default 20.
     pub aim_margin_m: f64,
-    /// Horizontal fields of view tried, degrees, log-spaced. Default 8 to 70 in 10 steps.
+    /// Horizontal fields of view tried, degrees, log-spaced. Default 8 to 90 in 11 steps.
     pub fov_range_deg: (f64, f64),
     pub fov_steps: usize,
     /// Weight of the orientation term in the search score (per straight observation, at most
@@ -84,6 +84,22 @@ pub struct FitParams {
     pub prior_k1: f64,
     /// Fit k1 in the final refinement. Default true.
     pub fit_k1: bool,
+    /// Residuals of the refinement are truncated at this (px at 960 wide): a point farther
+    /// from its class no longer pulls. Default 96; the last refinement over single marking
+    /// points uses [`crate::calib::ValidityParams`]-independent 12 (see `calib::frame`).
+    pub refine_cap_px: f64,
+    /// Residual cap of the support of a candidate (px at 960 wide). Default 4.
+    pub support_px: f64,
+    /// Marking pixels the support is measured on (evenly thinned). Default 300.
+    pub support_points: usize,
+    /// Support penalty per model class in view without an observation. Default 0.02.
+    pub support_unobserved_weight: f64,
+    /// Horizontal fields of view a camera may have, degrees. Default 1 to 120.
+    pub plausible_fov_deg: (f64, f64),
+    /// Largest roll of a camera, degrees (broadcast cameras are levelled). Default 12.
+    pub plausible_roll_deg: f64,
+    /// Lowest camera height above the ground, metres. Default 3.
+    pub plausible_min_height_m: f64,
     /// Viewpoint-free hypotheses from line quadruples ([`line_hypotheses`]), beside the
     /// main-stand grid.
     pub hypotheses: HypothesisParams,
@@ -98,8 +114,8 @@ impl Default for FitParams {
             positions_m: vec![[0.0, 57.0, -17.0]],
             angle_step_fov: 0.1,
             aim_margin_m: 20.0,
-            fov_range_deg: (8.0, 70.0),
-            fov_steps: 10,
+            fov_range_deg: (8.0, 90.0),
+            fov_steps: 11,
             distinct_classes: false,
             search_groups: 14,
             track_rounds: 2,
@@ -118,6 +134,13 @@ impl Default for FitParams {
             prior_roll_deg: 3.0,
             prior_k1: 0.1,
             fit_k1: true,
+            refine_cap_px: 96.0,
+            support_px: 4.0,
+            support_points: 300,
+            support_unobserved_weight: 0.02,
+            plausible_fov_deg: (1.0, 120.0),
+            plausible_roll_deg: 12.0,
+            plausible_min_height_m: 3.0,
             hypotheses: HypothesisParams::default(),
             line_starts: 12,
         }
@@ -548,7 +571,7 @@ fn refine_problem(
         if pairs.is_empty() {
             break;
         }
-        let cap = pr.p.cap_px * pr.scale * 4.0;
+        let cap = pr.p.refine_cap_px * pr.scale;
         let lm = LmParams {
             huber,
             max_iterations: if sparse {
@@ -679,6 +702,70 @@ fn non_empty(obs: &[Observation]) -> Vec<Observation> {
 pub fn fit_camera(
     model: &Model,
     obs: &[Observation],
+    width: u32,
+    height: u32,
+    p: &FitParams,
+) -> Option<Fit> {
+    let support: Vec<[f64; 2]> = obs.iter().flat_map(|o| o.points.iter().copied()).collect();
+    fit_camera_supported(model, obs, &support, width, height, p)
+}
+
+/// The support of a camera: a truncated quadratic cost (MSAC, Torr and Zisserman, "MLESAC",
+/// CVIU 2000) of every marking pixel's distance to its nearest class, mean over the pixels,
+/// plus a small penalty per model class in view with no observation, and infinite for a
+/// focal length outside the plausible range. Lower is better.
+struct Support<'a> {
+    problem: Problem<'a>,
+    groups: &'a Problem<'a>,
+    n: f64,
+    cap_px: f64,
+    unobserved_weight: f64,
+    focal_range_px: (f64, f64),
+    max_roll_deg: f64,
+    min_height_m: f64,
+}
+
+impl Support<'_> {
+    fn cost(&self, c: &CameraParams) -> f64 {
+        if c.focal_px < self.focal_range_px.0
+            || c.focal_px > self.focal_range_px.1
+            || c.roll_deg.abs() > self.max_roll_deg
+            || -c.position_m[2] < self.min_height_m
+        {
+            return f64::INFINITY;
+        }
+        let view = View::new(*c);
+        let (s, _) = self.problem.score_with_cap(&view, false, self.cap_px);
+        let mut total = s / self.n;
+        if self.unobserved_weight > 0.0 {
+            let (_, assign) = self.groups.score(&view, true);
+            let mut used = [false; 26];
+            for k in assign.into_iter().flatten() {
+                used[k] = true;
+            }
+            for (k, u) in used.iter().enumerate() {
+                if !u
+                    && self.groups.model.visible_samples(
+                        &view,
+                        k,
+                        self.groups.width,
+                        self.groups.height,
+                    ) >= 3
+                {
+                    total += self.unobserved_weight;
+                }
+            }
+        }
+        total
+    }
+}
+
+/// [`fit_camera`] with the candidates judged by their support among `support` (marking pixels
+/// of the image; the observations' own points when the caller has no others).
+pub fn fit_camera_supported(
+    model: &Model,
+    obs: &[Observation],
+    support: &[[f64; 2]],
     width: u32,
     height: u32,
     p: &FitParams,
@@ -839,19 +926,44 @@ pub fn fit_camera(
         position: true,
         k1: false,
     };
-    // Quick refinement of every start on the subsampled points, then the full one for the best.
+    // Quick refinement of every start on the subsampled points, then the full one for the
+    // best supported.
+    let sup_obs: Vec<Observation> = subsample(support, p.support_points)
+        .into_iter()
+        .map(|q| Observation {
+            points: vec![q],
+            class: None,
+        })
+        .collect();
+    let sup_params = FitParams {
+        unobserved_penalty: 0.0,
+        orientation_weight: 0.0,
+        distinct_classes: false,
+        ..p.clone()
+    };
+    let fov_f = |fov_deg: f64| w / 2.0 / (fov_deg.to_radians() / 2.0).tan();
+    let sup = Support {
+        problem: Problem::new(model, &sup_obs, w, h, &sup_params),
+        groups: &spr,
+        n: sup_obs.len().max(1) as f64,
+        cap_px: p.support_px * pr.scale,
+        unobserved_weight: p.support_unobserved_weight,
+        focal_range_px: (fov_f(p.plausible_fov_deg.1), fov_f(p.plausible_fov_deg.0)),
+        max_roll_deg: p.plausible_roll_deg,
+        min_height_m: p.plausible_min_height_m,
+    };
     let mut quick: Vec<(f64, CameraParams)> = starts
         .iter()
         .map(|s| {
             let (c, _) = refine_problem(&spr, *s, free, s.position_m, 2, true, 10);
-            (spr.score(&View::new(c), true).0, c)
+            (sup.cost(&c), c)
         })
         .collect();
     quick.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap_or(Ordering::Equal));
     let mut best: Option<(f64, CameraParams, Vec<Option<usize>>)> = None;
     for (_, s) in quick.iter().take(p.top_k.max(1)) {
         let (c, a) = refine_problem(&pr, *s, free, s.position_m, 4, false, 40);
-        let (score, _) = pr.score(&View::new(c), false);
+        let score = sup.cost(&c);
         if best.as_ref().is_none_or(|b| score < b.0) {
             best = Some((score, c, a));
         }

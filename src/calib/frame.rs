@@ -13,7 +13,9 @@
 
 use image::RgbImage;
 
-use super::fit::{fit_camera, refine_camera, Fit, FitParams, FreeParams, Model, Observation};
+use super::fit::{
+    fit_camera_supported, refine_camera, Fit, FitParams, FreeParams, Model, Observation,
+};
 use super::view::CameraParams;
 use crate::field::{analyse_frame, FieldParams, FrameMarkings, GrassModel, MarkingKind};
 
@@ -57,6 +59,10 @@ pub struct CalibParams {
     pub fit: FitParams,
     pub validity: ValidityParams,
     pub clip: ClipParams,
+    /// Residual truncation of the last refinement over single marking points, px at 960 wide:
+    /// a board edge or a line of the surround next to a touchline stops pulling the camera
+    /// beyond it. Default 12.
+    pub point_cap_px: f64,
 }
 
 impl Default for CalibParams {
@@ -69,6 +75,7 @@ impl Default for CalibParams {
             },
             validity: ValidityParams::default(),
             clip: ClipParams::default(),
+            point_cap_px: 12.0,
         }
     }
 }
@@ -258,6 +265,7 @@ fn finish_frame(
     fp.distinct_classes = false;
     // Single marking points say nothing about unobserved classes.
     fp.unobserved_penalty = 0.0;
+    fp.refine_cap_px = p.point_cap_px;
     let refined = if ev.points.len() >= 8 {
         refine_camera(
             model, &ev.points, ev.width, ev.height, fit.params, free, &fp,
@@ -330,7 +338,12 @@ pub fn calibrate_evidence(
             FrameCalib::rejected(ev.width, ev.height, "no camera to track from")
         });
     }
-    match fit_camera(model, &ev.groups, ev.width, ev.height, &p.fit) {
+    let support: Vec<[f64; 2]> = ev
+        .points
+        .iter()
+        .flat_map(|o| o.points.iter().copied())
+        .collect();
+    match fit_camera_supported(model, &ev.groups, &support, ev.width, ev.height, &p.fit) {
         Some(fit) => finish_frame(
             model,
             ev,

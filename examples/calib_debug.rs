@@ -112,7 +112,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let fp = p.fit.clone();
         let model = gsr::calib::Model::new();
         if let Some(h) = truth.as_ref() {
-            match gsr::calib::hypotheses::camera_from_homography(h, [960.0, 540.0], 0.5) {
+            match gsr::calib::hypotheses::camera_from_homography(
+                h,
+                [960.0, 540.0],
+                [960.0, 800.0],
+                0.5,
+            ) {
                 Some(t) => {
                     let (s, _) =
                         gsr::calib::fit::score_camera(&model, &ev.groups, 1920, 1080, &t, &fp);

@@ -15,7 +15,7 @@ use std::cmp::Ordering;
 
 use nalgebra::Vector3;
 
-use super::hypotheses::{line_hypotheses, HypothesisParams};
+use super::hypotheses::{circle_hypotheses, line_hypotheses, HypothesisParams};
 use super::lm::{huber_cost, minimise, LmParams};
 use super::model::{elements, Element};
 use super::view::{CameraParams, View};
@@ -894,6 +894,7 @@ pub fn fit_camera_supported(
     if p.line_starts > 0 {
         let mut line_hyps: Vec<(f64, CameraParams)> = line_hypotheses(&obs, w, h, &p.hypotheses)
             .into_iter()
+            .chain(circle_hypotheses(&obs, w, h, &p.hypotheses))
             .map(|c| (spr.score(&View::new(c), true).0, c))
             .collect();
         line_hyps.sort_by(|a, b| a.0.total_cmp(&b.0));

@@ -51,6 +51,16 @@ pub struct HypothesisParams {
     pub height_range_m: (f64, f64),
     /// At most this many hypotheses are returned (the caller scores them). Default 4000.
     pub max_hypotheses: usize,
+    /// Curved observations tried as pieces of the centre circle, the largest. Default 8.
+    pub max_curves: usize,
+    /// Ellipses tried, the most supported. Default 3.
+    pub max_ellipses: usize,
+    /// Largest distance of a point from its ellipse, px at 960 wide. Default 2.
+    pub ellipse_tol_px: f64,
+    /// Smallest semi-axis of an ellipse, px at 960 wide. Default 8.
+    pub min_ellipse_axis_px: f64,
+    /// Samples of the one-dimensional search of the centre's image along a diameter. Default 48.
+    pub circle_steps: usize,
 }
 
 impl Default for HypothesisParams {
@@ -65,6 +75,11 @@ impl Default for HypothesisParams {
             fov_range_deg: (2.0, 110.0),
             height_range_m: (3.0, 120.0),
             max_hypotheses: 4000,
+            max_curves: 8,
+            max_ellipses: 3,
+            ellipse_tol_px: 2.0,
+            min_ellipse_axis_px: 8.0,
+            circle_steps: 48,
         }
     }
 }
@@ -252,18 +267,20 @@ fn convex_hull(mut pts: Vec<[f64; 2]>) -> Vec<[f64; 2]> {
     lower
 }
 
-/// The camera of a pitch-to-image homography for square pixels and the principal point `pp`,
-/// or `None` when the homography is not that of such a camera above the pitch.
-pub fn camera_from_homography(
-    h: &Matrix3<f64>,
-    pp: [f64; 2],
-    max_metric_error: f64,
-) -> Option<CameraParams> {
-    // Move the principal point to the origin.
+/// How far a homography is from that of a square-pixel pinhole camera with its principal
+/// point at `pp`: the focal length that best satisfies the two constraints on the first two
+/// columns of `K^-1 H` (orthogonal, equal norms) and the larger of their violations (relative
+/// norm difference, cosine). `None` when no positive focal length fits.
+struct Metric {
+    /// The homography with the principal point moved to the origin, scaled to unit max entry.
+    hn: Matrix3<f64>,
+    focal_px: f64,
+    error: f64,
+}
+
+fn metric(h: &Matrix3<f64>, pp: [f64; 2]) -> Option<Metric> {
     let t = Matrix3::new(1.0, 0.0, -pp[0], 0.0, 1.0, -pp[1], 0.0, 0.0, 1.0);
     let mut hn = t * h;
-    // Sign: the pitch centre (or any visible point) must be in front; fix it on the column
-    // of the origin, re-checked on the camera below.
     let scale = hn.iter().fold(0.0f64, |a, v| a.max(v.abs()));
     if scale == 0.0 || !scale.is_finite() {
         return None;
@@ -284,6 +301,35 @@ pub fn camera_from_homography(
         return None;
     }
     let f = 1.0 / w.sqrt();
+    let g1 = Vector3::new(h1.x / f, h1.y / f, h1.z);
+    let g2 = Vector3::new(h2.x / f, h2.y / f, h2.z);
+    let (n1, n2) = (g1.norm(), g2.norm());
+    if n1 <= 0.0 || n2 <= 0.0 {
+        return None;
+    }
+    let cos = g1.dot(&g2) / (n1 * n2);
+    Some(Metric {
+        hn,
+        focal_px: f,
+        error: (n1 / n2 - 1.0).abs().max(cos.abs()),
+    })
+}
+
+/// The camera of a pitch-to-image homography for square pixels and the principal point `pp`,
+/// or `None` when the homography is not that of such a camera above the pitch.
+/// `on_pitch_px` is an image point known to show the ground (it fixes the sign: the ground
+/// there is in front of the camera).
+pub fn camera_from_homography(
+    h: &Matrix3<f64>,
+    pp: [f64; 2],
+    on_pitch_px: [f64; 2],
+    max_metric_error: f64,
+) -> Option<CameraParams> {
+    let m = metric(h, pp)?;
+    if m.error > max_metric_error {
+        return None;
+    }
+    let (hn, f) = (m.hn, m.focal_px);
     let kinv = Matrix3::new(1.0 / f, 0.0, 0.0, 0.0, 1.0 / f, 0.0, 0.0, 0.0, 1.0);
     let g = kinv * hn;
     let (g1, g2, g3) = (
@@ -292,29 +338,17 @@ pub fn camera_from_homography(
         g.column(2).into_owned(),
     );
     let (n1, n2) = (g1.norm(), g2.norm());
-    if n1 <= 0.0 || n2 <= 0.0 {
-        return None;
-    }
-    let cos = g1.dot(&g2) / (n1 * n2);
-    if (n1 / n2 - 1.0).abs() > max_metric_error || cos.abs() > max_metric_error {
-        return None;
-    }
     let lambda = 0.5 * (n1 + n2);
     let mut r1 = g1 / lambda;
     let mut r2 = g2 / lambda;
     let mut tv = g3 / lambda;
-    // The pitch in front of the camera: the depth of the visible points is positive. The
-    // depth of the origin is t.z; of a pitch point (x, y), r1.z x + r2.z y + t.z. Use the
-    // origin unless it is near the horizon, then the sign of the depth at a point along the
-    // steepest descent (a camera sees a half-plane of the ground).
+    // The pitch in front of the camera: the ground point seen at `on_pitch_px` has a
+    // positive depth r1.z x + r2.z y + t.z for the right overall sign.
     let depth = |r1: &Vector3<f64>, r2: &Vector3<f64>, t: &Vector3<f64>, x: f64, y: f64| {
         r1.z * x + r2.z * y + t.z
     };
-    // Decide the sign on the image centre's ground point: the ray through the principal point
-    // hits the ground in front (if at all) where the depth is positive for the right sign.
-    // Equivalent test: the homogeneous scale of H^-1 at the principal point.
     let hinv = hn.try_inverse()?;
-    let c = hinv * Vector3::new(0.0, 0.0, 1.0);
+    let c = hinv * Vector3::new(on_pitch_px[0] - pp[0], on_pitch_px[1] - pp[1], 1.0);
     if c.z.abs() < 1e-15 {
         return None;
     }
@@ -461,6 +495,10 @@ pub fn line_hypotheses(
                         continue;
                     };
                     // Unit square (u along the b lines' order, v along the a lines').
+                    let centre = [
+                        0.25 * (c00[0] + c10[0] + c01[0] + c11[0]),
+                        0.25 * (c00[1] + c10[1] + c01[1] + c11[1]),
+                    ];
                     let Some(q) = square_to_quad([c00, c10, c01, c11]) else {
                         continue;
                     };
@@ -557,7 +595,7 @@ pub fn line_hypotheses(
                                     );
                                     let h = q * m_inv;
                                     let Some(cam) =
-                                        camera_from_homography(&h, pp, p.max_metric_error)
+                                        camera_from_homography(&h, pp, centre, p.max_metric_error)
                                     else {
                                         continue;
                                     };
@@ -576,6 +614,318 @@ pub fn line_hypotheses(
                                 }
                             }
                         }
+                    }
+                }
+            }
+        }
+    }
+    out
+}
+
+/// A conic `p^T E p = 0` fitted to image points: the direct least-squares ellipse fit of
+/// Fitzgibbon, Pilu and Fisher (PAMI 1999) in the numerically stable form of Halir and Flusser
+/// (WSCG 1998), on centred and scaled coordinates. `None` when the points give no ellipse.
+pub fn fit_ellipse(points: &[[f64; 2]]) -> Option<Matrix3<f64>> {
+    if points.len() < 6 {
+        return None;
+    }
+    let n = points.len() as f64;
+    let mx = points.iter().map(|p| p[0]).sum::<f64>() / n;
+    let my = points.iter().map(|p| p[1]).sum::<f64>() / n;
+    let sc = points
+        .iter()
+        .map(|p| (p[0] - mx).hypot(p[1] - my))
+        .sum::<f64>()
+        / n;
+    if sc <= 1e-9 {
+        return None;
+    }
+    let (mut s1, mut s2, mut s3) = (Matrix3::zeros(), Matrix3::zeros(), Matrix3::zeros());
+    for p in points {
+        let (x, y) = ((p[0] - mx) / sc, (p[1] - my) / sc);
+        let d1 = Vector3::new(x * x, x * y, y * y);
+        let d2 = Vector3::new(x, y, 1.0);
+        s1 += d1 * d1.transpose();
+        s2 += d1 * d2.transpose();
+        s3 += d2 * d2.transpose();
+    }
+    let t = -(s3.try_inverse()? * s2.transpose());
+    let m = s1 + s2 * t;
+    // C1^-1 M with C1 = [[0, 0, 2], [0, -1, 0], [2, 0, 0]].
+    let mp = Matrix3::new(
+        m[(2, 0)] / 2.0,
+        m[(2, 1)] / 2.0,
+        m[(2, 2)] / 2.0,
+        -m[(1, 0)],
+        -m[(1, 1)],
+        -m[(1, 2)],
+        m[(0, 0)] / 2.0,
+        m[(0, 1)] / 2.0,
+        m[(0, 2)] / 2.0,
+    );
+    let mut best: Option<Vector3<f64>> = None;
+    for lambda in mp.complex_eigenvalues().iter() {
+        if lambda.im.abs() > 1e-9 * (1.0 + lambda.re.abs()) {
+            continue;
+        }
+        let a = mp - Matrix3::identity() * lambda.re;
+        // The null vector of a rank-2 3x3 matrix: the largest cross product of two rows.
+        let rows = [
+            a.row(0).transpose(),
+            a.row(1).transpose(),
+            a.row(2).transpose(),
+        ];
+        let v = [
+            rows[0].cross(&rows[1]),
+            rows[0].cross(&rows[2]),
+            rows[1].cross(&rows[2]),
+        ]
+        .into_iter()
+        .max_by(|p, q| p.norm_squared().total_cmp(&q.norm_squared()))?;
+        if v.norm_squared() <= 0.0 {
+            continue;
+        }
+        if 4.0 * v.x * v.z - v.y * v.y > 0.0 {
+            best = Some(v);
+        }
+    }
+    let a1 = best?;
+    let a2 = t * a1;
+    let e = Matrix3::new(
+        a1.x,
+        a1.y / 2.0,
+        a2.x / 2.0,
+        a1.y / 2.0,
+        a1.z,
+        a2.y / 2.0,
+        a2.x / 2.0,
+        a2.y / 2.0,
+        a2.z,
+    );
+    let nrm = Matrix3::new(
+        1.0 / sc,
+        0.0,
+        -mx / sc,
+        0.0,
+        1.0 / sc,
+        -my / sc,
+        0.0,
+        0.0,
+        1.0,
+    );
+    let e = nrm.transpose() * e * nrm;
+    let k = e.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    (k > 0.0 && k.is_finite()).then(|| e / k)
+}
+
+/// Approximate distance of a pixel from a conic (Sampson: |Q(p)| / |grad Q(p)|).
+fn conic_distance(e: &Matrix3<f64>, p: [f64; 2]) -> f64 {
+    let v = Vector3::new(p[0], p[1], 1.0);
+    let ev = e * v;
+    let q = v.dot(&ev);
+    let g = 2.0 * ev.x.hypot(ev.y);
+    if g <= 0.0 {
+        f64::INFINITY
+    } else {
+        q.abs() / g
+    }
+}
+
+/// The two points where the line `l` meets the conic `e` (`None` when it misses it).
+fn line_conic(e: &Matrix3<f64>, l: &Vector3<f64>) -> Option<[[f64; 2]; 2]> {
+    // A point of the line and its direction.
+    let n2 = l.x * l.x + l.y * l.y;
+    if n2 <= 0.0 {
+        return None;
+    }
+    let p0 = Vector3::new(-l.x * l.z / n2, -l.y * l.z / n2, 1.0);
+    let d = Vector3::new(-l.y, l.x, 0.0);
+    let (a, b, c) = (d.dot(&(e * d)), 2.0 * p0.dot(&(e * d)), p0.dot(&(e * p0)));
+    let disc = b * b - 4.0 * a * c;
+    if a.abs() < 1e-300 || disc <= 0.0 {
+        return None;
+    }
+    let r = disc.sqrt();
+    let (t1, t2) = ((-b - r) / (2.0 * a), (-b + r) / (2.0 * a));
+    Some([
+        [p0.x + t1 * d.x, p0.y + t1 * d.y],
+        [p0.x + t2 * d.x, p0.y + t2 * d.y],
+    ])
+}
+
+/// The homography taking the four points `from` to the four points `to` (no three collinear).
+fn four_point(from: [[f64; 2]; 4], to: [[f64; 2]; 4]) -> Option<Matrix3<f64>> {
+    let a = square_to_quad(from)?;
+    let b = square_to_quad(to)?;
+    Some(b * a.try_inverse()?)
+}
+
+/// Ellipses among the curved observations: each curved observation and each pair fitted, the
+/// observations within `tol_px` of a fit joined to it, refitted; distinct results with their
+/// point count, most supported first.
+fn ellipses(curved: &[&[[f64; 2]]], tol_px: f64, min_axis_px: f64) -> Vec<(Matrix3<f64>, usize)> {
+    let mut seeds: Vec<Vec<usize>> = (0..curved.len()).map(|i| vec![i]).collect();
+    for i in 0..curved.len() {
+        for j in i + 1..curved.len() {
+            seeds.push(vec![i, j]);
+        }
+    }
+    let mut found: Vec<(Vec<usize>, Matrix3<f64>, usize)> = Vec::new();
+    for seed in seeds {
+        let pts: Vec<[f64; 2]> = seed
+            .iter()
+            .flat_map(|&i| curved[i].iter().copied())
+            .collect();
+        let Some(e) = fit_ellipse(&pts) else { continue };
+        let members: Vec<usize> = (0..curved.len())
+            .filter(|&i| {
+                let near = curved[i]
+                    .iter()
+                    .filter(|p| conic_distance(&e, **p) <= tol_px)
+                    .count();
+                near * 5 >= curved[i].len() * 4
+            })
+            .collect();
+        if !seed.iter().all(|i| members.contains(i)) {
+            continue;
+        }
+        if found.iter().any(|f| f.0 == members) {
+            continue;
+        }
+        let pts: Vec<[f64; 2]> = members
+            .iter()
+            .flat_map(|&i| curved[i].iter().copied())
+            .collect();
+        let Some(e) = fit_ellipse(&pts) else { continue };
+        // A real, large enough ellipse: its centre and semi-axes from the conic.
+        let a = nalgebra::Matrix2::new(e[(0, 0)], e[(0, 1)], e[(1, 0)], e[(1, 1)]);
+        let Some(ai) = a.try_inverse() else { continue };
+        let c = -(ai * nalgebra::Vector2::new(e[(0, 2)], e[(1, 2)]));
+        let k = -(Vector3::new(c.x, c.y, 1.0).dot(&(e * Vector3::new(c.x, c.y, 1.0))));
+        let eig = a.symmetric_eigen().eigenvalues;
+        if eig.iter().any(|l| *l * k <= 0.0) {
+            continue;
+        }
+        let min_axis = eig
+            .iter()
+            .map(|l| (k / l).sqrt())
+            .fold(f64::INFINITY, f64::min);
+        if min_axis < min_axis_px {
+            continue;
+        }
+        let n = pts.len();
+        found.push((members, e, n));
+    }
+    found.sort_by(|a, b| b.2.cmp(&a.2));
+    found.into_iter().map(|f| (f.1, f.2)).collect()
+}
+
+/// Camera hypotheses from the centre circle seen as an ellipse and a line through it taken
+/// as the halfway line (a diameter). The pole of the line is the vanishing point of the pitch
+/// x axis; the image of the centre spot lies on the line, at an unknown place: for each place
+/// the line through it and the pole meets the ellipse at the images of (+-9.15, 0), which with
+/// the line's own two crossings (0, +-9.15) give a homography; the place is chosen where that
+/// homography is a square-pixel pinhole camera (a one-dimensional search).
+pub fn circle_hypotheses(
+    obs: &[Observation],
+    width: f64,
+    height: f64,
+    p: &HypothesisParams,
+) -> Vec<CameraParams> {
+    let scale = width / 960.0;
+    let mut lines: Vec<ImageLine> = Vec::new();
+    let mut curved: Vec<&[[f64; 2]]> = Vec::new();
+    for o in obs {
+        match fit_line(
+            &o.points,
+            p.min_line_len_px * scale,
+            p.straight_tol,
+            1.5 * scale,
+        ) {
+            Some(l) => lines.push(l),
+            None if o.points.len() >= 6 => curved.push(&o.points),
+            None => {}
+        }
+    }
+    let len = |l: &ImageLine| (l.ends[0][0] - l.ends[1][0]).hypot(l.ends[0][1] - l.ends[1][1]);
+    lines.sort_by(|a, b| len(b).total_cmp(&len(a)));
+    lines.truncate(p.max_lines);
+    curved.sort_by(|a, b| b.len().cmp(&a.len()));
+    curved.truncate(p.max_curves);
+    let pp = [width / 2.0, height / 2.0];
+    let r = crate::pitch::CIRCLE_RADIUS_M;
+    let world = [[0.0, r], [r, 0.0], [0.0, -r], [-r, 0.0]];
+    let mut out = Vec::new();
+    for (e, _) in ellipses(
+        &curved,
+        p.ellipse_tol_px * scale,
+        p.min_ellipse_axis_px * scale,
+    )
+    .into_iter()
+    .take(p.max_ellipses)
+    {
+        let Some(einv) = e.try_inverse() else {
+            continue;
+        };
+        for line in &lines {
+            let Some([p1, p2]) = line_conic(&e, &line.l) else {
+                continue;
+            };
+            if (p1[0] - p2[0]).hypot(p1[1] - p2[1]) < p.min_line_len_px * scale {
+                continue;
+            }
+            let pole = einv * line.l;
+            // Homography with the centre's image at p1 + t (p2 - p1), for either order of the
+            // crossings; its pinhole error.
+            let at = |t: f64, flip: bool| -> Option<(f64, Matrix3<f64>, [f64; 2])> {
+                let o = [p1[0] + t * (p2[0] - p1[0]), p1[1] + t * (p2[1] - p1[1])];
+                let axis = Vector3::new(o[0], o[1], 1.0).cross(&pole);
+                let [q1, q2] = line_conic(&e, &axis)?;
+                let img = if flip {
+                    [p1, q1, p2, q2]
+                } else {
+                    [p1, q2, p2, q1]
+                };
+                let h = four_point(world, img)?;
+                Some((metric(&h, pp)?.error, h, o))
+            };
+            let steps = p.circle_steps.max(4);
+            for flip in [false, true] {
+                let errs: Vec<Option<f64>> = (0..=steps)
+                    .map(|i| {
+                        let t = 0.02 + 0.96 * i as f64 / steps as f64;
+                        at(t, flip).map(|x| x.0)
+                    })
+                    .collect();
+                for i in 1..steps {
+                    let (Some(a), Some(b), Some(c)) = (errs[i - 1], errs[i], errs[i + 1]) else {
+                        continue;
+                    };
+                    if !(b <= a && b <= c) {
+                        continue;
+                    }
+                    // Golden-section search in the bracket.
+                    let t_of = |k: usize| 0.02 + 0.96 * k as f64 / steps as f64;
+                    let (mut lo, mut hi) = (t_of(i - 1), t_of(i + 1));
+                    let g = 0.5 * (5f64.sqrt() - 1.0);
+                    for _ in 0..30 {
+                        let (m1, m2) = (hi - g * (hi - lo), lo + g * (hi - lo));
+                        let e1 = at(m1, flip).map_or(f64::INFINITY, |x| x.0);
+                        let e2 = at(m2, flip).map_or(f64::INFINITY, |x| x.0);
+                        if e1 < e2 {
+                            hi = m2;
+                        } else {
+                            lo = m1;
+                        }
+                    }
+                    let Some((err, h, o)) = at(0.5 * (lo + hi), flip) else {
+                        continue;
+                    };
+                    if err > p.max_metric_error {
+                        continue;
+                    }
+                    if let Some(cam) = camera_from_homography(&h, pp, o, p.max_metric_error) {
+                        out.push(cam);
                     }
                 }
             }
@@ -632,8 +982,13 @@ mod tests {
             principal_point: [960.0, 540.0],
         };
         let h = c.to_camera().ground_homography().unwrap();
-        let back = camera_from_homography(h.pitch_to_image_matrix(), [960.0, 540.0], 0.01)
-            .expect("decomposes");
+        let back = camera_from_homography(
+            h.pitch_to_image_matrix(),
+            [960.0, 540.0],
+            [960.0, 700.0],
+            0.01,
+        )
+        .expect("decomposes");
         // Its half-turn twin is the same camera of the markings; the main side is kept.
         let twin = main_side(CameraParams {
             pan_deg: c.pan_deg - 180.0,
@@ -655,7 +1010,56 @@ mod tests {
         // The mirror image (y -> -y on the pitch) is no camera above the pitch.
         let mirror =
             h.pitch_to_image_matrix() * Matrix3::new(1.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0, 1.0);
-        assert!(camera_from_homography(&mirror, [960.0, 540.0], 0.01).is_none());
+        assert!(camera_from_homography(&mirror, [960.0, 540.0], [960.0, 700.0], 0.01).is_none());
+    }
+
+    #[test]
+    fn an_ellipse_fit_recovers_a_projected_circle_and_the_circle_gives_the_camera() {
+        let pp = [960.0, 540.0];
+        for c in [
+            CameraParams::looking_at([3.0, 60.0, -18.0], [0.0, 0.0], 1800.0, pp),
+            CameraParams::looking_at([-40.0, 55.0, -12.0], [5.0, 2.0], 1400.0, pp),
+        ] {
+            let view = View::new(c);
+            let circle: Vec<[f64; 2]> = PitchClass::CircleCentral
+                .sample(0.5)
+                .into_iter()
+                .filter_map(|q| view.project_ground([q.x_m, q.y_m]))
+                .collect();
+            let e = fit_ellipse(&circle).expect("an ellipse");
+            assert!(circle.iter().all(|q| conic_distance(&e, *q) < 0.05));
+            // The circle in two pieces (the halfway line cuts it), and the halfway line.
+            let (a, b) = circle.split_at(circle.len() / 2);
+            let halfway: Vec<[f64; 2]> = (-30..=30)
+                .filter_map(|y| view.project_ground([0.0, y as f64]))
+                .collect();
+            let obs = vec![
+                Observation {
+                    points: a.to_vec(),
+                    class: None,
+                },
+                Observation {
+                    points: b.to_vec(),
+                    class: None,
+                },
+                Observation {
+                    points: halfway,
+                    class: None,
+                },
+            ];
+            let hyps = circle_hypotheses(&obs, 1920.0, 1080.0, &HypothesisParams::default());
+            let want = main_side(c);
+            let near = |h: &CameraParams| {
+                let (va, vb) = (View::new(*h), View::new(want));
+                [[0.0, 0.0], [9.15, 0.0], [-9.15, 5.0], [20.0, 20.0]]
+                    .iter()
+                    .all(|q| match (va.project_ground(*q), vb.project_ground(*q)) {
+                        (Some(p), Some(r)) => (p[0] - r[0]).hypot(p[1] - r[1]) < 2.0,
+                        _ => false,
+                    })
+            };
+            assert!(hyps.iter().any(near), "{c:?}: {hyps:?}");
+        }
     }
 
     /// Cameras the main-stand search does not know: behind the left goal, low near a corner,

@@ -816,7 +816,7 @@ fn ellipses(curved: &[&[[f64; 2]]], tol_px: f64, min_axis_px: f64) -> Vec<(Matri
         let n = pts.len();
         found.push((members, e, n));
     }
-    found.sort_by(|a, b| b.2.cmp(&a.2));
+    found.sort_by_key(|f| std::cmp::Reverse(f.2));
     found.into_iter().map(|f| (f.1, f.2)).collect()
 }
 
@@ -850,7 +850,7 @@ pub fn circle_hypotheses(
     let len = |l: &ImageLine| (l.ends[0][0] - l.ends[1][0]).hypot(l.ends[0][1] - l.ends[1][1]);
     lines.sort_by(|a, b| len(b).total_cmp(&len(a)));
     lines.truncate(p.max_lines);
-    curved.sort_by(|a, b| b.len().cmp(&a.len()));
+    curved.sort_by_key(|c| std::cmp::Reverse(c.len()));
     curved.truncate(p.max_curves);
     let pp = [width / 2.0, height / 2.0];
     let r = crate::pitch::CIRCLE_RADIUS_M;

@@ -35,6 +35,11 @@ pub struct ValidityParams {
     /// camera from the centre spot (m), default 160.
     pub height_range_m: (f64, f64),
     pub max_distance_m: f64,
+    /// Horizontal field of view range, degrees. Default 1 to 120.
+    pub fov_range_deg: (f64, f64),
+    /// Largest |k1| (second-order radial distortion): broadcast lenses stay well below it, a
+    /// fit that needs more bends the model to fit the wrong markings. Default 0.35.
+    pub max_abs_k1: f64,
 }
 
 impl Default for ValidityParams {
@@ -46,6 +51,8 @@ impl Default for ValidityParams {
             max_rms_px: 1.6,
             height_range_m: (4.0, 80.0),
             max_distance_m: 160.0,
+            fov_range_deg: (1.0, 120.0),
+            max_abs_k1: 0.35,
         }
     }
 }
@@ -232,6 +239,13 @@ fn check(fit: &Fit, width: u32, v: &ValidityParams) -> Result<(), String> {
             "implausible camera position ({:.1}, {:.1}, {:.1}) m",
             c.position_m[0], c.position_m[1], c.position_m[2]
         ));
+    }
+    let fov_deg = 2.0 * (width as f64 / 2.0 / c.focal_px).atan().to_degrees();
+    if !(v.fov_range_deg.0..=v.fov_range_deg.1).contains(&fov_deg) {
+        return Err(format!("implausible field of view ({fov_deg:.2} degrees)"));
+    }
+    if c.k1.abs() > v.max_abs_k1 {
+        return Err(format!("implausible lens distortion (k1 {:.2})", c.k1));
     }
     // A visible arc constrains the camera like two lines.
     let arcs = fit

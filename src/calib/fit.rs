@@ -84,6 +84,9 @@ pub struct FitParams {
     pub prior_k1: f64,
     /// Fit k1 in the final refinement. Default true.
     pub fit_k1: bool,
+    /// Largest |k1| a refinement may reach; a fit beyond it is redone with k1 fixed.
+    /// Default 0.35.
+    pub max_abs_k1: f64,
     /// Residuals of the refinement are truncated at this (px at 960 wide): a point farther
     /// from its class no longer pulls. Default 96; the last refinement over single marking
     /// points uses [`crate::calib::ValidityParams`]-independent 12 (see `calib::frame`).
@@ -135,6 +138,7 @@ impl Default for FitParams {
             prior_k1: 0.1,
             fit_k1: true,
             refine_cap_px: 96.0,
+            max_abs_k1: 0.35,
             support_px: 4.0,
             support_points: 300,
             support_unobserved_weight: 0.02,
@@ -725,7 +729,50 @@ struct Support<'a> {
     min_height_m: f64,
 }
 
-impl Support<'_> {
+/// Each support pixel as an observation of its own (evenly thinned).
+fn support_observations(support: &[[f64; 2]], p: &FitParams) -> Vec<Observation> {
+    subsample(support, p.support_points)
+        .into_iter()
+        .map(|q| Observation {
+            points: vec![q],
+            class: None,
+        })
+        .collect()
+}
+
+/// The scoring settings of the support (single points: no unobserved or orientation terms).
+fn support_params(p: &FitParams) -> FitParams {
+    FitParams {
+        unobserved_penalty: 0.0,
+        orientation_weight: 0.0,
+        distinct_classes: false,
+        ..p.clone()
+    }
+}
+
+impl<'a> Support<'a> {
+    fn new(
+        model: &'a Model,
+        sup_obs: &'a [Observation],
+        sup_params: &'a FitParams,
+        groups: &'a Problem<'a>,
+        w: f64,
+        h: f64,
+        p: &FitParams,
+    ) -> Self {
+        let fov_f = |fov_deg: f64| w / 2.0 / (fov_deg.to_radians() / 2.0).tan();
+        Support {
+            problem: Problem::new(model, sup_obs, w, h, sup_params),
+            groups,
+            n: sup_obs.len().max(1) as f64,
+            cap_px: p.support_px * w / 960.0,
+            unobserved_weight: p.support_unobserved_weight,
+            focal_range_px: (fov_f(p.plausible_fov_deg.1), fov_f(p.plausible_fov_deg.0)),
+            max_roll_deg: p.plausible_roll_deg,
+            min_height_m: p.plausible_min_height_m,
+        }
+    }
+
     fn cost(&self, c: &CameraParams) -> f64 {
         if c.focal_px < self.focal_range_px.0
             || c.focal_px > self.focal_range_px.1
@@ -929,30 +976,9 @@ pub fn fit_camera_supported(
     };
     // Quick refinement of every start on the subsampled points, then the full one for the
     // best supported.
-    let sup_obs: Vec<Observation> = subsample(support, p.support_points)
-        .into_iter()
-        .map(|q| Observation {
-            points: vec![q],
-            class: None,
-        })
-        .collect();
-    let sup_params = FitParams {
-        unobserved_penalty: 0.0,
-        orientation_weight: 0.0,
-        distinct_classes: false,
-        ..p.clone()
-    };
-    let fov_f = |fov_deg: f64| w / 2.0 / (fov_deg.to_radians() / 2.0).tan();
-    let sup = Support {
-        problem: Problem::new(model, &sup_obs, w, h, &sup_params),
-        groups: &spr,
-        n: sup_obs.len().max(1) as f64,
-        cap_px: p.support_px * pr.scale,
-        unobserved_weight: p.support_unobserved_weight,
-        focal_range_px: (fov_f(p.plausible_fov_deg.1), fov_f(p.plausible_fov_deg.0)),
-        max_roll_deg: p.plausible_roll_deg,
-        min_height_m: p.plausible_min_height_m,
-    };
+    let sup_obs = support_observations(support, p);
+    let sup_params = support_params(p);
+    let sup = Support::new(model, &sup_obs, &sup_params, &spr, w, h, p);
     let mut quick: Vec<(f64, CameraParams)> = starts
         .iter()
         .map(|s| {
@@ -983,10 +1009,54 @@ pub fn fit_camera_supported(
             false,
             40,
         );
-        c = c2;
-        a = a2;
+        // A lens term beyond any broadcast lens bends the model onto wrong markings: keep
+        // the camera without it.
+        if c2.k1.abs() <= p.max_abs_k1 {
+            c = c2;
+            a = a2;
+        }
     }
     Some(finish(&pr, c, a))
+}
+
+/// The best support (see [`fit_camera_supported`]) among the viewpoint-free hypotheses of the
+/// observations, each given a quick refinement: how well the pitch model can explain the
+/// markings of an image at all. Lower is better; infinite when nothing fits. Used to tell the
+/// display aspect of squashed frames (compare the same markings stretched to each candidate).
+pub fn hypothesis_support(
+    model: &Model,
+    obs: &[Observation],
+    support: &[[f64; 2]],
+    width: f64,
+    height: f64,
+    p: &FitParams,
+    refined: usize,
+) -> f64 {
+    let obs = non_empty(obs);
+    if obs.is_empty() || width <= 0.0 || height <= 0.0 {
+        return f64::INFINITY;
+    }
+    let spr = Problem::new(model, &obs, width, height, p);
+    let mut hyps: Vec<(f64, CameraParams)> = line_hypotheses(&obs, width, height, &p.hypotheses)
+        .into_iter()
+        .chain(circle_hypotheses(&obs, width, height, &p.hypotheses))
+        .map(|c| (spr.score(&View::new(c), true).0, c))
+        .collect();
+    hyps.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let sup_obs = support_observations(support, p);
+    let sup_params = support_params(p);
+    let sup = Support::new(model, &sup_obs, &sup_params, &spr, width, height, p);
+    let free = FreeParams {
+        position: true,
+        k1: false,
+    };
+    hyps.iter()
+        .take(refined.max(1))
+        .map(|(_, s)| {
+            let (c, _) = refine_problem(&spr, *s, free, s.position_m, 2, true, 10);
+            sup.cost(&c)
+        })
+        .fold(f64::INFINITY, f64::min)
 }
 
 /// Refines a camera from a nearby start (the previous frame's) without the coarse search.
@@ -1006,7 +1076,7 @@ pub fn refine_camera(
     }
     let w = width as f64;
     let pr = Problem::new(model, &obs, w, height as f64, p);
-    let (c, a) = refine_problem(
+    let (mut c, mut a) = refine_problem(
         &pr,
         start,
         free,
@@ -1015,6 +1085,17 @@ pub fn refine_camera(
         false,
         p.track_iterations,
     );
+    if free.k1 && c.k1.abs() > p.max_abs_k1 {
+        (c, a) = refine_problem(
+            &pr,
+            start,
+            FreeParams { k1: false, ..free },
+            start.position_m,
+            p.track_rounds,
+            false,
+            p.track_iterations,
+        );
+    }
     Some(finish(&pr, c, a))
 }
 

@@ -70,6 +70,8 @@ pub struct CalibParams {
     /// a board edge or a line of the surround next to a touchline stops pulling the camera
     /// beyond it. Default 12.
     pub point_cap_px: f64,
+    /// The display-aspect test of frames stored squashed.
+    pub aspect: super::aspect::AspectParams,
 }
 
 impl Default for CalibParams {
@@ -83,6 +85,7 @@ impl Default for CalibParams {
             validity: ValidityParams::default(),
             clip: ClipParams::default(),
             point_cap_px: 12.0,
+            aspect: super::aspect::AspectParams::default(),
         }
     }
 }

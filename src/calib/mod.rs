@@ -2,6 +2,7 @@
 //! ([`view`]), a small robust Levenberg-Marquardt ([`lm`]) and the fit of a camera to marking
 //! observations, labelled or not ([`fit`]), and the calibration of frames and clips ([`frame`]).
 
+pub mod aspect;
 pub mod fit;
 pub mod frame;
 pub mod hypotheses;

@@ -144,7 +144,11 @@ fn observations(lines: &LineAnnotations, labelled: bool) -> Vec<Observation> {
         .collect()
 }
 
-fn eval_lines(dir: &Path, unlabelled: bool, limit: Option<usize>) -> Result<CalibScores, Failure> {
+pub(super) fn eval_lines(
+    dir: &Path,
+    unlabelled: bool,
+    limit: Option<usize>,
+) -> Result<CalibScores, Failure> {
     let mut files = json_files(dir)?;
     if let Some(n) = limit {
         files.truncate(n);

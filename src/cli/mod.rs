@@ -10,6 +10,7 @@ mod eval_calib;
 mod eval_det;
 mod eval_id;
 mod gen_eval_cases;
+mod real_report;
 mod realism;
 mod render;
 mod run;
@@ -64,6 +65,9 @@ enum Command {
     Synth(synth::SynthArgs),
     /// Measure the same realism figures on rendered clips and on real frames.
     Realism(realism::RealismArgs),
+    /// Every calibration figure on the real material of ../shared/realdata (text and JSON),
+    /// optionally checked against floors.
+    RealReport(real_report::RealReportArgs),
 }
 
 /// A failure, with the exit code it maps to.
@@ -98,6 +102,7 @@ pub fn run() -> ExitCode {
         Command::GenEvalCases(a) => gen_eval_cases::run(a),
         Command::Synth(a) => synth::run(a),
         Command::Realism(a) => realism::run(a),
+        Command::RealReport(a) => real_report::run(a),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -16,7 +16,9 @@ use crate::geom::Camera;
 pub struct FrameOptions {
     /// The frames are resampled to this display aspect (width / height) before calibration,
     /// for frames stored squashed (e.g. 16:9 broadcast stretched to 512x512); the cameras are
-    /// converted back to the stored pixels (then with unequal focal lengths). None: as stored.
+    /// converted back to the stored pixels (then with unequal focal lengths). None: detected
+    /// for frames whose stored aspect is no standard one ([`crate::calib::aspect`]), as stored
+    /// otherwise.
     pub display_aspect: Option<f64>,
     /// The frames are unrelated images, not a clip: each gets its own grass model and camera
     /// search, with no tracking, clip position or smoothing.
@@ -30,6 +32,8 @@ pub struct CalibratedFrame {
     pub calib: FrameCalib,
     pub source_width: u32,
     pub source_height: u32,
+    /// The display aspect the frame was resampled to (given or detected); None: as stored.
+    pub display_aspect: Option<f64>,
 }
 
 impl CalibratedFrame {
@@ -72,6 +76,33 @@ fn to_display_aspect(img: image::RgbImage, aspect: Option<f64>) -> image::RgbIma
         nh as u32,
         image::imageops::FilterType::Triangle,
     )
+}
+
+/// The display aspect of frames stored in a non-standard aspect, from the marking evidence of
+/// `samples` (stored pixels, each with its own grass model); None for standard frames or when
+/// the stored pixels explain the markings best ([`crate::calib::aspect`]).
+pub fn detect_aspect(samples: &[image::RgbImage], p: &CalibParams) -> Option<f64> {
+    use crate::calib::aspect::{aspect_costs, choose_aspect, needs_aspect_test};
+    let first = samples.first()?;
+    if !needs_aspect_test(first.width(), first.height(), &p.aspect) {
+        return None;
+    }
+    let costs: Vec<Vec<f64>> = samples
+        .par_iter()
+        .filter_map(|img| {
+            let grass = GrassModel::fit(&[img], &GrassParams::default()).ok()?;
+            Some(aspect_costs(&FrameEvidence::of_image(img, &grass, p), p))
+        })
+        .collect();
+    let n = 1 + p.aspect.candidates.len();
+    let total: Vec<f64> = (0..n)
+        .map(|k| costs.iter().map(|c| c[k]).sum::<f64>())
+        .collect();
+    if costs.is_empty() {
+        // No grass in any sample: nothing to measure; the common broadcast aspect.
+        return p.aspect.candidates.first().copied();
+    }
+    choose_aspect(&total, &p.aspect)
 }
 
 /// Nine frames spread over the clip (fewer for short clips), decoded for the grass model.
@@ -144,19 +175,38 @@ pub fn calibrate_clip_files(
             .map(|f| {
                 let stored = read_frame(f)?;
                 let (sw, sh) = (stored.width(), stored.height());
-                let img = to_display_aspect(stored, options.display_aspect);
+                let aspect = options
+                    .display_aspect
+                    .or_else(|| detect_aspect(std::slice::from_ref(&stored), p));
+                let img = to_display_aspect(stored, aspect);
                 let calib = crate::calib::calibrate_image(&img, p);
                 progress(done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1);
                 Ok(CalibratedFrame {
                     calib,
                     source_width: sw,
                     source_height: sh,
+                    display_aspect: aspect,
                 })
             })
             .collect::<Result<_, _>>()
             .map(|f| clip(f, None));
     }
-    let samples = grass_samples(frames, options.display_aspect)?;
+    let (samples, aspect) = match options.display_aspect {
+        Some(a) => (grass_samples(frames, Some(a))?, Some(a)),
+        None => {
+            let stored = grass_samples(frames, None)?;
+            match detect_aspect(&stored, p) {
+                Some(a) => (
+                    stored
+                        .into_iter()
+                        .map(|f| to_display_aspect(f, Some(a)))
+                        .collect(),
+                    Some(a),
+                ),
+                None => (stored, None),
+            }
+        }
+    };
     let refs: Vec<&image::RgbImage> = samples.iter().collect();
     let grass = match GrassModel::fit(&refs, &GrassParams::default()) {
         Ok(g) => g,
@@ -179,6 +229,7 @@ pub fn calibrate_clip_files(
                         calib: FrameCalib::rejected(w, h, reason.clone()),
                         source_width: sw,
                         source_height: sh,
+                        display_aspect: aspect,
                     })
                 })
                 .collect::<Result<_, _>>()
@@ -193,7 +244,7 @@ pub fn calibrate_clip_files(
         .map(|f| {
             let stored = read_frame(f)?;
             let size = (stored.width(), stored.height());
-            let img = to_display_aspect(stored, options.display_aspect);
+            let img = to_display_aspect(stored, aspect);
             let ev = FrameEvidence::of_image(&img, &grass, p);
             progress(done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1);
             Ok((ev, size))
@@ -207,6 +258,7 @@ pub fn calibrate_clip_files(
             calib,
             source_width: w,
             source_height: h,
+            display_aspect: aspect,
         })
         .collect();
     Ok(clip(frames, Some(grass)))

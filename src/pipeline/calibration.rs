@@ -8,7 +8,7 @@ use rayon::prelude::*;
 
 use crate::calib::{calibrate_clip, CalibParams, FrameCalib, FrameEvidence};
 use crate::dataset::{read_frame, DatasetError};
-use crate::field::{GrassModel, GrassParams};
+use crate::field::{FieldParams, GrassModel, GrassParams};
 use crate::geom::Camera;
 
 /// How the frames are read.
@@ -56,17 +56,29 @@ impl CalibratedFrame {
 }
 
 /// Resamples to the display aspect, enlarging the short side (shrinking the long one loses
-/// the thin markings).
-fn to_display_aspect(img: image::RgbImage, aspect: Option<f64>) -> image::RgbImage {
+/// the thin markings). A width above `work_width_px` that is not a multiple of it is enlarged
+/// to the next multiple: the field stage works on an integer box-downscale of at most that
+/// width, and 1138 px would otherwise be worked at 569.
+fn to_display_aspect(
+    img: image::RgbImage,
+    aspect: Option<f64>,
+    work_width_px: u32,
+) -> image::RgbImage {
     let Some(a) = aspect.filter(|a| a.is_finite() && *a > 0.0) else {
         return img;
     };
     let (w, h) = (img.width() as f64, img.height() as f64);
-    let (nw, nh) = if w / h < a {
+    let (mut nw, mut nh) = if w / h < a {
         ((h * a).round(), h)
     } else {
         (w, (w / a).round())
     };
+    let ww = f64::from(work_width_px.max(1));
+    if nw > ww && (nw / ww).fract() != 0.0 {
+        let k = (nw / ww).ceil() * ww / nw;
+        nw = (nw * k).round();
+        nh = (nh * k).round();
+    }
     if (nw as u32, nh as u32) == (img.width(), img.height()) {
         return img;
     }
@@ -105,10 +117,54 @@ pub fn detect_aspect(samples: &[image::RgbImage], p: &CalibParams) -> Option<f64
     choose_aspect(&total, &p.aspect)
 }
 
+/// The display aspect of independent frames, per stored size: the flag's when given, else
+/// detected once per size on up to nine frames of that size spread over the list (frames of
+/// one folder stored alike were squashed alike; one frame alone decides poorly).
+fn independent_aspects(
+    frames: &[PathBuf],
+    given: Option<f64>,
+    p: &CalibParams,
+) -> Result<std::collections::HashMap<(u32, u32), Option<f64>>, DatasetError> {
+    let sizes: Vec<(u32, u32)> = frames
+        .par_iter()
+        .map(|f| {
+            image::image_dimensions(f).map_err(|e| DatasetError::Invalid {
+                file: f.clone(),
+                path: "image".into(),
+                reason: e.to_string(),
+            })
+        })
+        .collect::<Result<_, _>>()?;
+    let mut out = std::collections::HashMap::new();
+    for (i, size) in sizes.iter().enumerate() {
+        if out.contains_key(size) {
+            continue;
+        }
+        let aspect = match given {
+            Some(a) => Some(a),
+            None if !crate::calib::aspect::needs_aspect_test(size.0, size.1, &p.aspect) => None,
+            None => {
+                let same: Vec<usize> = (i..frames.len()).filter(|&k| sizes[k] == *size).collect();
+                let mut picks: Vec<usize> =
+                    (0..9).map(|j| same[j * (same.len() - 1) / 8]).collect();
+                picks.dedup();
+                let samples: Vec<image::RgbImage> = picks
+                    .par_iter()
+                    .map(|&k| read_frame(&frames[k]))
+                    .collect::<Result<_, _>>()?;
+                detect_aspect(&samples, p)
+            }
+        };
+        out.insert(*size, aspect);
+    }
+    Ok(out)
+}
+
 /// Nine frames spread over the clip (fewer for short clips), decoded for the grass model.
 fn grass_samples(
     frames: &[PathBuf],
     display_aspect: Option<f64>,
+    work_width_px: u32,
 ) -> Result<Vec<image::RgbImage>, DatasetError> {
     let n = frames.len();
     if n == 0 {
@@ -118,7 +174,9 @@ fn grass_samples(
     picks.dedup();
     picks
         .par_iter()
-        .map(|&i| read_frame(&frames[i]).map(|f| to_display_aspect(f, display_aspect)))
+        .map(|&i| {
+            read_frame(&frames[i]).map(|f| to_display_aspect(f, display_aspect, work_width_px))
+        })
         .collect()
 }
 
@@ -128,7 +186,7 @@ pub fn fit_clip_grass(
     frames: &[PathBuf],
     display_aspect: Option<f64>,
 ) -> Result<Option<GrassModel>, DatasetError> {
-    let samples = grass_samples(frames, display_aspect)?;
+    let samples = grass_samples(frames, display_aspect, FieldParams::default().work_width_px)?;
     if samples.is_empty() {
         return Ok(None);
     }
@@ -169,16 +227,15 @@ pub fn calibrate_clip_files(
         return Ok(clip(Vec::new(), None));
     }
     if options.independent {
+        let aspects = independent_aspects(frames, options.display_aspect, p)?;
         let done = std::sync::atomic::AtomicU64::new(0);
         return frames
             .par_iter()
             .map(|f| {
                 let stored = read_frame(f)?;
                 let (sw, sh) = (stored.width(), stored.height());
-                let aspect = options
-                    .display_aspect
-                    .or_else(|| detect_aspect(std::slice::from_ref(&stored), p));
-                let img = to_display_aspect(stored, aspect);
+                let aspect = aspects.get(&(sw, sh)).copied().flatten();
+                let img = to_display_aspect(stored, aspect, p.field.work_width_px);
                 let calib = crate::calib::calibrate_image(&img, p);
                 progress(done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1);
                 Ok(CalibratedFrame {
@@ -192,14 +249,17 @@ pub fn calibrate_clip_files(
             .map(|f| clip(f, None));
     }
     let (samples, aspect) = match options.display_aspect {
-        Some(a) => (grass_samples(frames, Some(a))?, Some(a)),
+        Some(a) => (
+            grass_samples(frames, Some(a), p.field.work_width_px)?,
+            Some(a),
+        ),
         None => {
-            let stored = grass_samples(frames, None)?;
+            let stored = grass_samples(frames, None, p.field.work_width_px)?;
             match detect_aspect(&stored, p) {
                 Some(a) => (
                     stored
                         .into_iter()
-                        .map(|f| to_display_aspect(f, Some(a)))
+                        .map(|f| to_display_aspect(f, Some(a), p.field.work_width_px))
                         .collect(),
                     Some(a),
                 ),
@@ -244,7 +304,7 @@ pub fn calibrate_clip_files(
         .map(|f| {
             let stored = read_frame(f)?;
             let size = (stored.width(), stored.height());
-            let img = to_display_aspect(stored, aspect);
+            let img = to_display_aspect(stored, aspect, p.field.work_width_px);
             let ev = FrameEvidence::of_image(&img, &grass, p);
             progress(done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1);
             Ok((ev, size))

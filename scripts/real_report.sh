@@ -41,10 +41,12 @@ if [ -n "$(git status --porcelain --untracked-files=no 2> /dev/null)" ]; then
 fi
 mkdir -p "$out"
 tmp_txt="$out/.real-report.txt.tmp"
+set +e
 {
   echo "gsr real-report on $data, commit $commit, $(date -u +%Y-%m-%d), $(nproc) cores"
   ./target/release/gsr real-report --data "$data" --json "$out/real-report.json" --commit "$commit" "${floors[@]}"
 } 2>&1 | tee "$tmp_txt"
 status=${PIPESTATUS[0]}
+set -e
 mv "$tmp_txt" "$out/real-report.txt"
 exit "$status"

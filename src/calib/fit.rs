@@ -85,7 +85,9 @@ pub struct FitParams {
     /// Fit k1 in the final refinement. Default true.
     pub fit_k1: bool,
     /// Largest |k1| a refinement may reach; a fit beyond it is redone with k1 fixed.
-    /// Default 0.35.
+    /// Default unbounded (the line-annotation solver: the fits of the SN22 and WC14 test
+    /// lines reach k1 0.4 at the median and score best so); the frame calibration bounds it
+    /// (see [`crate::calib::CalibParams`]).
     pub max_abs_k1: f64,
     /// Residuals of the refinement are truncated at this (px at 960 wide): a point farther
     /// from its class no longer pulls. Default 96; the last refinement over single marking
@@ -138,7 +140,7 @@ impl Default for FitParams {
             prior_k1: 0.1,
             fit_k1: true,
             refine_cap_px: 96.0,
-            max_abs_k1: 0.35,
+            max_abs_k1: f64::INFINITY,
             support_px: 4.0,
             support_points: 300,
             support_unobserved_weight: 0.02,
@@ -1191,6 +1193,62 @@ mod tests {
             let fit = fit_camera(&Model::new(), &obs, 960, 540, &FitParams::default()).unwrap();
             proptest::prop_assert!(fit.rms_px < 0.5, "{:?}", fit);
             proptest::prop_assert!(foot_error(&t, &fit.params) < 0.1, "{:?} vs {:?}", fit.params, t);
+        }
+    }
+
+    /// Largest image distance between two cameras' images of the model points `a` sees.
+    fn image_disagreement(a: &CameraParams, b: &CameraParams) -> f64 {
+        let (va, vb) = (View::new(*a), View::new(*b));
+        let mut worst: f64 = 0.0;
+        for class in PitchClass::ALL.iter().filter(|c| !c.is_goal()) {
+            for q in class.sample(2.0) {
+                let Some(p) = va.project_ground([q.x_m, q.y_m]) else {
+                    continue;
+                };
+                if p[0] < 0.0 || p[1] < 0.0 || p[0] >= 960.0 || p[1] >= 540.0 {
+                    continue;
+                }
+                let d = vb
+                    .project_ground([q.x_m, q.y_m])
+                    .map(|r| (r[0] - p[0]).hypot(r[1] - p[1]))
+                    .unwrap_or(f64::INFINITY);
+                worst = worst.max(d);
+            }
+        }
+        worst
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig {
+            cases: 8,
+            rng_seed: proptest::test_runner::RngSeed::Fixed(7),
+            failure_persistence: None,
+            ..Default::default()
+        })]
+        /// Cameras from any side of the pitch (behind a goal, low near a corner, the far side),
+        /// aimed at a penalty area, are recovered from their unlabelled markings (up to the
+        /// half-turn the markings cannot tell).
+        #[test]
+        fn fitting_recovers_cameras_from_any_viewpoint(
+            around_deg in -180.0f64..180.0, dist in 20.0f64..45.0, height in 6.0f64..30.0,
+            tx in -8.0f64..8.0, ty in -12.0f64..12.0, fov in 35.0f64..65.0,
+        ) {
+            // Around the left penalty area.
+            let target = [-40.0 + tx, ty];
+            let a = around_deg.to_radians();
+            let pos = [target[0] + dist * a.cos(), target[1] + dist * a.sin(), -height];
+            let f = 480.0 / (fov.to_radians() / 2.0).tan();
+            let t = CameraParams::looking_at(pos, target, f, [480.0, 270.0]);
+            let obs = observe(&t, false);
+            proptest::prop_assume!(obs.len() >= 5);
+            let fit = fit_camera(&Model::new(), &obs, 960, 540, &FitParams::default()).unwrap();
+            let twin = CameraParams {
+                pan_deg: t.pan_deg + 180.0,
+                position_m: [-t.position_m[0], -t.position_m[1], t.position_m[2]],
+                ..t
+            };
+            let d = image_disagreement(&t, &fit.params).min(image_disagreement(&twin, &fit.params));
+            proptest::prop_assert!(d < 2.0, "{d} px: {:?} vs {:?}", fit.params, t);
         }
     }
 

@@ -62,7 +62,8 @@ impl Default for ValidityParams {
 pub struct CalibParams {
     pub field: FieldParams,
     /// Default: [`FitParams::default`] with a coarser search grid (`angle_step_fov` 0.15):
-    /// inside a clip most frames are tracked, and the search runs only to start or recover.
+    /// inside a clip most frames are tracked, and the search runs only to start or recover;
+    /// and k1 bounded by [`ValidityParams::max_abs_k1`].
     pub fit: FitParams,
     pub validity: ValidityParams,
     pub clip: ClipParams,
@@ -80,6 +81,9 @@ impl Default for CalibParams {
             field: FieldParams::default(),
             fit: FitParams {
                 angle_step_fov: 0.15,
+                // A frame's lens is a broadcast lens: a fit that needs more distortion bends
+                // the model onto wrong markings (the same bound refuses such frames).
+                max_abs_k1: ValidityParams::default().max_abs_k1,
                 ..FitParams::default()
             },
             validity: ValidityParams::default(),

@@ -15,7 +15,7 @@ use std::cmp::Ordering;
 
 use nalgebra::Vector3;
 
-use super::hypotheses::{circle_hypotheses, line_hypotheses, HypothesisParams};
+use super::hypotheses::{circle_hypotheses, line_hypotheses, Hypothesis, HypothesisParams};
 use super::lm::{huber_cost, minimise, LmParams};
 use super::model::{elements, Element};
 use super::view::{CameraParams, View};
@@ -99,7 +99,7 @@ pub struct FitParams {
     pub support_points: usize,
     /// Support penalty per model class in view without an observation. Default 0.02.
     pub support_unobserved_weight: f64,
-    /// Horizontal fields of view a camera may have, degrees. Default 1 to 120.
+    /// Horizontal fields of view a camera may have, degrees. Default 3 to 120.
     pub plausible_fov_deg: (f64, f64),
     /// Largest roll of a camera, degrees (broadcast cameras are levelled). Default 12.
     pub plausible_roll_deg: f64,
@@ -108,6 +108,9 @@ pub struct FitParams {
     /// Viewpoint-free hypotheses from line quadruples ([`line_hypotheses`]), beside the
     /// main-stand grid.
     pub hypotheses: HypothesisParams,
+    /// Iterations of the refinement of each viewpoint-free hypothesis on its own lines.
+    /// Default 8.
+    pub settle_iterations: usize,
     /// The best this many distinct line hypotheses join the grid's starts. Default 12; 0
     /// turns the line hypotheses off.
     pub line_starts: usize,
@@ -144,11 +147,12 @@ impl Default for FitParams {
             support_px: 4.0,
             support_points: 300,
             support_unobserved_weight: 0.02,
-            plausible_fov_deg: (1.0, 120.0),
+            plausible_fov_deg: (3.0, 120.0),
             plausible_roll_deg: 12.0,
             plausible_min_height_m: 3.0,
             hypotheses: HypothesisParams::default(),
             line_starts: 12,
+            settle_iterations: 8,
         }
     }
 }
@@ -941,20 +945,11 @@ pub fn fit_camera_supported(
     }
     // Viewpoint-free hypotheses from line quadruples, scored like the grid's.
     if p.line_starts > 0 {
-        let mut line_hyps: Vec<(f64, CameraParams)> = line_hypotheses(&obs, w, h, &p.hypotheses)
+        let mut line_hyps: Vec<(f64, CameraParams)> = settle_hypotheses(model, &obs, w, h, p)
             .into_iter()
-            .chain(circle_hypotheses(&obs, w, h, &p.hypotheses))
             .map(|c| (spr.score(&View::new(c), true).0, c))
             .collect();
         line_hyps.sort_by(|a, b| a.0.total_cmp(&b.0));
-        if std::env::var("GSR_DEBUG_HYP").is_ok() {
-            eprintln!(
-                "line hypotheses: {} (best {:?}); grid best {:?}",
-                line_hyps.len(),
-                line_hyps.first(),
-                hyps.first()
-            );
-        }
         let mut added = 0;
         for (_, c) in &line_hyps {
             if added >= p.line_starts {
@@ -1021,6 +1016,50 @@ pub fn fit_camera_supported(
     Some(finish(&pr, c, a))
 }
 
+/// The viewpoint-free hypotheses of the observations ([`line_hypotheses`],
+/// [`circle_hypotheses`]), each refined on the observations it was made from with their
+/// classes (a minimal set of imprecise real lines gives a homography only roughly that of a
+/// pinhole camera; fitted to its own lines it becomes one).
+fn settle_hypotheses(
+    model: &Model,
+    obs: &[Observation],
+    w: f64,
+    h: f64,
+    p: &FitParams,
+) -> Vec<CameraParams> {
+    let hyps: Vec<Hypothesis> = line_hypotheses(obs, w, h, &p.hypotheses)
+        .into_iter()
+        .chain(circle_hypotheses(obs, w, h, &p.hypotheses))
+        .collect();
+    let free = FreeParams {
+        position: true,
+        k1: false,
+    };
+    hyps.into_iter()
+        .filter_map(|hy| {
+            let labelled: Vec<Observation> = hy
+                .labels
+                .iter()
+                .map(|&(i, class)| Observation {
+                    points: subsample(&obs[i].points, p.search_points * 2),
+                    class: Some(class),
+                })
+                .collect();
+            let lp = Problem::new(model, &labelled, w, h, p);
+            let (c, _) = refine_problem(
+                &lp,
+                hy.camera,
+                free,
+                hy.camera.position_m,
+                1,
+                false,
+                p.settle_iterations,
+            );
+            c.is_finite().then_some(c)
+        })
+        .collect()
+}
+
 /// The best support (see [`fit_camera_supported`]) among the viewpoint-free hypotheses of the
 /// observations, each given a quick refinement: how well the pitch model can explain the
 /// markings of an image at all. Lower is better; infinite when nothing fits. Used to tell the
@@ -1039,9 +1078,8 @@ pub fn hypothesis_support(
         return f64::INFINITY;
     }
     let spr = Problem::new(model, &obs, width, height, p);
-    let mut hyps: Vec<(f64, CameraParams)> = line_hypotheses(&obs, width, height, &p.hypotheses)
+    let mut hyps: Vec<(f64, CameraParams)> = settle_hypotheses(model, &obs, width, height, p)
         .into_iter()
-        .chain(circle_hypotheses(&obs, width, height, &p.hypotheses))
         .map(|c| (spr.score(&View::new(c), true).0, c))
         .collect();
     hyps.sort_by(|a, b| a.0.total_cmp(&b.0));
@@ -1239,8 +1277,26 @@ mod tests {
             let pos = [target[0] + dist * a.cos(), target[1] + dist * a.sin(), -height];
             let f = 480.0 / (fov.to_radians() / 2.0).tan();
             let t = CameraParams::looking_at(pos, target, f, [480.0, 270.0]);
+            // The method needs two lines of each pitch direction in view (no quadruple
+            // otherwise; the centre circle is far from a penalty area).
+            let labelled = observe(&t, true);
+            let along = |x_const: bool| {
+                labelled
+                    .iter()
+                    .filter(|o| o.points.len() >= 8)
+                    .filter(|o| match o.class.map(|c| c.geometry()) {
+                        Some(crate::pitch::ClassGeometry::Segment { from, to }) => {
+                            from.z_m == 0.0
+                                && to.z_m == 0.0
+                                && ((from.x_m == to.x_m) == x_const)
+                                && ((from.y_m == to.y_m) != x_const)
+                        }
+                        _ => false,
+                    })
+                    .count()
+            };
+            proptest::prop_assume!(along(true) >= 2 && along(false) >= 2);
             let obs = observe(&t, false);
-            proptest::prop_assume!(obs.len() >= 5);
             let fit = fit_camera(&Model::new(), &obs, 960, 540, &FitParams::default()).unwrap();
             let twin = CameraParams {
                 pan_deg: t.pan_deg + 180.0,

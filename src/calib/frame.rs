@@ -16,7 +16,7 @@ use image::RgbImage;
 use super::fit::{
     fit_camera_supported, refine_camera, Fit, FitParams, FreeParams, Model, Observation,
 };
-use super::view::CameraParams;
+use super::view::{CameraParams, View};
 use crate::field::{analyse_frame, FieldParams, FrameMarkings, GrassModel, MarkingKind};
 
 /// When a frame's calibration is accepted.
@@ -31,11 +31,19 @@ pub struct ValidityParams {
     pub min_inlier_fraction: f64,
     /// Largest RMS of the inliers, px at 960 wide. Default 1.6.
     pub max_rms_px: f64,
+    /// ... or this much (default 2.0) when at least `relaxed_min_classes` classes (default 6)
+    /// are explained and `relaxed_min_inlier_fraction` of the marking points (default 0.75)
+    /// are on the model: blurred real lines fit less tightly, and on the DFL tuning matches
+    /// such frames were right (all 5 within 1.5 m) while the wrong cameras refused for their
+    /// RMS explain fewer classes or fewer points.
+    pub relaxed_rms_px: f64,
+    pub relaxed_min_classes: usize,
+    pub relaxed_min_inlier_fraction: f64,
     /// Camera height range above the ground (m), default 4 to 80, and largest distance of the
     /// camera from the centre spot (m), default 160.
     pub height_range_m: (f64, f64),
     pub max_distance_m: f64,
-    /// Horizontal field of view range, degrees. Default 1 to 120.
+    /// Horizontal field of view range, degrees. Default 3 to 120.
     pub fov_range_deg: (f64, f64),
     /// Largest |k1| (second-order radial distortion): broadcast lenses stay well below it, a
     /// fit that needs more bends the model to fit the wrong markings. Default 0.35.
@@ -49,9 +57,12 @@ impl Default for ValidityParams {
             min_inliers: 40,
             min_inlier_fraction: 0.55,
             max_rms_px: 1.6,
+            relaxed_rms_px: 2.0,
+            relaxed_min_classes: 6,
+            relaxed_min_inlier_fraction: 0.75,
             height_range_m: (4.0, 80.0),
             max_distance_m: 160.0,
-            fov_range_deg: (1.0, 120.0),
+            fov_range_deg: (3.0, 120.0),
             max_abs_k1: 0.35,
         }
     }
@@ -97,9 +108,11 @@ impl Default for CalibParams {
 /// Per-clip settings.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ClipParams {
-    /// Half window of the temporal smoothing, frames. Default 2.
+    /// Half window of the temporal smoothing, frames. Default 4 (9 frames).
     pub smooth_half_window: usize,
-    /// Longest run of rejected frames filled by interpolation between good neighbours. Default 12.
+    /// Longest run of rejected frames filled by interpolation between good neighbours (or held
+    /// from the nearest good frame at a clip's start or end). Default 50 (2 s at 25 fps: the
+    /// position is the clip's, only pan, tilt and zoom move).
     pub max_fill_gap: usize,
     /// Marking points used by the per-frame refinement. Default 400.
     pub refine_points: usize,
@@ -109,16 +122,27 @@ pub struct ClipParams {
     /// at most one every this many frames (the frames between are recovered by tracking
     /// backwards from the next calibrated frame). Default 10.
     pub search_interval: usize,
+    /// Camera positions tried for the clip, taken from well-calibrated frames spread over it.
+    /// Default 12.
+    pub position_candidates: usize,
+    /// Well-calibrated frames each candidate position is judged on. Default 12.
+    pub position_judges: usize,
+    /// A frame that fits only with a position of its own keeps it when it is within this of
+    /// the clip's (m). Default 1.
+    pub max_position_offset_m: f64,
 }
 
 impl Default for ClipParams {
     fn default() -> Self {
         ClipParams {
-            smooth_half_window: 2,
-            max_fill_gap: 12,
+            smooth_half_window: 4,
+            max_fill_gap: 50,
             refine_points: 400,
             group_points: 12,
             search_interval: 10,
+            position_candidates: 12,
+            position_judges: 12,
+            max_position_offset_m: 1.0,
         }
     }
 }
@@ -265,7 +289,10 @@ fn check(fit: &Fit, width: u32, v: &ValidityParams) -> Result<(), String> {
     if fit.n_classes + arcs < v.min_classes {
         return Err(format!("only {} pitch classes identified", fit.n_classes));
     }
-    if fit.rms_px > v.max_rms_px * scale {
+    let relaxed = fit.rms_px <= v.relaxed_rms_px * scale
+        && fit.n_classes >= v.relaxed_min_classes
+        && fit.inlier_fraction >= v.relaxed_min_inlier_fraction;
+    if fit.rms_px > v.max_rms_px * scale && !relaxed {
         return Err(format!(
             "markings do not fit the pitch model (rms {:.2} px)",
             fit.rms_px / scale
@@ -313,6 +340,7 @@ fn finish_frame(
     let checked = Fit {
         params,
         rms_px: rms,
+        inlier_fraction: inl_frac,
         ..fit
     };
     let mut verdict = check(&checked, ev.width, &p.validity);
@@ -476,28 +504,35 @@ pub fn calibrate_clip(evidence: &[FrameEvidence], p: &CalibParams) -> Vec<FrameC
         fill_and_smooth(&mut first, p);
         return first;
     }
-    let position = [0, 1, 2].map(|i| median(good.iter().map(|g| g[i]).collect()));
-    // Pass 2: position fixed, every frame re-fitted from its own (or its neighbour's) camera.
     let fixed = FreeParams {
         position: false,
         k1: true,
     };
+    let position = clip_position(&model, evidence, &first, fixed, p)
+        .unwrap_or_else(|| [0, 1, 2].map(|i| median(good.iter().map(|g| g[i]).collect())));
+    // Pass 2: position fixed, every frame re-fitted from its own (or its neighbour's) camera.
     let refit = |range: std::ops::Range<usize>| -> Vec<FrameCalib> {
         let mut out = Vec::with_capacity(range.len());
         let mut prev: Option<CameraParams> = None;
         for i in range {
-            let start = first[i].camera.or(prev).map(|mut c| {
-                c.position_m = position;
-                c
-            });
+            let start = first[i].camera.or(prev).map(|c| re_aimed(&c, position));
             let mut c = match start {
                 Some(s) => calibrate_evidence(&model, &evidence[i], Some(s), fixed, false, p),
                 None => first[i].clone(),
             };
-            // A frame that only the free-position pass could fit keeps that camera, with its
-            // own position (it is then smoothed and interpolated apart from the clip's).
-            if c.camera.is_none() && first[i].camera.is_some() {
-                c = first[i].clone();
+            // A frame that only the free-position pass could fit keeps that camera when it is
+            // near the clip's position (it is then smoothed and interpolated apart from the
+            // clip's); one far from it is a depth-zoom confusion, refused and filled.
+            if c.camera.is_none() {
+                if let Some(own) = first[i].camera {
+                    let off = (0..3)
+                        .map(|k| (own.position_m[k] - position[k]).powi(2))
+                        .sum::<f64>()
+                        .sqrt();
+                    if off <= p.clip.max_position_offset_m {
+                        c = first[i].clone();
+                    }
+                }
             }
             if c.camera.is_some() {
                 prev = c.camera;
@@ -511,6 +546,89 @@ pub fn calibrate_clip(evidence: &[FrameEvidence], p: &CalibParams) -> Vec<FrameC
     let mut second: Vec<FrameCalib> = a.into_iter().chain(b).collect();
     fill_and_smooth(&mut second, p);
     second
+}
+
+/// The same view seen from `position`: aimed at the ground point at the image centre, the
+/// focal length scaled by the distance ratio (equal to first order about that point).
+fn re_aimed(c: &CameraParams, position: [f64; 3]) -> CameraParams {
+    let moved = CameraParams {
+        position_m: position,
+        ..*c
+    };
+    let Some(g) = View::new(*c).pixel_to_ground(c.principal_point) else {
+        return moved;
+    };
+    let dist = |q: [f64; 3]| ((q[0] - g[0]).powi(2) + (q[1] - g[1]).powi(2) + q[2].powi(2)).sqrt();
+    let (d_old, d_new) = (dist(c.position_m), dist(position));
+    if d_old <= 0.0 || d_new <= 0.0 {
+        return moved;
+    }
+    let (pan_deg, tilt_deg) = crate::geom::look_at_angles(position, g);
+    CameraParams {
+        pan_deg,
+        tilt_deg,
+        focal_px: c.focal_px * d_new / d_old,
+        ..moved
+    }
+}
+
+/// The clip's camera position: of the positions of well-calibrated frames (and their median),
+/// the one under which most of a spread sample of those frames fit with only pan, tilt, roll,
+/// focal length and k1 free. A tight view leaves depth and focal length nearly
+/// interchangeable, so single frames scatter along the viewing ray; frames with other views
+/// tell them apart. `None` with fewer than three well-calibrated frames.
+fn clip_position(
+    model: &Model,
+    evidence: &[FrameEvidence],
+    first: &[FrameCalib],
+    fixed: FreeParams,
+    p: &CalibParams,
+) -> Option<[f64; 3]> {
+    use rayon::prelude::*;
+    let good: Vec<usize> = (0..first.len())
+        .filter(|&i| {
+            first[i].status == FrameStatus::Ok
+                && first[i].n_classes > p.validity.min_classes
+                && first[i].camera.is_some()
+        })
+        .collect();
+    if good.len() < 3 {
+        return None;
+    }
+    let spread = |k: usize| -> Vec<usize> {
+        let k = k.clamp(1, good.len());
+        let mut v: Vec<usize> = (0..k)
+            .map(|j| good[j * (good.len() - 1) / (k - 1).max(1)])
+            .collect();
+        v.dedup();
+        v
+    };
+    let cam = |i: usize| first[i].camera.expect("good frames have cameras");
+    let mut cands: Vec<[f64; 3]> = spread(p.clip.position_candidates)
+        .into_iter()
+        .map(|i| cam(i).position_m)
+        .collect();
+    cands.push([0, 1, 2].map(|k| median(good.iter().map(|&i| cam(i).position_m[k]).collect())));
+    let judges = spread(p.clip.position_judges);
+    let costs: Vec<f64> = cands
+        .par_iter()
+        .map(|pos| {
+            judges
+                .iter()
+                .map(|&i| {
+                    let start = re_aimed(&cam(i), *pos);
+                    let c = calibrate_evidence(model, &evidence[i], Some(start), fixed, false, p);
+                    if c.status == FrameStatus::Ok {
+                        1.0 - c.inlier_fraction
+                    } else {
+                        1.0
+                    }
+                })
+                .sum()
+        })
+        .collect();
+    let best = (0..cands.len()).min_by(|&a, &b| costs[a].total_cmp(&costs[b]))?;
+    Some(cands[best])
 }
 
 fn param_vec(c: &CameraParams) -> [f64; 5] {
@@ -572,7 +690,26 @@ fn fill_and_smooth(frames: &mut [FrameCalib], p: &CalibParams) {
             frames[i].camera = Some(with_vec(&base, v));
         }
     }
-    // Interpolation across short gaps.
+    // The runs before the first and after the last good frame hold their camera (a camera
+    // that stops being calibrated at a clip's edge is most likely still there).
+    if let (Some(&a), Some(&b)) = (good.first(), good.last()) {
+        let edges = (0..a)
+            .filter(|_| a <= p.clip.max_fill_gap)
+            .map(|i| (i, a))
+            .chain(
+                (b + 1..n)
+                    .filter(|_| n - 1 - b <= p.clip.max_fill_gap)
+                    .map(|i| (i, b)),
+            )
+            .collect::<Vec<_>>();
+        for (i, src) in edges {
+            frames[i].camera = frames[src].camera;
+            frames[i].status = FrameStatus::Interpolated;
+            frames[i].rms_px = None;
+            frames[i].refused = None;
+        }
+    }
+    // Interpolation across gaps.
     for w in good.windows(2) {
         let (a, b) = (w[0], w[1]);
         if b - a <= 1 || b - a - 1 > p.clip.max_fill_gap {

@@ -42,8 +42,9 @@ pub struct HypothesisParams {
     pub min_cross_angle_deg: f64,
     /// An observed segment may reach this far beyond its model segment, metres. Default 3.
     pub extent_slack_m: f64,
-    /// Largest relative disagreement of the two focal-length constraints (column norms of
-    /// `K^-1 H` and the cosine between them). Default 0.12.
+    /// Largest violation of the pinhole constraints at the chosen focal length (relative
+    /// difference of the column norms of `K^-1 H`, cosine between them). Default 0.5: real
+    /// lines are imprecise and the refinement settles the camera.
     pub max_metric_error: f64,
     /// Horizontal field of view range of a hypothesis, degrees. Default 2 to 110.
     pub fov_range_deg: (f64, f64),
@@ -71,10 +72,10 @@ impl Default for HypothesisParams {
             straight_tol: 0.012,
             min_cross_angle_deg: 4.0,
             extent_slack_m: 3.0,
-            max_metric_error: 0.12,
+            max_metric_error: 0.5,
             fov_range_deg: (2.0, 110.0),
             height_range_m: (3.0, 120.0),
-            max_hypotheses: 4000,
+            max_hypotheses: 40000,
             max_curves: 8,
             max_ellipses: 3,
             ellipse_tol_px: 2.0,
@@ -87,6 +88,8 @@ impl Default for HypothesisParams {
 /// A straight observation as an image line.
 #[derive(Debug, Clone, Copy)]
 struct ImageLine {
+    /// Index of the observation it was fitted to.
+    obs: usize,
     /// Homogeneous line (a, b, c) with a^2 + b^2 = 1.
     l: Vector3<f64>,
     /// End points (extreme projections of the points on the line).
@@ -99,38 +102,38 @@ struct ImageLine {
 struct ModelLine {
     value: f64,
     extent: (f64, f64),
+    class: PitchClass,
 }
 
-/// The axis-parallel ground lines of the model: (lines y = const, lines x = const), one entry
-/// per distinct constant (classes on one line, e.g. the two halves, are merged).
+/// A camera hypothesis and the observations it was made from, with the class it gives each.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Hypothesis {
+    pub camera: CameraParams,
+    /// (index into the observations, class).
+    pub labels: Vec<(usize, PitchClass)>,
+}
+
+/// The axis-parallel ground lines of the model, one per class: (lines y = const, lines
+/// x = const).
 fn model_lines() -> (Vec<ModelLine>, Vec<ModelLine>) {
     let (mut ys, mut xs): (Vec<ModelLine>, Vec<ModelLine>) = (Vec::new(), Vec::new());
-    let add = |list: &mut Vec<ModelLine>, value: f64, lo: f64, hi: f64| {
-        let (lo, hi) = (lo.min(hi), lo.max(hi));
-        // Pieces of one line that touch merge; disjoint pieces (the penalty-area sides at the
-        // two ends of the pitch, y = 20.16 at both) stay apart, each with its own extent.
-        match list
-            .iter_mut()
-            .find(|m| (m.value - value).abs() < 1e-9 && m.extent.0 <= hi && lo <= m.extent.1)
-        {
-            Some(m) => {
-                m.extent = (m.extent.0.min(lo), m.extent.1.max(hi));
-            }
-            _ => list.push(ModelLine {
-                value,
-                extent: (lo, hi),
-            }),
-        }
-    };
     for class in PitchClass::ALL {
         if let ClassGeometry::Segment { from, to } = class.geometry() {
             if from.z_m != 0.0 || to.z_m != 0.0 {
                 continue;
             }
             if (from.y_m - to.y_m).abs() < 1e-9 {
-                add(&mut ys, from.y_m, from.x_m, to.x_m);
+                ys.push(ModelLine {
+                    value: from.y_m,
+                    extent: (from.x_m.min(to.x_m), from.x_m.max(to.x_m)),
+                    class,
+                });
             } else if (from.x_m - to.x_m).abs() < 1e-9 {
-                add(&mut xs, from.x_m, from.y_m, to.y_m);
+                xs.push(ModelLine {
+                    value: from.x_m,
+                    extent: (from.y_m.min(to.y_m), from.y_m.max(to.y_m)),
+                    class,
+                });
             }
         }
     }
@@ -138,7 +141,13 @@ fn model_lines() -> (Vec<ModelLine>, Vec<ModelLine>) {
 }
 
 /// The line through a straight observation, or `None` when it is short or bent.
-fn fit_line(points: &[[f64; 2]], min_len: f64, tol: f64, tol_px: f64) -> Option<ImageLine> {
+fn fit_line(
+    obs: usize,
+    points: &[[f64; 2]],
+    min_len: f64,
+    tol: f64,
+    tol_px: f64,
+) -> Option<ImageLine> {
     if points.len() < 2 {
         return None;
     }
@@ -168,6 +177,7 @@ fn fit_line(points: &[[f64; 2]], min_len: f64, tol: f64, tol_px: f64) -> Option<
     }
     let nrm = [-d[1], d[0]];
     Some(ImageLine {
+        obs,
         l: Vector3::new(nrm[0], nrm[1], -(nrm[0] * mx + nrm[1] * my)),
         ends: [
             [mx + lo * d[0], my + lo * d[1]],
@@ -287,7 +297,9 @@ fn metric(h: &Matrix3<f64>, pp: [f64; 2]) -> Option<Metric> {
     }
     hn /= scale;
     let (h1, h2) = (hn.column(0).into_owned(), hn.column(1).into_owned());
-    // w = 1 / f^2 from g1 . g2 = 0 and |g1| = |g2| with g = diag(1/f, 1/f, 1) h.
+    // w = 1 / f^2 from g1 . g2 = 0 and |g1| = |g2| with g = diag(1/f, 1/f, 1) h, in the
+    // least-squares sense (a1 w + b1 = 0, a2 w + b2 = 0; a constraint that degenerates, a
+    // vanishing point at infinity, has a small a and weighs little).
     let a1 = h1.x * h2.x + h1.y * h2.y;
     let b1 = h1.z * h2.z;
     let a2 = h1.x * h1.x + h1.y * h1.y - h2.x * h2.x - h2.y * h2.y;
@@ -419,12 +431,14 @@ pub fn line_hypotheses(
     width: f64,
     height: f64,
     p: &HypothesisParams,
-) -> Vec<CameraParams> {
+) -> Vec<Hypothesis> {
     let scale = width / 960.0;
     let mut lines: Vec<ImageLine> = obs
         .iter()
-        .filter_map(|o| {
+        .enumerate()
+        .filter_map(|(i, o)| {
             fit_line(
+                i,
                 &o.points,
                 p.min_line_len_px * scale,
                 p.straight_tol,
@@ -436,11 +450,6 @@ pub fn line_hypotheses(
     lines.sort_by(|a, b| len(b).total_cmp(&len(a)));
     lines.truncate(p.max_lines);
     let n = lines.len();
-    if std::env::var("GSR_DEBUG_HYP").is_ok() {
-        for l in &lines {
-            eprintln!("  line {:?}", l.ends);
-        }
-    }
     if n < 4 {
         return Vec::new();
     }
@@ -607,7 +616,15 @@ pub fn line_hypotheses(
                                     {
                                         continue;
                                     }
-                                    out.push(cam);
+                                    out.push(Hypothesis {
+                                        camera: cam,
+                                        labels: vec![
+                                            (lines[a1].obs, y1.class),
+                                            (lines[a2].obs, y2.class),
+                                            (lines[b1].obs, x1.class),
+                                            (lines[b2].obs, x2.class),
+                                        ],
+                                    });
                                     if out.len() >= p.max_hypotheses {
                                         return out;
                                     }
@@ -763,7 +780,11 @@ fn four_point(from: [[f64; 2]; 4], to: [[f64; 2]; 4]) -> Option<Matrix3<f64>> {
 /// Ellipses among the curved observations: each curved observation and each pair fitted, the
 /// observations within `tol_px` of a fit joined to it, refitted; distinct results with their
 /// point count, most supported first.
-fn ellipses(curved: &[&[[f64; 2]]], tol_px: f64, min_axis_px: f64) -> Vec<(Matrix3<f64>, usize)> {
+fn ellipses(
+    curved: &[&[[f64; 2]]],
+    tol_px: f64,
+    min_axis_px: f64,
+) -> Vec<(Matrix3<f64>, Vec<usize>)> {
     let mut seeds: Vec<Vec<usize>> = (0..curved.len()).map(|i| vec![i]).collect();
     for i in 0..curved.len() {
         for j in i + 1..curved.len() {
@@ -817,7 +838,7 @@ fn ellipses(curved: &[&[[f64; 2]]], tol_px: f64, min_axis_px: f64) -> Vec<(Matri
         found.push((members, e, n));
     }
     found.sort_by_key(|f| std::cmp::Reverse(f.2));
-    found.into_iter().map(|f| (f.1, f.2)).collect()
+    found.into_iter().map(|f| (f.1, f.0)).collect()
 }
 
 /// Camera hypotheses from the centre circle seen as an ellipse and a line through it taken
@@ -831,33 +852,35 @@ pub fn circle_hypotheses(
     width: f64,
     height: f64,
     p: &HypothesisParams,
-) -> Vec<CameraParams> {
+) -> Vec<Hypothesis> {
     let scale = width / 960.0;
     let mut lines: Vec<ImageLine> = Vec::new();
-    let mut curved: Vec<&[[f64; 2]]> = Vec::new();
-    for o in obs {
+    let mut curved: Vec<(usize, &[[f64; 2]])> = Vec::new();
+    for (i, o) in obs.iter().enumerate() {
         match fit_line(
+            i,
             &o.points,
             p.min_line_len_px * scale,
             p.straight_tol,
             1.5 * scale,
         ) {
             Some(l) => lines.push(l),
-            None if o.points.len() >= 6 => curved.push(&o.points),
+            None if o.points.len() >= 6 => curved.push((i, &o.points)),
             None => {}
         }
     }
     let len = |l: &ImageLine| (l.ends[0][0] - l.ends[1][0]).hypot(l.ends[0][1] - l.ends[1][1]);
     lines.sort_by(|a, b| len(b).total_cmp(&len(a)));
     lines.truncate(p.max_lines);
-    curved.sort_by_key(|c| std::cmp::Reverse(c.len()));
+    curved.sort_by_key(|c| std::cmp::Reverse(c.1.len()));
     curved.truncate(p.max_curves);
+    let pieces: Vec<&[[f64; 2]]> = curved.iter().map(|c| c.1).collect();
     let pp = [width / 2.0, height / 2.0];
     let r = crate::pitch::CIRCLE_RADIUS_M;
     let world = [[0.0, r], [r, 0.0], [0.0, -r], [-r, 0.0]];
     let mut out = Vec::new();
-    for (e, _) in ellipses(
-        &curved,
+    for (e, members) in ellipses(
+        &pieces,
         p.ellipse_tol_px * scale,
         p.min_ellipse_axis_px * scale,
     )
@@ -925,7 +948,15 @@ pub fn circle_hypotheses(
                         continue;
                     }
                     if let Some(cam) = camera_from_homography(&h, pp, o, p.max_metric_error) {
-                        out.push(cam);
+                        let mut labels: Vec<(usize, PitchClass)> = members
+                            .iter()
+                            .map(|&m| (curved[m].0, PitchClass::CircleCentral))
+                            .collect();
+                        labels.push((line.obs, PitchClass::MiddleLine));
+                        out.push(Hypothesis {
+                            camera: cam,
+                            labels,
+                        });
                     }
                 }
             }
@@ -1058,7 +1089,7 @@ mod tests {
                         _ => false,
                     })
             };
-            assert!(hyps.iter().any(near), "{c:?}: {hyps:?}");
+            assert!(hyps.iter().any(|h| near(&h.camera)), "{c:?}: {hyps:?}");
         }
     }
 
@@ -1080,7 +1111,7 @@ mod tests {
             let hyps = line_hypotheses(&obs, 1920.0, 1080.0, &HypothesisParams::default());
             let want = main_side(c);
             assert!(
-                hyps.iter().any(|h| close(h, &want)),
+                hyps.iter().any(|h| close(&h.camera, &want)),
                 "{c:?}: {} hypotheses",
                 hyps.len()
             );

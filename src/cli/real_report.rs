@@ -638,7 +638,7 @@ fn snmot060(data: &Path, fig: &mut Figures) -> Result<(), Failure> {
     let text = std::fs::read_to_string(&gt_file)
         .with_context(|| format!("{}: cannot read", gt_file.display()))
         .map_err(Failure::Input)?;
-    let mut feet: HashMap<(u32, u32), (f64, f64)> = HashMap::new();
+    let mut feet: HashMap<(u32, u32), (f64, f64, f64)> = HashMap::new();
     for (i, line) in text.lines().enumerate() {
         let f: Vec<&str> = line.split(',').collect();
         if f.len() < 6 {
@@ -664,19 +664,26 @@ fn snmot060(data: &Path, fig: &mut Figures) -> Result<(), Failure> {
         };
         let (x, y, w, h) = (num(2)?, num(3)?, num(4)?, num(5)?);
         if let Some(g) = cam.pixel_to_ground(x + w / 2.0, y + h) {
-            feet.insert((id, frame), g);
+            feet.insert((id, frame), (g.0, g.1, h));
         }
     }
-    let (mut pairs, mut slow) = (0usize, 0usize);
+    // Also on the pairs whose box keeps its height (within 2 px): where the annotated box
+    // grows or shrinks its bottom jumps whatever the camera.
+    let (mut pairs, mut slow, mut steady, mut steady_slow) = (0usize, 0usize, 0usize, 0usize);
     for (&(id, frame), g) in &feet {
         if let Some(n) = feet.get(&(id, frame + 1)) {
             pairs += 1;
-            if (n.0 - g.0).hypot(n.1 - g.1) * 25.0 <= 12.0 {
-                slow += 1;
+            let ok = (n.0 - g.0).hypot(n.1 - g.1) * 25.0 <= 12.0;
+            slow += usize::from(ok);
+            if (n.2 - g.2).abs() <= 2.0 {
+                steady += 1;
+                steady_slow += usize::from(ok);
             }
         }
     }
     let share = slow as f64 / pairs.max(1) as f64;
+    let steady_share = steady_slow as f64 / steady.max(1) as f64;
+    fig.set("snmot060.feet_speed_ok_steady_boxes", steady_share);
     fig.set("snmot060.with_camera", with as f64 / n);
     fig.set("snmot060.fitted", fitted as f64 / n);
     fig.set("snmot060.filled", filled as f64 / n);
@@ -684,9 +691,10 @@ fn snmot060(data: &Path, fig: &mut Figures) -> Result<(), Failure> {
     fig.set("snmot060.feet_speed_ok", share);
     fig.set("snmot060.calibration_ms_per_frame", ms);
     println!(
-        "sequences/snmot060: {} frames, camera on {with} ({fitted} fitted, {filled} filled from neighbours), jitter median {jit:.3} m, projected feet <= 12 m/s in {:.1}% of {pairs} frame pairs ({ms:.0} ms per frame on this machine)",
+        "sequences/snmot060: {} frames, camera on {with} ({fitted} fitted, {filled} filled from neighbours), jitter median {jit:.3} m, projected feet <= 12 m/s in {:.1}% of {pairs} frame pairs ({:.1}% of the {steady} whose box keeps its height within 2 px) ({ms:.0} ms per frame on this machine)",
         files.len(),
-        100.0 * share
+        100.0 * share,
+        100.0 * steady_share
     );
     Ok(())
 }

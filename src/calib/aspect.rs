@@ -16,8 +16,9 @@ pub struct AspectParams {
     /// A frame whose stored aspect is within this relative distance of a candidate is taken
     /// as stored in that display aspect (square pixels, no test). Default 0.03.
     pub standard_tolerance: f64,
-    /// The stored aspect is kept only when its support cost is below this share of the best
-    /// candidate's. Default 0.8.
+    /// The first candidate gives way to the stored aspect or another candidate only when its
+    /// support cost is below this share of the first's. Default 0.6 (on the DFL frames, all
+    /// 16:9 squashed to 640x640, the costs of the three stretches are within 15%).
     pub min_improvement: f64,
     /// Hypotheses given a quick refinement per candidate. Default 6.
     pub refined: usize,
@@ -31,7 +32,7 @@ impl Default for AspectParams {
         AspectParams {
             candidates: vec![16.0 / 9.0, 4.0 / 3.0],
             standard_tolerance: 0.03,
-            min_improvement: 0.8,
+            min_improvement: 0.6,
             refined: 6,
             no_fit_cost: 1.0,
         }
@@ -53,6 +54,12 @@ pub fn needs_aspect_test(width: u32, height: u32, p: &AspectParams) -> bool {
 /// candidate of [`AspectParams::candidates`]. Lower is better.
 pub fn aspect_costs(ev: &FrameEvidence, p: &CalibParams) -> Vec<f64> {
     let model = Model::new();
+    // The marking pixels' fit alone (no penalty for classes in view without an observation:
+    // a stretch changes what is in view, not how well the markings fit).
+    let fit = super::fit::FitParams {
+        support_unobserved_weight: 0.0,
+        ..p.fit.clone()
+    };
     let (w, h) = (ev.width as f64, ev.height as f64);
     let stored = w / h;
     let cost = |sx: f64, sy: f64| {
@@ -72,7 +79,7 @@ pub fn aspect_costs(ev: &FrameEvidence, p: &CalibParams) -> Vec<f64> {
             &support,
             w * sx,
             h * sy,
-            &p.fit,
+            &fit,
             p.aspect.refined,
         );
         if c.is_finite() {
@@ -95,21 +102,29 @@ pub fn aspect_costs(ev: &FrameEvidence, p: &CalibParams) -> Vec<f64> {
 }
 
 /// The display aspect to resample to, from the summed [`aspect_costs`] of one or more frames
-/// (`None`: keep the stored pixels). The stored pixels are kept only when they explain the
-/// markings clearly better than every candidate; among candidates within 5% of the best the
-/// first wins. A level camera (no roll) sees the pitch plane alike under every horizontal
-/// stretch (the stretch trades against tilt, focal length and height), so on such frames the
-/// costs tie and the first candidate, the common broadcast aspect 16:9, is taken: frames in
-/// a non-standard stored aspect are squashed far more often than they are square-pixel crops.
+/// (`None`: keep the stored pixels). The first candidate (the common broadcast aspect 16:9) is
+/// taken unless the stored pixels or another candidate explain the markings clearly better
+/// (cost below [`AspectParams::min_improvement`] of its). A level camera (no roll) sees the
+/// pitch plane alike under every horizontal stretch (the stretch trades against tilt, focal
+/// length and height, and the ground homography hardly changes), so on most broadcast frames
+/// the costs differ by noise only: frames in a non-standard stored aspect are squashed far
+/// more often than they are square-pixel crops, and a rolled camera, which shows the stretch,
+/// decides otherwise.
 pub fn choose_aspect(costs: &[f64], p: &AspectParams) -> Option<f64> {
-    let stored = *costs.first()?;
-    let cands = costs.get(1..)?;
-    let best = cands.iter().copied().fold(f64::INFINITY, f64::min);
-    let pick = cands.iter().position(|c| *c <= best * 1.05 + 1e-12)?;
-    if stored < p.min_improvement * cands[pick] {
-        return None;
+    let preferred = *costs.get(1)?;
+    let (best, cost) = costs
+        .iter()
+        .enumerate()
+        .filter(|(k, _)| *k != 1)
+        .min_by(|a, b| a.1.total_cmp(b.1))?;
+    if *cost < p.min_improvement * preferred {
+        return if best == 0 {
+            None
+        } else {
+            p.candidates.get(best - 1).copied()
+        };
     }
-    p.candidates.get(pick).copied()
+    p.candidates.first().copied()
 }
 
 #[cfg(test)]

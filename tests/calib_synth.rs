@@ -336,3 +336,82 @@ fn rejected_frames_have_a_reason_in_the_library_too() {
         other => panic!("an all-grass image must be rejected, got {other:?}"),
     }
 }
+
+/// `gsr real-report` on a folder laid out like `../shared/realdata` with one source, a rendered
+/// 1280x720 frame as `wc14/16.jpg` and its true homography in the WorldCup 2014 convention:
+/// the figure is measured, written as JSON, and held against floors (a floor it misses fails
+/// with exit 1 naming the figure). Without the folder the command says so (exit 2).
+#[test]
+fn real_report_measures_and_holds_floors() {
+    let dir = tempfile::tempdir().unwrap();
+    let seq = common::render_clip_sized(dir.path(), 9, 1, 3, Preset::Broadcast, (1280, 720));
+    let labels = read_labels(&seq.join(LABELS_FILE)).unwrap();
+    let cam = &labels.cameras[0].parameters;
+    let h = cam.ground_homography().unwrap();
+    let m = h.pitch_to_image_matrix();
+    // SoccerNet metres from WorldCup 2014 ones: x_sn = x - 52.5, y_sn = 34 - y.
+    let t = nalgebra::Matrix3::new(1.0, 0.0, -52.5, 0.0, -1.0, 34.0, 0.0, 0.0, 1.0);
+    let h_wc = m * t;
+    let data = dir.path().join("realdata");
+    std::fs::create_dir_all(data.join("wc14")).unwrap();
+    std::fs::write(data.join("README.md"), "test material\n").unwrap();
+    std::fs::copy(
+        list_frames(&seq).unwrap()[0].clone(),
+        data.join("wc14/16.jpg"),
+    )
+    .unwrap();
+    let rows: Vec<Vec<f64>> = (0..3)
+        .map(|r| (0..3).map(|c| h_wc[(r, c)]).collect())
+        .collect();
+    std::fs::write(
+        data.join("wc14/16.gt.json"),
+        serde_json::to_vec(&serde_json::json!({ "H_world_m_to_image_1280x720": rows })).unwrap(),
+    )
+    .unwrap();
+    let floors = dir.path().join("floors.json");
+    std::fs::write(
+        &floors,
+        r#"{"wc14_16.calibrated": {"min": 1}, "wc14_16.mean_m": {"max": 0.3}}"#,
+    )
+    .unwrap();
+    let json = dir.path().join("report.json");
+    let d = data.to_str().unwrap();
+    let run = gsr(&[
+        "real-report",
+        "--data",
+        d,
+        "--only",
+        "wc14",
+        "--json",
+        json.to_str().unwrap(),
+        "--floors",
+        floors.to_str().unwrap(),
+    ]);
+    assert_eq!(run.code, 0, "{}{}", run.stdout, run.stderr);
+    assert!(
+        run.stdout.contains("wc14/16.jpg: mean ground error"),
+        "{}",
+        run.stdout
+    );
+    let doc: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
+    let err = doc["figures"]["wc14_16.mean_m"].as_f64().unwrap();
+    assert!(err < 0.3, "{err}");
+    // A floor above the figure fails and names it.
+    std::fs::write(&floors, r#"{"wc14_16.mean_m": {"max": 0.0001}}"#).unwrap();
+    let run = gsr(&[
+        "real-report",
+        "--data",
+        d,
+        "--only",
+        "wc14",
+        "--floors",
+        floors.to_str().unwrap(),
+    ]);
+    assert_eq!(run.code, 1, "{}{}", run.stdout, run.stderr);
+    assert!(run.stderr.contains("wc14_16.mean_m"), "{}", run.stderr);
+    // No material: a clear error naming the folder.
+    let missing = dir.path().join("nothing-here");
+    let run = gsr(&["real-report", "--data", missing.to_str().unwrap()]);
+    assert_eq!(run.code, 2);
+    assert!(run.stderr.contains("nothing-here"), "{}", run.stderr);
+}

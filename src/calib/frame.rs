@@ -31,14 +31,13 @@ pub struct ValidityParams {
     pub min_inlier_fraction: f64,
     /// Largest RMS of the inliers, px at 960 wide. Default 1.6.
     pub max_rms_px: f64,
-    /// ... or this much (default 2.0) when at least `relaxed_min_classes` classes (default 6)
-    /// are explained and `relaxed_min_inlier_fraction` of the marking points (default 0.75)
-    /// are on the model: blurred real lines fit less tightly, and on the DFL tuning matches
-    /// such frames were right (all 5 within 1.5 m) while the wrong cameras refused for their
-    /// RMS explain fewer classes or fewer points.
-    pub relaxed_rms_px: f64,
-    pub relaxed_min_classes: usize,
-    pub relaxed_min_inlier_fraction: f64,
+    /// Looser RMS limits for frames with more evidence: blurred or upscaled real lines fit
+    /// less tightly. Default: 2.0 px with 6 classes and 75% of the points explained, 2.5 px
+    /// with 8 classes and 80% (on the DFL tuning matches the frames that passed these were all
+    /// within 1.5 m, while the wrong cameras refused for their RMS explain at most 5 classes or
+    /// 60% of the points; `broadcast/ucl_2009.png` and `messi_sample.png`, upscaled with
+    /// doubled lines, fit at 2.0-2.3 px with 10 classes and are right by eye).
+    pub relaxed_rms: Vec<RmsTier>,
     /// Camera height range above the ground (m), default 4 to 80, and largest distance of the
     /// camera from the centre spot (m), default 160.
     pub height_range_m: (f64, f64),
@@ -57,15 +56,34 @@ impl Default for ValidityParams {
             min_inliers: 40,
             min_inlier_fraction: 0.55,
             max_rms_px: 1.6,
-            relaxed_rms_px: 2.0,
-            relaxed_min_classes: 6,
-            relaxed_min_inlier_fraction: 0.75,
+            relaxed_rms: vec![
+                RmsTier {
+                    max_rms_px: 2.0,
+                    min_classes: 6,
+                    min_inlier_fraction: 0.75,
+                },
+                RmsTier {
+                    max_rms_px: 2.5,
+                    min_classes: 8,
+                    min_inlier_fraction: 0.8,
+                },
+            ],
             height_range_m: (4.0, 80.0),
             max_distance_m: 160.0,
             fov_range_deg: (3.0, 120.0),
             max_abs_k1: 0.35,
         }
     }
+}
+
+/// A looser RMS limit for a frame whose fit explains at least this many classes and this share
+/// of the marking points.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RmsTier {
+    /// px at 960 wide.
+    pub max_rms_px: f64,
+    pub min_classes: usize,
+    pub min_inlier_fraction: f64,
 }
 
 /// Every setting of the calibration stage.
@@ -289,9 +307,11 @@ fn check(fit: &Fit, width: u32, v: &ValidityParams) -> Result<(), String> {
     if fit.n_classes + arcs < v.min_classes {
         return Err(format!("only {} pitch classes identified", fit.n_classes));
     }
-    let relaxed = fit.rms_px <= v.relaxed_rms_px * scale
-        && fit.n_classes >= v.relaxed_min_classes
-        && fit.inlier_fraction >= v.relaxed_min_inlier_fraction;
+    let relaxed = v.relaxed_rms.iter().any(|t| {
+        fit.rms_px <= t.max_rms_px * scale
+            && fit.n_classes >= t.min_classes
+            && fit.inlier_fraction >= t.min_inlier_fraction
+    });
     if fit.rms_px > v.max_rms_px * scale && !relaxed {
         return Err(format!(
             "markings do not fit the pitch model (rms {:.2} px)",

@@ -67,7 +67,7 @@ pub struct HypothesisParams {
 impl Default for HypothesisParams {
     fn default() -> Self {
         HypothesisParams {
-            max_lines: 9,
+            max_lines: 12,
             min_line_len_px: 25.0,
             straight_tol: 0.012,
             min_cross_angle_deg: 4.0,

@@ -13,6 +13,6 @@ pub mod view;
 pub use fit::{fit_camera, refine_camera, Fit, FitParams, FreeParams, Model, Observation};
 pub use frame::{
     calibrate_clip, calibrate_evidence, calibrate_image, CalibParams, ClipParams, FrameCalib,
-    FrameEvidence, FrameStatus, ValidityParams,
+    FrameEvidence, FrameStatus, RmsTier, ValidityParams,
 };
 pub use view::{CameraParams, View};

@@ -1,7 +1,8 @@
 //! Speed of the calibration of one rendered 1920x1080 broadcast frame: the full camera search
 //! (a frame with nothing to track from) and the tracked refinement from the previous frame's
 //! camera (the common case inside a clip). The marking evidence is extracted once, outside the
-//! timed loops (its cost is in `benches/field.rs`).
+//! timed loops (its cost is in `benches/field.rs`). With `../shared/realdata` beside the
+//! checkout, the same two on real 1080p frames: frames 1 and 2 of `sequences/snmot060`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 
@@ -37,6 +38,33 @@ fn bench_calib(c: &mut Criterion) {
     let first = calibrate_evidence(&model, &ev_a, None, free, true, &params);
     let start = first.camera.expect("the first frame calibrates");
     let mut g = c.benchmark_group("calib_1920x1080");
+    g.sample_size(10);
+    g.bench_function("full_search", |bch| {
+        bch.iter(|| calibrate_evidence(&model, &ev_a, None, free, true, &params))
+    });
+    g.bench_function("tracked", |bch| {
+        bch.iter(|| calibrate_evidence(&model, &ev_b, Some(start), free, false, &params))
+    });
+    g.finish();
+    // Real frames, when the material is there.
+    let real = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared/realdata/sequences/snmot060/img1");
+    let (Ok(ra), Ok(rb)) = (
+        image::open(real.join("000001.jpg")),
+        image::open(real.join("000002.jpg")),
+    ) else {
+        return;
+    };
+    let (ra, rb) = (ra.to_rgb8(), rb.to_rgb8());
+    let grass = GrassModel::fit(&[&ra], &GrassParams::default()).expect("grass");
+    let (ev_a, ev_b) = (
+        FrameEvidence::of_image(&ra, &grass, &params),
+        FrameEvidence::of_image(&rb, &grass, &params),
+    );
+    let Some(start) = calibrate_evidence(&model, &ev_a, None, free, true, &params).camera else {
+        return;
+    };
+    let mut g = c.benchmark_group("calib_real_snmot060_1920x1080");
     g.sample_size(10);
     g.bench_function("full_search", |bch| {
         bch.iter(|| calibrate_evidence(&model, &ev_a, None, free, true, &params))

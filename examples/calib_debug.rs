@@ -197,6 +197,25 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 }
             }
         }
+        println!(
+            "  field {:.2} of the image, {} marking points",
+            m.field_fraction,
+            m.marking_points.len()
+        );
+        let poly = &m.field_polygon;
+        for i in 0..poly.len() {
+            let (a, b) = (poly[i], poly[(i + 1) % poly.len()]);
+            draw_line(
+                &mut img,
+                [a.x_px, a.y_px],
+                [b.x_px, b.y_px],
+                2.0,
+                Rgb([60, 60, 255]),
+            );
+        }
+        for q in &m.marking_points {
+            dot(&mut img, q.x_px, q.y_px, 0, Rgb([255, 128, 0]));
+        }
         for g in &m.groups {
             let c = match g.kind {
                 MarkingKind::Straight { .. } => Rgb([0, 220, 255]),

@@ -18,11 +18,13 @@ use std::sync::OnceLock;
 use gsr::dataset::{read_labels, Labels, Split, LABELS_FILE};
 use gsr::field::{analyse_frame, FieldParams, GrassModel, GrassParams, MarkingKind};
 use gsr::geom::{Camera, ImagePoint};
-use gsr::pitch::{ClassGeometry, PitchClass};
+use gsr::pitch::PitchClass;
 use gsr::synth::clip::{synth_clip, SynthParams};
 use gsr::synth::scene::Preset;
 
 const TOL_PX: f64 = 3.0;
+/// Share of a straight group's points that must lie on one class.
+const ON_ONE_SHARE: f64 = 0.95;
 
 struct Rendered {
     _dir: tempfile::TempDir,
@@ -90,6 +92,8 @@ fn dist_to_polyline(q: &ImagePoint, line: &[ImagePoint]) -> f64 {
 fn markings_match_the_projected_pitch_of_the_true_camera() {
     let (mut rec_hit, mut rec_all) = (0usize, 0usize);
     let (mut straight_ok, mut straight_all) = (0usize, 0usize);
+    // The same counted in points: short spurious groups (a sock, a shadow edge) weigh little.
+    let (mut straight_ok_pts, mut straight_all_pts) = (0usize, 0usize);
     let mut curved = 0usize;
     for c in clips() {
         let frames: Vec<image::RgbImage> = c
@@ -165,11 +169,19 @@ fn markings_match_the_projected_pitch_of_the_true_camera() {
                     continue;
                 }
                 straight_all += 1;
-                let on_one = classes.iter().any(|(k, l)| {
-                    matches!(k.geometry(), ClassGeometry::Segment { .. })
-                        && g.points.iter().all(|q| dist_to_polyline(q, l) <= TOL_PX)
+                straight_all_pts += g.points.len();
+                // On one class: all but the last few points (blended at a junction) within
+                // TOL_PX of it. A straight group may be a flat piece of the centre circle.
+                let on_one = classes.iter().any(|(_, l)| {
+                    let near = g
+                        .points
+                        .iter()
+                        .filter(|q| dist_to_polyline(q, l) <= TOL_PX)
+                        .count();
+                    near as f64 >= ON_ONE_SHARE * g.points.len() as f64
                 });
                 straight_ok += on_one as usize;
+                straight_ok_pts += if on_one { g.points.len() } else { 0 };
             }
             eprintln!(
                 "{}: field {:.2}, {} points, precision {precision:.3}, recall {recall:.3} ({hit}/{all}), {} groups",
@@ -188,13 +200,14 @@ fn markings_match_the_projected_pitch_of_the_true_camera() {
     }
     let recall = rec_hit as f64 / rec_all.max(1) as f64;
     let straight = straight_ok as f64 / straight_all.max(1) as f64;
+    let straight_pts = straight_ok_pts as f64 / straight_all_pts.max(1) as f64;
     eprintln!(
-        "overall recall {recall:.3}; straight groups on one class {straight_ok}/{straight_all}; {curved} curved"
+        "overall recall {recall:.3}; straight groups on one class {straight_ok}/{straight_all} ({straight_pts:.3} of their points); {curved} curved"
     );
-    assert!(recall >= 0.7, "overall recall {recall:.3}");
+    assert!(recall >= 0.85, "overall recall {recall:.3}");
     assert!(straight_all >= 10, "only {straight_all} straight groups");
     assert!(
-        straight >= 0.9,
-        "straight groups on one class: {straight:.3}"
+        straight >= 0.85 && straight_pts >= 0.97,
+        "straight groups on one class: {straight:.3} of the groups, {straight_pts:.3} of their points"
     );
 }

@@ -49,8 +49,14 @@ pub struct FieldParams {
     pub line_width_max_px: f32,
     /// Smallest margin of min(R, G, B) over both sides, 8-bit levels; default 10.
     pub contrast_min: u8,
-    /// Largest HSV saturation of a marking pixel; default 0.45.
+    /// Largest HSV saturation of a marking pixel; default 0.45 ...
     pub white_sat_max: f32,
+    /// ... unless it is at most `1 - white_sat_drop` times the saturation of the less
+    /// saturated grass beside it (a thin or faint line box-averaged with saturated grass, as on
+    /// night frames); default 0.05 ...
+    pub white_sat_drop: f32,
+    /// ... and at most this (goal nets and pale kits against pale grass stay out); default 0.6.
+    pub white_sat_faint_max: f32,
     /// Marking pixels this close (Chebyshev) are connected; default 2.
     pub link_radius_px: usize,
     /// Smaller components are dropped; default 10 points.
@@ -113,6 +119,8 @@ impl Default for FieldParams {
             line_width_max_px: 5.0,
             contrast_min: 10,
             white_sat_max: 0.45,
+            white_sat_drop: 0.05,
+            white_sat_faint_max: 0.6,
             link_radius_px: 3,
             min_component_points: 10,
             ransac_iterations: 48,
@@ -262,6 +270,8 @@ fn ridge_params(p: &FieldParams) -> ridge::RidgeParams {
         side_px: (p.line_width_max_px.max(0.0) / 2.0).ceil() as usize + 1,
         contrast_min: p.contrast_min,
         sat_max: p.white_sat_max,
+        sat_drop: p.white_sat_drop,
+        sat_faint_max: p.white_sat_faint_max,
     }
 }
 
@@ -349,6 +359,35 @@ mod tests {
             .marking_points
             .iter()
             .all(|q| (q.y_px - 100.0).abs() < 1.0));
+    }
+
+    #[test]
+    fn a_faint_night_line_is_found_and_a_brighter_green_band_is_not() {
+        // Saturated night grass (saturation 0.56) with a line that is 10% white over it
+        // (saturation 0.47, above white_sat_max) at y = 60, and a band brighter in min(R, G, B)
+        // by as much but greener than the grass (saturation 0.58) at y = 140.
+        let grass = Rgb([118, 160, 70]);
+        let img = RgbImage::from_fn(400, 200, |_, y| match y {
+            59..=61 => Rgb([132, 169, 89]),
+            139..=141 => Rgb([130, 196, 89]),
+            _ => grass,
+        });
+        let g = GrassModel::fit(
+            &[&RgbImage::from_pixel(64, 64, grass)],
+            &GrassParams::default(),
+        )
+        .unwrap();
+        let p = FieldParams::default();
+        let m = analyse_frame(&img, &g, &p);
+        assert_eq!(m.groups.len(), 1, "{:?}", m.groups);
+        assert!(m.marking_points.len() > 100);
+        assert!(m.marking_points.iter().all(|q| (q.y_px - 60.0).abs() < 1.0));
+        // Without the relative test the faint line is lost: the test can fail.
+        let strict = FieldParams {
+            white_sat_drop: 1.0,
+            ..p
+        };
+        assert!(analyse_frame(&img, &g, &strict).groups.is_empty());
     }
 
     #[test]

@@ -23,8 +23,13 @@ pub(crate) struct RidgeParams {
     pub side_px: usize,
     /// Smallest min-channel margin over both sides.
     pub contrast_min: u8,
-    /// Largest HSV saturation of a marking pixel.
+    /// Largest HSV saturation of a marking pixel ...
     pub sat_max: f32,
+    /// ... unless its saturation is at most `1 - sat_drop` times that of the less saturated
+    /// side sample and at most `sat_faint_max`: a thin or faint line box-averaged with
+    /// saturated grass (night frames) is whiter than the grass beside it but not white.
+    pub sat_drop: f32,
+    pub sat_faint_max: f32,
 }
 
 /// Centroid offset of the profile `v[-r..=r]` above `base`, in [-r, r].
@@ -54,6 +59,8 @@ pub(crate) fn ridge_points(wi: &WorkImage, mask: &FieldMask, p: &RidgeParams) ->
     let g = &wi.grass;
     let c_min = p.contrast_min as i16;
     let sat_num = (p.sat_max * 256.0) as u32;
+    let faint_num = (p.sat_faint_max.clamp(0.0, 1.0) * 256.0) as u32;
+    let drop_keep = ((1.0 - p.sat_drop.clamp(0.0, 1.0)) * 256.0) as u32;
     let r = (t as isize - 1).max(1);
     let y0 = mask.top.iter().copied().min().unwrap_or(0) as usize;
     for y in t..h - t {
@@ -81,11 +88,20 @@ pub(crate) fn ridge_points(wi: &WorkImage, mask: &FieldMask, p: &RidgeParams) ->
             if !pass_h && !pass_v {
                 continue;
             }
+            let horizontal = pass_h && (!pass_v || dh >= dv);
             let mx = wi.max_c[k] as u32;
             if ((mx - m[k] as u32) << 8) > sat_num * mx {
-                continue;
+                // Saturation as a fraction of 256, of this pixel and of its sides.
+                let sat = |i: usize| {
+                    let (lo, hi) = (m[i] as u32, wi.max_c[i] as u32);
+                    ((hi - lo) << 8).checked_div(hi).unwrap_or(0)
+                };
+                let step = if horizontal { t } else { t * w };
+                let side = sat(k - step).min(sat(k + step));
+                if sat(k) > faint_num || sat(k) > (side * drop_keep) >> 8 {
+                    continue;
+                }
             }
-            let horizontal = pass_h && (!pass_v || dh >= dv);
             let (fx, fy) = if horizontal {
                 let base = l.max(rr) as u8;
                 let off = centroid(|o| m[(k as isize + o) as usize], r, base);

@@ -57,7 +57,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         std::process::exit(2);
     };
     std::fs::create_dir_all(out_dir)?;
-    let p = CalibParams::default();
+    let mut p = CalibParams::default();
+    if let Ok(w) = std::env::var("GSR_WORK_WIDTH") {
+        p.field.work_width_px = w.parse()?;
+    }
     for f in files {
         let mut img = image::open(f)?.to_rgb8();
         if img.width() == img.height() {

@@ -4,7 +4,10 @@
 //! horizontally or vertically, here on the min(R, G, B) channel (white is bright in all three
 //! channels, grass, yellow and coloured kits are not) and with grass required at both sides,
 //! which rejects board edges, white kit details and text (and, a known loss, lines across
-//! worn, non-grass patches). A non-maximum suppression across the line keeps
+//! worn, non-grass patches). A ridge pixel must be white (low HSV saturation) or, for a line
+//! one or two pixels wide averaged with saturated grass, clearly less saturated than the grass
+//! beside it (a blend of white and grass always is; a brighter green or yellow is not).
+//! A non-maximum suppression across the line keeps
 //! its centre, refined to sub-pixel precision by the centroid of the cross profile.
 
 use super::mask::{FieldMask, WorkImage};
@@ -29,6 +32,7 @@ pub(crate) struct RidgeParams {
     /// side sample and at most `sat_faint_max`: a thin or faint line box-averaged with
     /// saturated grass (night frames) is whiter than the grass beside it but not white.
     pub sat_drop: f32,
+    /// Largest saturation of a pixel let in by `sat_drop` (goal nets and pale kits stay out).
     pub sat_faint_max: f32,
 }
 

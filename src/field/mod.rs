@@ -365,7 +365,7 @@ mod tests {
     fn a_faint_night_line_is_found_and_a_brighter_green_band_is_not() {
         // Saturated night grass (saturation 0.56) with a line that is 10% white over it
         // (saturation 0.47, above white_sat_max) at y = 60, and a band brighter in min(R, G, B)
-        // by as much but greener than the grass (saturation 0.58) at y = 140.
+        // by as much but greener than the grass (saturation 0.55) at y = 140.
         let grass = Rgb([118, 160, 70]);
         let img = RgbImage::from_fn(400, 200, |_, y| match y {
             59..=61 => Rgb([132, 169, 89]),

@@ -6,9 +6,45 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 
-use gsr::calib::{calibrate_evidence, CalibParams, FrameEvidence, FreeParams, Model};
+use gsr::calib::{calibrate_evidence, CalibParams, CameraParams, FrameEvidence, FreeParams, Model};
 use gsr::field::{GrassModel, GrassParams};
 use gsr::synth::clip::{synth_clip, SynthParams};
+
+/// Two consecutive frames' evidence and the first frame's camera.
+struct Pair<'a> {
+    model: &'a Model,
+    first: &'a FrameEvidence,
+    second: &'a FrameEvidence,
+    start: CameraParams,
+    free: FreeParams,
+    params: &'a CalibParams,
+}
+
+impl Pair<'_> {
+    /// The full search on the first frame and the refinement of the second from its camera.
+    fn bench(&self, c: &mut Criterion, group: &str) {
+        let mut g = c.benchmark_group(group);
+        g.sample_size(10);
+        g.bench_function("full_search", |bch| {
+            bch.iter(|| {
+                calibrate_evidence(self.model, self.first, None, self.free, true, self.params)
+            })
+        });
+        g.bench_function("tracked", |bch| {
+            bch.iter(|| {
+                calibrate_evidence(
+                    self.model,
+                    self.second,
+                    Some(self.start),
+                    self.free,
+                    false,
+                    self.params,
+                )
+            })
+        });
+        g.finish();
+    }
+}
 
 fn bench_calib(c: &mut Criterion) {
     let dir = tempfile::tempdir().expect("temp dir");
@@ -37,15 +73,15 @@ fn bench_calib(c: &mut Criterion) {
     };
     let first = calibrate_evidence(&model, &ev_a, None, free, true, &params);
     let start = first.camera.expect("the first frame calibrates");
-    let mut g = c.benchmark_group("calib_1920x1080");
-    g.sample_size(10);
-    g.bench_function("full_search", |bch| {
-        bch.iter(|| calibrate_evidence(&model, &ev_a, None, free, true, &params))
-    });
-    g.bench_function("tracked", |bch| {
-        bch.iter(|| calibrate_evidence(&model, &ev_b, Some(start), free, false, &params))
-    });
-    g.finish();
+    let pair = Pair {
+        model: &model,
+        first: &ev_a,
+        second: &ev_b,
+        start,
+        free,
+        params: &params,
+    };
+    pair.bench(c, "calib_1920x1080");
     // Real frames, when the material is there.
     let real = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../shared/realdata/sequences/snmot060/img1");
@@ -64,15 +100,15 @@ fn bench_calib(c: &mut Criterion) {
     let Some(start) = calibrate_evidence(&model, &ev_a, None, free, true, &params).camera else {
         return;
     };
-    let mut g = c.benchmark_group("calib_real_snmot060_1920x1080");
-    g.sample_size(10);
-    g.bench_function("full_search", |bch| {
-        bch.iter(|| calibrate_evidence(&model, &ev_a, None, free, true, &params))
-    });
-    g.bench_function("tracked", |bch| {
-        bch.iter(|| calibrate_evidence(&model, &ev_b, Some(start), free, false, &params))
-    });
-    g.finish();
+    let pair = Pair {
+        model: &model,
+        first: &ev_a,
+        second: &ev_b,
+        start,
+        free,
+        params: &params,
+    };
+    pair.bench(c, "calib_real_snmot060_1920x1080");
 }
 
 criterion_group!(benches, bench_calib);

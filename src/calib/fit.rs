@@ -285,12 +285,13 @@ fn straight_direction(points: &[[f64; 2]], min_len: f64) -> Option<([f64; 2], [f
     (len >= min_len && off <= 0.02 * len + 1.0).then_some(([mx, my], d))
 }
 
-fn subsample(points: &[[f64; 2]], n: usize) -> Vec<[f64; 2]> {
+/// At most `n` of `points`, evenly spaced, the first and the last included.
+pub(super) fn subsample<T: Clone>(points: &[T], n: usize) -> Vec<T> {
     if points.len() <= n {
         return points.to_vec();
     }
     (0..n)
-        .map(|i| points[i * (points.len() - 1) / (n - 1).max(1)])
+        .map(|i| points[i * (points.len() - 1) / (n - 1).max(1)].clone())
         .collect()
 }
 

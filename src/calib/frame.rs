@@ -615,14 +615,8 @@ fn clip_position(
     if good.len() < 3 {
         return None;
     }
-    let spread = |k: usize| -> Vec<usize> {
-        let k = k.clamp(1, good.len());
-        let mut v: Vec<usize> = (0..k)
-            .map(|j| good[j * (good.len() - 1) / (k - 1).max(1)])
-            .collect();
-        v.dedup();
-        v
-    };
+    // At least one, spread over the clip, both ends included.
+    let spread = |k: usize| super::fit::subsample(&good, k.max(1));
     let cam = |i: usize| first[i].camera.expect("good frames have cameras");
     let mut cands: Vec<[f64; 3]> = spread(p.clip.position_candidates)
         .into_iter()

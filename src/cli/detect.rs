@@ -51,7 +51,11 @@ pub struct DetectArgs {
 }
 
 /// The detection file of one frame.
-pub fn detection_file(image: &std::path::Path, f: &DetectedFrame) -> DetectionFile {
+pub fn detection_file(
+    image: &std::path::Path,
+    f: &DetectedFrame,
+    params: &DetectParams,
+) -> DetectionFile {
     DetectionFile {
         image: image
             .file_name()
@@ -62,7 +66,12 @@ pub fn detection_file(image: &std::path::Path, f: &DetectedFrame) -> DetectionFi
         detections: f
             .detections
             .iter()
-            .map(|d| DetectionRecord::new(&d.image_box, d.score, d.pitch))
+            .map(|d| DetectionRecord {
+                role: d
+                    .is_beyond_lines(params)
+                    .then(|| gsr::state::Role::Other.as_str().to_string()),
+                ..DetectionRecord::new(&d.image_box, d.score, d.pitch)
+            })
             .collect(),
     }
 }
@@ -103,8 +112,11 @@ pub fn run(a: DetectArgs) -> Result<(), Failure> {
             .zip(detected.par_iter())
             .map(|(f, d)| {
                 let stem = stem_of(f);
-                write_detection_file(&a.out.join(format!("{stem}.json")), &detection_file(f, d))
-                    .map_err(|e| Failure::Input(e.into()))?;
+                write_detection_file(
+                    &a.out.join(format!("{stem}.json")),
+                    &detection_file(f, d, &params),
+                )
+                .map_err(|e| Failure::Input(e.into()))?;
                 if a.overlay {
                     let mut img = read_frame(f).map_err(|e| Failure::Input(e.into()))?;
                     let line = (img.width() as f64 / 960.0).clamp(1.0, 3.0);

@@ -53,6 +53,11 @@ pub struct EvalDetArgs {
     /// Also print one line per image.
     #[arg(long)]
     per_image: bool,
+    /// Leave out predictions with role `other` (people `gsr detect` finds beyond the pitch
+    /// lines), for ground truth that does not label staff, ball boys and assistants, such as
+    /// the DFL boxes.
+    #[arg(long)]
+    skip_other: bool,
 }
 
 /// One evaluated image.
@@ -212,7 +217,12 @@ fn yolo_truth(pred: &Path, labels: &Path) -> Result<(Vec<Truth>, usize), Failure
 }
 
 /// Reads the predictions of one image and scores them.
-fn score_image(t: &Truth, classes: &[u32], iou: f64) -> Result<ImageResult, Failure> {
+fn score_image(
+    t: &Truth,
+    classes: &[u32],
+    iou: f64,
+    skip_other: bool,
+) -> Result<ImageResult, Failure> {
     if !t.pred_file.is_file() {
         return Err(input(anyhow!(
             "image {}: prediction file {} not found (the detector must write one per image, \
@@ -252,6 +262,7 @@ fn score_image(t: &Truth, classes: &[u32], iou: f64) -> Result<ImageResult, Fail
     let pred: Vec<DetectionBox> = doc
         .detections
         .iter()
+        .filter(|d| !(skip_other && d.role() == Some(Role::Other)))
         .map(|d| DetectionBox::new(d.image_box(), d.pitch_point()))
         .collect();
     Ok(ImageResult {
@@ -297,7 +308,7 @@ pub fn run(a: EvalDetArgs) -> Result<(), Failure> {
     };
     let images: Vec<ImageResult> = truths
         .par_iter()
-        .map(|t| score_image(t, &a.yolo_classes, a.iou))
+        .map(|t| score_image(t, &a.yolo_classes, a.iou, a.skip_other))
         .collect::<Result<_, _>>()?;
     let mut total = DetectionCounts::default();
     for r in &images {

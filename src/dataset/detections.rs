@@ -2,9 +2,12 @@
 //!
 //! A detection file is one JSON document per image:
 //! `{"image": "000001.jpg", "width": 1920, "height": 1080, "detections": [{"x": .., "y": ..,
-//! "w": .., "h": .., "score": .., "pitch": {"x": .., "y": ..}}]}`: boxes in pixels with a
-//! top-left origin, `pitch` (optional, absent or null) the bottom-middle of the box on the pitch
-//! in metres (SoccerNet convention, DESIGN.md section 3).
+//! "w": .., "h": .., "score": .., "pitch": {"x": .., "y": ..}, "role": "other"}]}`: boxes in
+//! pixels with a top-left origin, `pitch` (optional, absent or null) the bottom-middle of the box
+//! on the pitch in metres (SoccerNet convention, DESIGN.md section 3), `role` (optional) the
+//! detector's role guess: `"other"` for a person whose feet are beyond the pitch lines (staff,
+//! ball boys, photographers; an assistant referee's role comes from identification in
+//! `gsr run`), absent otherwise.
 //!
 //! A YOLO label file has one line `class cx cy w h` per box, the centre and size normalised by
 //! the image width and height (Ultralytics / Darknet convention); blank lines are skipped.
@@ -25,7 +28,7 @@ pub struct PitchXY {
 }
 
 /// One detected box.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct DetectionRecord {
     /// Top-left corner and size, pixels.
     pub x: f64,
@@ -37,6 +40,9 @@ pub struct DetectionRecord {
     /// Bottom-middle of the box on the pitch, metres; absent or null when unknown.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub pitch: Option<PitchXY>,
+    /// The detector's role guess (`other` beyond the lines); absent when it has none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub role: Option<String>,
 }
 
 impl DetectionRecord {
@@ -48,7 +54,13 @@ impl DetectionRecord {
             h: image_box.h_px,
             score,
             pitch: pitch.map(|p| PitchXY { x: p.x_m, y: p.y_m }),
+            role: None,
         }
+    }
+
+    /// The role guess, when it names a role (validated on reading).
+    pub fn role(&self) -> Option<crate::state::Role> {
+        self.role.as_deref().and_then(|r| r.parse().ok())
     }
 
     pub fn image_box(&self) -> ImageBox {
@@ -117,6 +129,15 @@ fn validate(file: &Path, doc: &DetectionFile) -> Result<(), DatasetError> {
                     file,
                     format!("detections[{i}].{name}"),
                     format!("negative box size {v}"),
+                ));
+            }
+        }
+        if let Some(r) = &d.role {
+            if let Err(e) = r.parse::<crate::state::Role>() {
+                return Err(DatasetError::invalid(
+                    file,
+                    format!("detections[{i}].role"),
+                    e.to_string(),
                 ));
             }
         }

@@ -157,6 +157,56 @@ impl Background {
     }
 }
 
+/// The grass test at input resolution, for working pixels the box-downscale called grass: a
+/// far athlete in a dark kit is 3-5 input pixels wide, and averaged with the grass beside it
+/// he takes its colour; any one of the input pixels under a working pixel that is not grass
+/// (or is darker than the local grass allows) makes it foreground.
+pub(crate) struct FineTest<'a> {
+    pub img: &'a image::RgbImage,
+    /// The frame's grass lookup table ([`crate::field::mask::lut_index`]).
+    pub lut: &'a [bool],
+    /// Working-image downscale factor.
+    pub scale: usize,
+    /// Whitish input pixels (max(R, G, B) >= this, with `white_sat_max`) near a projected
+    /// marking (`band`, with a camera) do not count: a thin line averaged into the grass is
+    /// not an athlete.
+    pub white_min: u8,
+    pub white_sat_max: f32,
+    pub band: Option<&'a [u8]>,
+    /// Per working pixel: 1 where the test applies (where athletes are small enough to vanish
+    /// in the downscale), or `None` for everywhere.
+    pub applies: Option<Vec<u8>>,
+}
+
+impl FineTest<'_> {
+    /// Whether one of the input pixels under working pixel (x, y) is not grass.
+    #[inline]
+    fn any_fine(&self, x: usize, y: usize, dark_below: u8) -> bool {
+        let ww = self.img.width() as usize / self.scale;
+        if self.applies.as_ref().is_some_and(|a| a[y * ww + x] == 0) {
+            return false;
+        }
+        let raw = self.img.as_raw();
+        let iw = self.img.width() as usize;
+        let s = self.scale;
+        let near_line = self.band.is_some_and(|b| b[y * ww + x] != 0);
+        (0..s).any(|dy| {
+            let row = 3 * ((y * s + dy) * iw + x * s);
+            raw[row..row + 3 * s].chunks_exact(3).any(|px| {
+                let px = [px[0], px[1], px[2]];
+                let (mn, mx) = (px[0].min(px[1]).min(px[2]), px[0].max(px[1]).max(px[2]));
+                if near_line
+                    && mx >= self.white_min
+                    && (mx - mn) as f32 <= self.white_sat_max * mx as f32
+                {
+                    return false;
+                }
+                !self.lut[crate::field::mask::lut_index(px)] || mx < dark_below
+            })
+        })
+    }
+}
+
 /// Foreground mask (1 = athlete candidate) of the working image.
 pub(crate) fn foreground(
     wi: &WorkImage,
@@ -164,6 +214,7 @@ pub(crate) fn foreground(
     bg: &Background,
     top_margin_px: u32,
     lines: &LineTest,
+    fine: Option<&FineTest>,
 ) -> Vec<u8> {
     let (w, h) = (wi.width, wi.height);
     let mut fg = vec![0u8; w * h];
@@ -173,6 +224,11 @@ pub(crate) fn foreground(
         for y in top..bottom {
             let i = y * w + x;
             fg[i] = (wi.grass[i] == 0 || wi.max_c[i] < bg.dark_below(x, y)) as u8;
+            if fg[i] == 0 {
+                if let Some(f) = fine {
+                    fg[i] = f.any_fine(x, y, bg.dark_below(x, y)) as u8;
+                }
+            }
         }
     }
     // Run lengths through each pixel, horizontally and vertically.

@@ -23,7 +23,8 @@ use crate::geom::{Camera, ImageBox, PitchPoint};
 pub use prior::HeightPrior;
 pub use shape::APPEARANCE_BINS;
 
-/// Detector settings, tuned on synthetic broadcast clips (see the README).
+/// Detector settings, tuned on synthetic broadcast clips and on the real DFL frames of the
+/// tuning matches (see the README).
 #[derive(Debug, Clone, PartialEq)]
 pub struct DetectParams {
     /// Height of a standing athlete's box, metres; default 1.85 (the box spans head to feet,
@@ -53,7 +54,8 @@ pub struct DetectParams {
     /// column profile (one athlete's box is 0.25-0.5 of its height); default 0.5.
     pub split_width_ratio: f64,
     /// ... and wider than this share is split at its lowest column even without a valley;
-    /// default 0.7.
+    /// default 0.9 (0.7 cut striding athletes and carpet adverts into false people on real
+    /// DFL frames: F1 0.787 -> 0.803 on the 224 `dfl/boxes` frames).
     pub split_force_ratio: f64,
     /// A blob wider than this multiple of the expected height is not athletes (boards, logos,
     /// worn patches); default 3 (a free-kick wall of five is about 1.4).
@@ -85,7 +87,8 @@ pub struct DetectParams {
     /// up to it; default 0.95.
     pub grow_height_ratio: f64,
     /// A box narrower than this share of its height grows sideways through weak evidence
-    /// up to it; default 0.45.
+    /// up to it; default 0.32 (real athletes' boxes are 0.19-0.35 of their height, 10th to
+    /// 90th percentile on `dfl/boxes`; 0.45 grew into the neighbour of a pair).
     pub grow_width_ratio: f64,
     /// Weak evidence: saturation below this share of the frame's median grass saturation ...;
     /// default 0.75.
@@ -98,6 +101,39 @@ pub struct DetectParams {
     /// With a camera, feet further than this outside the pitch lines are rejected, metres;
     /// default 4 (assistants and staff stand within about 3 m of the touchline).
     pub pitch_margin_m: f64,
+    /// A blob wider than this share of the expected height (one athlete's box is 0.2-0.35 of
+    /// it, 0.42 at the 97th percentile on real DFL frames) is split between two heads: at a
+    /// valley of the column profile of its top rows; default 0.42.
+    pub head_split_ratio: f64,
+    /// ... the band of top rows, share of the expected height; default 0.35.
+    pub head_band_ratio: f64,
+    /// ... at least this share of the expected height on each side of the cut; default 0.12.
+    pub head_margin_ratio: f64,
+    /// ... a valley at most this share of the lower of the two peaks; default 0.45.
+    pub head_valley_depth: f64,
+    /// ... and on each side a column with at least this share of the band's rows; default 0.6.
+    pub head_fill: f64,
+    /// A cut is kept only when both sides reach within this share of the expected height of
+    /// the blob's top (a head); default 0.3.
+    pub cut_head_reach_ratio: f64,
+    /// ... and are at least this share of it tall; default 0.6.
+    pub cut_min_height_ratio: f64,
+    /// Where the expected person height is below this (input pixels), foreground is also
+    /// tested at input resolution ([`blobs::FineTest`]); default infinite: everywhere
+    /// (0 = never; 60 lost 0.013 of F1 on `dfl/boxes`).
+    pub fine_max_height_px: f64,
+    /// Blobs wider than this share of the expected height are tested for the straight edges
+    /// of a board ([`is_board`]); default 0.6.
+    pub board_min_width_ratio: f64,
+    /// ... edge tolerance, share of the expected height; default 0.06.
+    pub board_edge_tol_ratio: f64,
+    /// ... share of the columns within it on both edges; default 0.75.
+    pub board_straight_share: f64,
+    /// Detections whose feet are further than this beyond the touch or goal lines are
+    /// reported with role `other` by `gsr detect`, metres; default 1 (on the 224 real
+    /// `dfl/boxes` frames no labelled athlete is found beyond 1 m, while assistants, staff
+    /// and the carpet adverts beside the goals are).
+    pub other_beyond_m: f64,
     /// Detections below this score are not reported; default 0.25.
     pub min_score: f64,
     /// Without a prior, parts lower than this are rejected, input pixels; default 10.
@@ -119,7 +155,7 @@ impl Default for DetectParams {
             cut_height_share: 0.6,
             max_height_ratio: 2.4,
             split_width_ratio: 0.5,
-            split_force_ratio: 0.7,
+            split_force_ratio: 0.9,
             max_blob_width_ratio: 3.0,
             max_force_width_ratio: 1.5,
             split_height_ratio: 1.15,
@@ -130,11 +166,23 @@ impl Default for DetectParams {
             grass_frame_val_factor: 1.25,
             dark_ratio: 0.6,
             grow_height_ratio: 0.95,
-            grow_width_ratio: 0.45,
+            grow_width_ratio: 0.32,
             weak_sat_share: 0.75,
             weak_dark_ratio: 0.8,
             min_ground_grass: 0.35,
             pitch_margin_m: 4.0,
+            head_split_ratio: 0.42,
+            head_band_ratio: 0.35,
+            head_margin_ratio: 0.12,
+            head_valley_depth: 0.45,
+            cut_head_reach_ratio: 0.3,
+            cut_min_height_ratio: 0.6,
+            head_fill: 0.6,
+            fine_max_height_px: f64::INFINITY,
+            board_min_width_ratio: 0.6,
+            board_edge_tol_ratio: 0.06,
+            board_straight_share: 0.75,
+            other_beyond_m: 1.0,
             min_score: 0.25,
             min_height_px: 10.0,
             nms_iou: 0.6,
@@ -155,6 +203,23 @@ pub struct AthleteDetection {
     pub appearance: Option<Vec<f32>>,
     /// Expected person height at the feet, pixels (when known).
     pub expected_height_px: Option<f64>,
+}
+
+impl AthleteDetection {
+    /// How far the feet are beyond the nearest touch or goal line, metres (negative inside the
+    /// pitch); `None` without a pitch position.
+    pub fn beyond_lines_m(&self) -> Option<f64> {
+        self.pitch.map(|q| {
+            (q.x_m.abs() - crate::pitch::HALF_LENGTH_M)
+                .max(q.y_m.abs() - crate::pitch::HALF_WIDTH_M)
+        })
+    }
+
+    /// Whether this is someone beyond the lines (role `other` in `gsr detect`'s output) by
+    /// more than `p.other_beyond_m`.
+    pub fn is_beyond_lines(&self, p: &DetectParams) -> bool {
+        self.beyond_lines_m().is_some_and(|b| b > p.other_beyond_m)
+    }
 }
 
 /// What the detector keeps across the frames of a clip.
@@ -235,8 +300,30 @@ impl ClipDetector {
             }
             _ => None,
         };
-        let white_min = grass_brightness(&wi).saturating_add(20);
         let bg = blobs::Background::new(&wi, 16, p.dark_ratio);
+        let white_min = grass_brightness(&wi).saturating_add(20);
+        // The input-resolution grass test where a person is shorter than fine_max_height_px
+        // (everywhere without a camera).
+        let fine = (wi.scale > 1 && p.fine_max_height_px > 0.0).then(|| blobs::FineTest {
+            img,
+            lut: &lut,
+            scale: wi.scale,
+            white_min,
+            white_sat_max: 0.4,
+            band: band.as_deref(),
+            applies: camera_prior.as_ref().map(|pr| {
+                let mut a = vec![0u8; wi.width * wi.height];
+                for y in 0..wi.height {
+                    for x in (0..wi.width).step_by(8) {
+                        let e = pr.height_px((x as f64 + 4.0) * s, (y as f64 + 0.5) * s);
+                        let on = e.is_some_and(|e| e < p.fine_max_height_px) as u8;
+                        let end = (x + 8).min(wi.width);
+                        a[y * wi.width + x..y * wi.width + end].fill(on);
+                    }
+                }
+                a
+            }),
+        });
         let fg = blobs::foreground(
             &wi,
             &fm,
@@ -248,6 +335,7 @@ impl ClipDetector {
                 white_min,
                 white_sat_max: 0.4,
             },
+            fine.as_ref(),
         );
         let labels = blobs::components(&fg, wi.width, wi.height, p.min_blob_pixels);
         let prior = match camera_prior {
@@ -684,17 +772,50 @@ fn split(
     if depth == 0 && w > p.max_blob_width_ratio * e {
         return; // a board, a banner or a patch, not a row of people
     }
+    if depth == 0 && w > p.board_min_width_ratio * e && is_board(labels, &part, e, p) {
+        return; // straight top and bottom edges: a board or a carpet advert, not people
+    }
     if depth >= 4 || w < 4.0 {
         out.push(part);
         return;
     }
+    let mut cut = None;
     if w > p.split_width_ratio * e {
         let counts = labels.column_counts(part.label, part.x0, part.x1, part.y0, part.y1);
         let force = w > p.split_force_ratio * e && w <= p.max_force_width_ratio * e;
-        let cut = best_cut(&counts, e, force);
+        cut = best_cut(&counts, 0.2 * e, 0.55, force);
         if cut.is_none() && w > p.max_force_width_ratio * e {
             return; // wide and flat, without the valleys people leave: a board or a banner
         }
+    }
+    if cut.is_none() && w > p.head_split_ratio * e {
+        // Two people side by side overlap at the body and legs but rarely at the heads: a
+        // valley between two heads in the band of the top rows.
+        let band_y1 = (part.y0 + (p.head_band_ratio * e).ceil() as usize).min(part.y1);
+        let counts = labels.column_counts(part.label, part.x0, part.x1, part.y0, band_y1);
+        // A head fills the band's rows in some column on each side; an arm held out at
+        // shoulder height is a thin horizontal piece.
+        let full = p.head_fill * (band_y1 - part.y0) as f64;
+        cut = best_cut(&counts, p.head_margin_ratio * e, p.head_valley_depth, false).filter(|&c| {
+            let peak = |s: &[u32]| s.iter().copied().max().unwrap_or(0) as f64;
+            peak(&counts[..c]) >= full && peak(&counts[c..]) >= full
+        });
+    }
+    // Both sides of a cut must look like a person: a head near the blob's top and most of a
+    // person's height (a cut between the legs of a striding athlete leaves a leg alone).
+    let cut = cut.filter(|&c| {
+        [(part.x0, part.x0 + c), (part.x0 + c, part.x1)]
+            .iter()
+            .all(|&(a, b)| {
+                labels
+                    .tight(part.label, a, b, part.y0, part.y1)
+                    .is_some_and(|(_, y0, _, y1, _)| {
+                        (y0 - part.y0) as f64 <= p.cut_head_reach_ratio * e
+                            && (y1 - y0) as f64 >= p.cut_min_height_ratio * e
+                    })
+            })
+    });
+    {
         if let Some(cut) = cut {
             for (a, b) in [(part.x0, part.x0 + cut), (part.x0 + cut, part.x1)] {
                 if let Some((x0, y0, x1, y1, _)) = labels.tight(part.label, a, b, part.y0, part.y1)
@@ -745,12 +866,54 @@ fn split(
     out.push(part);
 }
 
+/// A wide blob whose top and bottom edges are both straight lines (an advertising board, or a
+/// carpet advert lying on the grass beside a goal, which the broadcast camera sees upright):
+/// at least `board_straight_share` of its columns have their first and their last foreground
+/// pixel within `board_edge_tol_ratio` of the expected height of a least-squares line through
+/// them. People side by side leave heads, shoulders and gaps on the top edge.
+fn is_board(labels: &blobs::Labels, part: &Part, e: f64, p: &DetectParams) -> bool {
+    let n = part.x1 - part.x0;
+    let mut tops = Vec::with_capacity(n);
+    let mut bottoms = Vec::with_capacity(n);
+    for x in part.x0..part.x1 {
+        let on = |y: &usize| labels.label[y * labels.width + x] == part.label;
+        let Some(t) = (part.y0..part.y1).find(on) else {
+            continue;
+        };
+        let b = (part.y0..part.y1).rev().find(on).unwrap_or(t);
+        tops.push((x as f64, t as f64));
+        bottoms.push((x as f64, b as f64));
+    }
+    let tol = (p.board_edge_tol_ratio * e).max(1.0);
+    let need = p.board_straight_share * n as f64;
+    let straight = |pts: &[(f64, f64)]| -> bool {
+        let m = pts.len() as f64;
+        if m < 3.0 {
+            return false;
+        }
+        let (sx, sy) = pts.iter().fold((0.0, 0.0), |a, q| (a.0 + q.0, a.1 + q.1));
+        let (mx, my) = (sx / m, sy / m);
+        let (mut sxx, mut sxy) = (0.0, 0.0);
+        for q in pts {
+            sxx += (q.0 - mx) * (q.0 - mx);
+            sxy += (q.0 - mx) * (q.1 - my);
+        }
+        let k = if sxx > 0.0 { sxy / sxx } else { 0.0 };
+        let within = pts
+            .iter()
+            .filter(|q| (q.1 - (my + k * (q.0 - mx))).abs() <= tol)
+            .count();
+        within as f64 >= need
+    };
+    straight(&tops) && straight(&bottoms)
+}
+
 /// Column at which to cut a merged blob: the deepest valley of the smoothed column profile
 /// with at least a fifth of the expected height (about half a person's width) on each side; `force` takes the lowest column
 /// of the middle when no valley is deep enough.
-fn best_cut(counts: &[u32], expected_h: f64, force: bool) -> Option<usize> {
+fn best_cut(counts: &[u32], margin_px: f64, max_depth: f64, force: bool) -> Option<usize> {
     let n = counts.len();
-    let margin = ((0.2 * expected_h).round() as usize).max(2);
+    let margin = (margin_px.round() as usize).max(2);
     if n < 2 * margin + 1 {
         return None;
     }
@@ -789,7 +952,7 @@ fn best_cut(counts: &[u32], expected_h: f64, force: bool) -> Option<usize> {
         }
     }
     match best {
-        Some((d, c)) if d < 0.55 || force => Some(c),
+        Some((d, c)) if d < max_depth || force => Some(c),
         _ => None,
     }
 }
@@ -841,6 +1004,68 @@ mod tests {
         }
     }
 
+    /// A foreground mask of `w` x `h` with the given filled rectangles [x0, x1) x [y0, y1).
+    fn mask(w: usize, h: usize, rects: &[(usize, usize, usize, usize)]) -> blobs::Labels {
+        let mut fg = vec![0u8; w * h];
+        for &(x0, y0, x1, y1) in rects {
+            for y in y0..y1 {
+                fg[y * w + x0..y * w + x1].fill(1);
+            }
+        }
+        blobs::components(&fg, w, h, 1)
+    }
+
+    fn whole(l: &blobs::Labels) -> Part {
+        let b = l.blobs[0];
+        Part {
+            label: b.label,
+            x0: b.x0,
+            y0: b.y0,
+            x1: b.x1,
+            y1: b.y1,
+        }
+    }
+
+    /// A slanted solid band (a carpet advert seen from the side) is a board; two people side
+    /// by side (heads above shoulders) and one person are not.
+    #[test]
+    fn straight_edged_blobs_are_boards_and_people_are_not() {
+        let p = DetectParams::default();
+        let e = 40.0;
+        let mut fg = vec![0u8; 120 * 80];
+        for x in 10..90 {
+            let top = 20 + x / 8;
+            for y in top..top + 30 {
+                fg[y * 120 + x] = 1;
+            }
+        }
+        let carpet = blobs::components(&fg, 120, 80, 1);
+        assert!(is_board(&carpet, &whole(&carpet), e, &p));
+        // Two people: bodies 10 wide touching, heads 6 wide on top.
+        let pair = mask(60, 60, &[(10, 14, 30, 54), (14, 6, 20, 14), (22, 8, 28, 14)]);
+        assert!(!is_board(&pair, &whole(&pair), e, &p));
+    }
+
+    /// Two people side by side, too narrow together for the full-profile split, touching at
+    /// the hips, are cut between their heads; one person with an arm held out at shoulder
+    /// height is not cut.
+    #[test]
+    fn a_pair_is_cut_between_the_heads_and_a_stride_is_not() {
+        let p = DetectParams::default();
+        let expect = |_: f64, _: f64| Some(40.0);
+        // Two people 8 wide, 46 tall, 4 apart, touching at rows 30..40.
+        let pair = mask(50, 60, &[(10, 2, 18, 48), (22, 2, 30, 48), (18, 30, 22, 40)]);
+        let mut out = Vec::new();
+        split(&pair, whole(&pair), &expect, &p, &mut out, 0);
+        assert_eq!(out.len(), 2, "{out:?}");
+        assert!(out.iter().all(|q| q.x1 - q.x0 <= 12), "{out:?}");
+        // One person 8 wide with a head and an arm held out to one side at shoulder height.
+        let one = mask(50, 60, &[(15, 8, 23, 48), (16, 2, 22, 8), (23, 9, 33, 11)]);
+        let mut out = Vec::new();
+        split(&one, whole(&one), &expect, &p, &mut out, 0);
+        assert_eq!(out.len(), 1, "{out:?}");
+    }
+
     #[test]
     fn cut_falls_in_the_valley_between_two_people() {
         let mut c = vec![0u32; 30];
@@ -851,11 +1076,11 @@ mod tests {
                 1
             };
         }
-        let cut = best_cut(&c, 24.0, false).unwrap();
+        let cut = best_cut(&c, 4.8, 0.55, false).unwrap();
         assert!((12..=16).contains(&cut), "{cut}");
         // A flat profile has no valley unless forced.
         let flat = vec![10u32; 30];
-        assert_eq!(best_cut(&flat, 24.0, false), None);
-        assert!(best_cut(&flat, 24.0, true).is_some());
+        assert_eq!(best_cut(&flat, 4.8, 0.55, false), None);
+        assert!(best_cut(&flat, 4.8, 0.55, true).is_some());
     }
 }

@@ -16,6 +16,9 @@
 //! - `video/*.mp4` (through ffmpeg), `sequences/lei_liv_512`, `sequences/ind_tha`: share
 //!   calibrated and jitter.
 //! - `sn22_lines`, `wc14/test_lines`: accuracy@5 of the line solver, labelled and unlabelled.
+//! - `detection`: athlete detection precision, recall and F1 at IoU 0.5 on `dfl/boxes` (per
+//!   split and match, people beyond the lines left out as the labels leave them out) and on
+//!   SNMOT-060 (as one clip, against `gt.txt`).
 
 use std::collections::{BTreeMap, HashMap};
 use std::path::{Path, PathBuf};
@@ -29,6 +32,11 @@ use serde_json::json;
 use super::Failure;
 use gsr::calib::{CalibParams, FrameStatus};
 use gsr::dataset::{list_frames, read_yolo_labels, write_atomic};
+use gsr::detect::DetectParams;
+use gsr::eval::detection::{DetectionBox, DetectionCounts, DEFAULT_IOU_THRESHOLD};
+use gsr::geom::ImageBox;
+use gsr::pipeline::calibration::calibrate_clip_files;
+use gsr::pipeline::detection::detect_files;
 use gsr::geom::{Camera, WorldPoint};
 use gsr::pipeline::calibration::{calibrate_files, CalibratedFrame, FrameOptions};
 
@@ -51,7 +59,7 @@ pub struct RealReportArgs {
     #[arg(long)]
     floors: Option<PathBuf>,
     /// Only these sections (dfl-keypoints, dfl-boxes, wc14, broadcast, snmot060, video,
-    /// sequences, lines); all by default.
+    /// sequences, lines, detection); all by default.
     #[arg(long, value_delimiter = ',')]
     only: Vec<String>,
     /// At most this many frames per DFL set (a quick look; figures then differ).
@@ -815,6 +823,153 @@ fn lines(data: &Path, fig: &mut Figures) -> Result<(), Failure> {
 }
 
 /// Figures beyond their floors, as messages.
+/// Precision, recall and F1 of summed counts, as figures `{prefix}.{precision,recall,f1}`.
+fn detection_scores(fig: &mut Figures, prefix: &str, c: &DetectionCounts) -> (f64, f64, f64) {
+    let p = c.tp as f64 / (c.tp + c.fp).max(1) as f64;
+    let r = c.tp as f64 / (c.tp + c.fn_).max(1) as f64;
+    let f1 = if p + r > 0.0 { 2.0 * p * r / (p + r) } else { 0.0 };
+    fig.set(format!("{prefix}.precision"), p);
+    fig.set(format!("{prefix}.recall"), r);
+    fig.set(format!("{prefix}.f1"), f1);
+    (p, r, f1)
+}
+
+/// Athlete detection on real frames, IoU 0.5: the `dfl/boxes` frames as `gsr detect
+/// --independent --display-aspect 16:9` sees them, against their labelled athletes (the ball
+/// left out, and the people the detector puts beyond the lines, role `other`, left out as the
+/// labels leave them out), per split and per match; and SNMOT-060 as one clip against its
+/// `gt.txt` boxes (the ball, id 18, left out; every prediction kept).
+fn detection(data: &Path, limit: Option<usize>, fig: &mut Figures) -> Result<(), Failure> {
+    let params = DetectParams::default();
+    let dir = data.join("dfl/boxes");
+    let mut files = list_frames(&dir.join("images")).map_err(input)?;
+    if let Some(n) = limit {
+        files.truncate(n);
+    }
+    let t = Instant::now();
+    let options = FrameOptions {
+        display_aspect: Some(16.0 / 9.0),
+        independent: true,
+    };
+    let clip =
+        calibrate_clip_files(&files, &CalibParams::default(), options, &|_| {}).map_err(input)?;
+    let detected = detect_files(&files, &clip, &params, &|_| {}).map_err(input)?;
+    let ms = 1e3 * t.elapsed().as_secs_f64() / files.len().max(1) as f64;
+    let mut rows: Vec<(String, DetectionCounts)> = Vec::new();
+    for (f, d) in files.iter().zip(&detected) {
+        let key = f
+            .file_stem()
+            .map(|s| s.to_string_lossy().to_string())
+            .unwrap_or_default();
+        let label = dir.join("labels").join(format!("{key}.txt"));
+        let gt: Vec<DetectionBox> = read_yolo_labels(&label, d.width, d.height)
+            .map_err(input)?
+            .into_iter()
+            .filter(|b| b.class != 0)
+            .map(|b| DetectionBox::new(b.image_box, None))
+            .collect();
+        let pred: Vec<DetectionBox> = d
+            .detections
+            .iter()
+            .filter(|x| !x.is_beyond_lines(&params))
+            .map(|x| DetectionBox::new(x.image_box, x.pitch))
+            .collect();
+        rows.push((
+            dfl_match(&key),
+            DetectionCounts::of_image(&gt, &pred, DEFAULT_IOU_THRESHOLD),
+        ));
+    }
+    println!(
+        "detection on dfl/boxes: {} frames, IoU 0.5, people beyond the lines (role other) left out ({ms:.0} ms per frame for calibration and detection, 2 threads)",
+        files.len()
+    );
+    let mut emit = |name: &str, sel: &dyn Fn(&str) -> bool| {
+        let mut c = DetectionCounts::default();
+        let mut n = 0;
+        for (_, r) in rows.iter().filter(|r| sel(&r.0)) {
+            c.merge(r);
+            n += 1;
+        }
+        let (p, r, f1) = detection_scores(fig, &format!("detection.dfl_boxes.{name}"), &c);
+        println!(
+            "  {name:<22} {n:>4} frames  precision {:>5.1}%  recall {:>5.1}%  F1 {:.3}  ({} of {} labelled found, {} false)",
+            100.0 * p,
+            100.0 * r,
+            f1,
+            c.tp,
+            c.tp + c.fn_,
+            c.fp
+        );
+    };
+    emit("all", &|_| true);
+    emit("tune", &|g| is_tune(g));
+    emit("held_out", &|g| !is_tune(g));
+    let mut groups: Vec<String> = rows.iter().map(|r| r.0.clone()).collect();
+    groups.sort();
+    groups.dedup();
+    for g in &groups {
+        emit(&format!("match.{g}"), &|x| x == g);
+    }
+    // SNMOT-060 as a clip.
+    let seq = data.join("sequences/snmot060");
+    let files = list_frames(&seq.join("img1")).map_err(input)?;
+    let options = FrameOptions {
+        display_aspect: None,
+        independent: false,
+    };
+    let clip =
+        calibrate_clip_files(&files, &CalibParams::default(), options, &|_| {}).map_err(input)?;
+    let detected = detect_files(&files, &clip, &params, &|_| {}).map_err(input)?;
+    let gt_file = seq.join("gt/gt.txt");
+    let text = std::fs::read_to_string(&gt_file)
+        .with_context(|| format!("{}: cannot read", gt_file.display()))
+        .map_err(Failure::Input)?;
+    let mut gt: Vec<Vec<DetectionBox>> = vec![Vec::new(); files.len()];
+    for (i, line) in text.lines().enumerate() {
+        let f: Vec<&str> = line.split(',').collect();
+        if f.len() < 6 {
+            continue;
+        }
+        let num = |k: usize| -> Result<f64, Failure> {
+            f[k].trim().parse::<f64>().map_err(|_| {
+                input(anyhow::anyhow!(
+                    "{}: line {}: field {} is not a number",
+                    gt_file.display(),
+                    i + 1,
+                    k + 1
+                ))
+            })
+        };
+        let (frame, id) = (num(0)? as usize, num(1)? as u32);
+        if id == 18 || frame == 0 || frame > files.len() {
+            continue;
+        }
+        let b = ImageBox::new(num(2)?, num(3)?, num(4)?, num(5)?);
+        gt[frame - 1].push(DetectionBox::new(b, None));
+    }
+    let mut c = DetectionCounts::default();
+    for (g, d) in gt.iter().zip(&detected) {
+        let pred: Vec<DetectionBox> = d
+            .detections
+            .iter()
+            .map(|x| DetectionBox::new(x.image_box, x.pitch))
+            .collect();
+        c.merge(&DetectionCounts::of_image(g, &pred, DEFAULT_IOU_THRESHOLD));
+    }
+    let (p, r, f1) = detection_scores(fig, "detection.snmot060", &c);
+    println!(
+        "detection on sequences/snmot060: {} frames, IoU 0.5  precision {:>5.1}%  recall {:>5.1}%  F1 {:.3}  ({} of {} labelled found, {} false)",
+        files.len(),
+        100.0 * p,
+        100.0 * r,
+        f1,
+        c.tp,
+        c.tp + c.fn_,
+        c.fp
+    );
+    Ok(())
+}
+
 fn check_floors(
     fig: &Figures,
     floors: &serde_json::Value,
@@ -870,6 +1025,7 @@ pub fn run(a: RealReportArgs) -> Result<(), Failure> {
         "video",
         "sequences",
         "lines",
+        "detection",
     ];
     for s in &a.only {
         if !all.contains(&s.as_str()) {
@@ -883,7 +1039,7 @@ pub fn run(a: RealReportArgs) -> Result<(), Failure> {
     let mut fig = Figures::default();
     let mut seconds = serde_json::Map::new();
     let t_all = Instant::now();
-    let sections: [(&str, &Section); 8] = [
+    let sections: [(&str, &Section); 9] = [
         ("dfl-keypoints", &|f| dfl_keypoints(&a.data, a.limit, f)),
         ("dfl-boxes", &|f| dfl_boxes(&a.data, a.limit, f)),
         ("wc14", &|f| wc14(&a.data, f)),
@@ -892,6 +1048,7 @@ pub fn run(a: RealReportArgs) -> Result<(), Failure> {
         ("video", &|f| video(&a.data, f)),
         ("sequences", &|f| sequences(&a.data, f)),
         ("lines", &|f| lines(&a.data, f)),
+        ("detection", &|f| detection(&a.data, a.limit, f)),
     ];
     for (name, run) in sections {
         if !on(name) {

@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Detection and tracking on the real frames of ../shared/realdata (issue 5), written under
 # docs/real/ (git-ignored: the frames belong to their broadcasters and are not committed):
-# - dfl/: `gsr detect --independent --display-aspect 16:9` on the 10 DFL box frames, overlays
+# - dfl/: `gsr detect --independent --display-aspect 16:9` on the DFL box frames, overlays
 #   with the YOLO ground truth in magenta, then `gsr eval-det --yolo` (players, goalkeepers,
-#   referees; ball excluded) per image and in total;
+#   referees; ball excluded; people beyond the lines, role other, left out) per image and in total;
 # - sequences/: `gsr track` on lei_liv_512 (squashed 16:9) and ind_tha (every 10th frame,
 #   2.5 frames/s) with the track overlays, for checking tracks by eye.
 set -euo pipefail
@@ -17,7 +17,7 @@ rm -rf "$out"
 mkdir -p "$out"
 "$bin" detect "$real/dfl/boxes/images" --out "$out/dfl" --independent --display-aspect 16:9 \
   --overlay --draw-yolo "$real/dfl/boxes/labels" --quiet
-"$bin" eval-det --pred "$out/dfl" --yolo "$real/dfl/boxes/labels" --per-image \
+"$bin" eval-det --pred "$out/dfl" --yolo "$real/dfl/boxes/labels" --skip-other --per-image \
   --json "$out/dfl-eval.json"
 "$bin" track "$real/sequences/lei_liv_512" --out "$out/sequences/pred-lei_liv" \
   --display-aspect 16:9 --overlay "$out/sequences" --quiet

@@ -33,9 +33,10 @@ fn figure(json: &serde_json::Value, key: &str) -> f64 {
         .unwrap_or_else(|| panic!("{key} missing in {json}"))
 }
 
-/// Detection on the small clip with the classical calibration. Measured on this clip: F1
-/// 0.930 (precision 0.974, recall 0.891), pitch error median 0.168 m; asserted with margin:
-/// F1 >= 0.85, precision and recall >= 0.8, pitch error median <= 0.5 m.
+/// Detection on the small clip with the classical calibration. Measured on this clip (as
+/// `gsr synth --frames 40 --size 960x540 --seed 7 --seq 7` renders it): F1 0.926 (precision
+/// 0.966, recall 0.888), pitch error median 0.217 m; asserted with margin: F1 >= 0.80,
+/// precision and recall >= 0.75, pitch error median <= 0.5 m.
 #[test]
 fn detect_command_finds_the_athletes_of_a_rendered_clip() {
     let c = clip();
@@ -86,8 +87,8 @@ fn detect_command_finds_the_athletes_of_a_rendered_clip() {
     assert!(med <= 0.5, "pitch error median {med} m");
 }
 
-/// Tracking: image-space HOTA of `gsr track`'s predictions. Measured on this clip: HOTA 77.1,
-/// MOTA 90.2, IDF1 95.0; asserted with margin: HOTA >= 65, IDF1 >= 80.
+/// Tracking: image-space HOTA of `gsr track`'s predictions. Measured on this clip: HOTA 76.6,
+/// MOTA 88.6, IDF1 94.2; asserted with margin: HOTA >= 65, IDF1 >= 80.
 #[test]
 fn track_command_writes_predictions_that_score_in_image_space() {
     let c = clip();

@@ -35,10 +35,11 @@ use gsr::dataset::{list_frames, read_yolo_labels, write_atomic};
 use gsr::detect::DetectParams;
 use gsr::eval::detection::{DetectionBox, DetectionCounts, DEFAULT_IOU_THRESHOLD};
 use gsr::geom::ImageBox;
-use gsr::pipeline::calibration::calibrate_clip_files;
-use gsr::pipeline::detection::detect_files;
 use gsr::geom::{Camera, WorldPoint};
-use gsr::pipeline::calibration::{calibrate_files, CalibratedFrame, FrameOptions};
+use gsr::pipeline::calibration::{
+    calibrate_clip_files, calibrate_files, CalibratedFrame, FrameOptions,
+};
+use gsr::pipeline::detection::detect_files;
 
 /// The DFL matches the calibration was tuned on; every other match is reported apart.
 pub const TUNE_MATCHES: [&str; 4] = ["08fd33", "121364", "2e57b9", "42ba34"];
@@ -827,7 +828,11 @@ fn lines(data: &Path, fig: &mut Figures) -> Result<(), Failure> {
 fn detection_scores(fig: &mut Figures, prefix: &str, c: &DetectionCounts) -> (f64, f64, f64) {
     let p = c.tp as f64 / (c.tp + c.fp).max(1) as f64;
     let r = c.tp as f64 / (c.tp + c.fn_).max(1) as f64;
-    let f1 = if p + r > 0.0 { 2.0 * p * r / (p + r) } else { 0.0 };
+    let f1 = if p + r > 0.0 {
+        2.0 * p * r / (p + r)
+    } else {
+        0.0
+    };
     fig.set(format!("{prefix}.precision"), p);
     fig.set(format!("{prefix}.recall"), r);
     fig.set(format!("{prefix}.f1"), f1);

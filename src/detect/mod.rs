@@ -1042,7 +1042,11 @@ mod tests {
         let carpet = blobs::components(&fg, 120, 80, 1);
         assert!(is_board(&carpet, &whole(&carpet), e, &p));
         // Two people: bodies 10 wide touching, heads 6 wide on top.
-        let pair = mask(60, 60, &[(10, 14, 30, 54), (14, 6, 20, 14), (22, 8, 28, 14)]);
+        let pair = mask(
+            60,
+            60,
+            &[(10, 14, 30, 54), (14, 6, 20, 14), (22, 8, 28, 14)],
+        );
         assert!(!is_board(&pair, &whole(&pair), e, &p));
     }
 
@@ -1054,7 +1058,11 @@ mod tests {
         let p = DetectParams::default();
         let expect = |_: f64, _: f64| Some(40.0);
         // Two people 8 wide, 46 tall, 4 apart, touching at rows 30..40.
-        let pair = mask(50, 60, &[(10, 2, 18, 48), (22, 2, 30, 48), (18, 30, 22, 40)]);
+        let pair = mask(
+            50,
+            60,
+            &[(10, 2, 18, 48), (22, 2, 30, 48), (18, 30, 22, 40)],
+        );
         let mut out = Vec::new();
         split(&pair, whole(&pair), &expect, &p, &mut out, 0);
         assert_eq!(out.len(), 2, "{out:?}");

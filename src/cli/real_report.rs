@@ -633,21 +633,15 @@ fn clip_counts(calibs: &[CalibratedFrame]) -> (usize, usize, usize) {
     (with, fitted, filled)
 }
 
-fn snmot060(data: &Path, fig: &mut Figures) -> Result<(), Failure> {
-    let seq = data.join("sequences/snmot060");
-    let files = list_frames(&seq.join("img1")).map_err(input)?;
-    let t = Instant::now();
-    let calibs = calibrate_clip(&files, None)?;
-    let ms = 1e3 * t.elapsed().as_secs_f64() / files.len().max(1) as f64;
-    let (with, fitted, filled) = clip_counts(&calibs);
-    let n = files.len().max(1) as f64;
-    let jit = jitter(&calibs);
-    // Feet of the MOT boxes through the cameras, speed between consecutive frames.
+/// The athlete boxes of SNMOT-060's `gt/gt.txt` (MOT rows `frame,id,x,y,w,h,...`) on frames
+/// 1..=`frames`, as (frame, id, box); the ball (id 18 in this sequence, its README) left out.
+/// A field that is not a number is an error naming the file, line and field.
+fn snmot060_boxes(seq: &Path, frames: usize) -> Result<Vec<(usize, u32, ImageBox)>, Failure> {
     let gt_file = seq.join("gt/gt.txt");
     let text = std::fs::read_to_string(&gt_file)
         .with_context(|| format!("{}: cannot read", gt_file.display()))
         .map_err(Failure::Input)?;
-    let mut feet: HashMap<(u32, u32), (f64, f64, f64)> = HashMap::new();
+    let mut out = Vec::new();
     for (i, line) in text.lines().enumerate() {
         let f: Vec<&str> = line.split(',').collect();
         if f.len() < 6 {
@@ -663,17 +657,32 @@ fn snmot060(data: &Path, fig: &mut Figures) -> Result<(), Failure> {
                 ))
             })
         };
-        let (frame, id) = (num(0)? as u32, num(1)? as u32);
-        // Id 18 is the ball in this sequence (its README).
-        if id == 18 || frame == 0 || frame as usize > calibs.len() {
+        let (frame, id) = (num(0)? as usize, num(1)? as u32);
+        if id == 18 || frame == 0 || frame > frames {
             continue;
         }
-        let Some(cam) = calibs[frame as usize - 1].camera() else {
+        out.push((frame, id, ImageBox::new(num(2)?, num(3)?, num(4)?, num(5)?)));
+    }
+    Ok(out)
+}
+
+fn snmot060(data: &Path, fig: &mut Figures) -> Result<(), Failure> {
+    let seq = data.join("sequences/snmot060");
+    let files = list_frames(&seq.join("img1")).map_err(input)?;
+    let t = Instant::now();
+    let calibs = calibrate_clip(&files, None)?;
+    let ms = 1e3 * t.elapsed().as_secs_f64() / files.len().max(1) as f64;
+    let (with, fitted, filled) = clip_counts(&calibs);
+    let n = files.len().max(1) as f64;
+    let jit = jitter(&calibs);
+    // Feet of the MOT boxes through the cameras, speed between consecutive frames.
+    let mut feet: HashMap<(u32, u32), (f64, f64, f64)> = HashMap::new();
+    for (frame, id, b) in snmot060_boxes(&seq, calibs.len())? {
+        let Some(cam) = calibs[frame - 1].camera() else {
             continue;
         };
-        let (x, y, w, h) = (num(2)?, num(3)?, num(4)?, num(5)?);
-        if let Some(g) = cam.pixel_to_ground(x + w / 2.0, y + h) {
-            feet.insert((id, frame), (g.0, g.1, h));
+        if let Some(g) = cam.pixel_to_ground(b.x_px + b.w_px / 2.0, b.y_px + b.h_px) {
+            feet.insert((id, frame as u32), (g.0, g.1, b.h_px));
         }
     }
     // Also on the pairs whose box keeps its height (within 2 px): where the annotated box
@@ -823,20 +832,13 @@ fn lines(data: &Path, fig: &mut Figures) -> Result<(), Failure> {
     Ok(())
 }
 
-/// Figures beyond their floors, as messages.
 /// Precision, recall and F1 of summed counts, as figures `{prefix}.{precision,recall,f1}`.
 fn detection_scores(fig: &mut Figures, prefix: &str, c: &DetectionCounts) -> (f64, f64, f64) {
-    let p = c.tp as f64 / (c.tp + c.fp).max(1) as f64;
-    let r = c.tp as f64 / (c.tp + c.fn_).max(1) as f64;
-    let f1 = if p + r > 0.0 {
-        2.0 * p * r / (p + r)
-    } else {
-        0.0
-    };
-    fig.set(format!("{prefix}.precision"), p);
-    fig.set(format!("{prefix}.recall"), r);
-    fig.set(format!("{prefix}.f1"), f1);
-    (p, r, f1)
+    let sc = c.scores();
+    fig.set(format!("{prefix}.precision"), sc.precision);
+    fig.set(format!("{prefix}.recall"), sc.recall);
+    fig.set(format!("{prefix}.f1"), sc.f1);
+    (sc.precision, sc.recall, sc.f1)
 }
 
 /// Athlete detection on real frames, IoU 0.5: the `dfl/boxes` frames as `gsr detect
@@ -925,31 +927,8 @@ fn detection(data: &Path, limit: Option<usize>, fig: &mut Figures) -> Result<(),
     let clip =
         calibrate_clip_files(&files, &CalibParams::default(), options, &|_| {}).map_err(input)?;
     let detected = detect_files(&files, &clip, &params, &|_| {}).map_err(input)?;
-    let gt_file = seq.join("gt/gt.txt");
-    let text = std::fs::read_to_string(&gt_file)
-        .with_context(|| format!("{}: cannot read", gt_file.display()))
-        .map_err(Failure::Input)?;
     let mut gt: Vec<Vec<DetectionBox>> = vec![Vec::new(); files.len()];
-    for (i, line) in text.lines().enumerate() {
-        let f: Vec<&str> = line.split(',').collect();
-        if f.len() < 6 {
-            continue;
-        }
-        let num = |k: usize| -> Result<f64, Failure> {
-            f[k].trim().parse::<f64>().map_err(|_| {
-                input(anyhow::anyhow!(
-                    "{}: line {}: field {} is not a number",
-                    gt_file.display(),
-                    i + 1,
-                    k + 1
-                ))
-            })
-        };
-        let (frame, id) = (num(0)? as usize, num(1)? as u32);
-        if id == 18 || frame == 0 || frame > files.len() {
-            continue;
-        }
-        let b = ImageBox::new(num(2)?, num(3)?, num(4)?, num(5)?);
+    for (frame, _, b) in snmot060_boxes(&seq, files.len())? {
         gt[frame - 1].push(DetectionBox::new(b, None));
     }
     let mut c = DetectionCounts::default();
@@ -975,6 +954,7 @@ fn detection(data: &Path, limit: Option<usize>, fig: &mut Figures) -> Result<(),
     Ok(())
 }
 
+/// Figures beyond their floors, as messages.
 fn check_floors(
     fig: &Figures,
     floors: &serde_json::Value,

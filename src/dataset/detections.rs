@@ -266,6 +266,33 @@ mod tests {
         );
     }
 
+    /// The role guess is written only when present, read back, and must name a role.
+    #[test]
+    fn a_role_round_trips_is_absent_when_none_and_must_be_a_role() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("000002.json");
+        let mut doc = sample();
+        doc.detections[1].role = Some("other".into());
+        write_detection_file(&p, &doc).unwrap();
+        let text = std::fs::read_to_string(&p).unwrap();
+        assert_eq!(text.matches("\"role\"").count(), 1, "{text}");
+        let back = read_detection_file(&p).unwrap();
+        assert_eq!(back, doc);
+        assert_eq!(back.detections[0].role(), None);
+        assert_eq!(back.detections[1].role(), Some(crate::state::Role::Other));
+        std::fs::write(
+            &p,
+            r#"{"image": "a.jpg", "width": 4, "height": 3, "detections": [
+                {"x": 0, "y": 0, "w": 1, "h": 1, "score": 1, "role": "coach"}]}"#,
+        )
+        .unwrap();
+        let e = read_detection_file(&p).unwrap_err().to_string();
+        assert!(
+            e.contains("000002.json") && e.contains("detections[0].role"),
+            "{e}"
+        );
+    }
+
     #[test]
     fn bad_detection_files_name_file_and_field() {
         let dir = tempfile::tempdir().unwrap();

@@ -461,6 +461,57 @@ impl Labels {
 mod tests {
     use super::*;
 
+    /// A dark athlete 2 input pixels wide, straddling two working pixels of a 2x downscale
+    /// (odd image width), averages into the grass; the input-resolution test makes him
+    /// foreground, and without it he is lost.
+    #[test]
+    fn a_thin_dark_athlete_is_foreground_only_at_input_resolution() {
+        let grass = crate::field::GrassModel::new(100.0, 12.0, 0.3, 0.2, 0.9);
+        let mut img = image::RgbImage::from_pixel(1281, 721, image::Rgb([60, 140, 50]));
+        for y in 300..360 {
+            for x in 601..603 {
+                img.put_pixel(x, y, image::Rgb([25, 60, 25]));
+            }
+        }
+        // The detector's own grass table for this frame.
+        let det = super::super::ClipDetector::new(grass, super::super::DetectParams::default());
+        let (lut, _) = det.frame_lut(&img);
+        let wi = WorkImage::new(&img, &lut, 960);
+        assert_eq!(wi.scale, 2);
+        let fm = crate::field::mask::field_mask(&wi, 8, 0.5, 1).unwrap();
+        let bg = Background::new(&wi, 16, 0.6);
+        let lines = LineTest {
+            band: None,
+            max_width_px: 1.0,
+            white_min: 200,
+            white_sat_max: 0.4,
+        };
+        let count = |fg: &[u8]| {
+            (150..180)
+                .flat_map(|y| (298..304).map(move |x| (x, y)))
+                .filter(|&(x, y)| fg[y * wi.width + x] != 0)
+                .count()
+        };
+        let coarse = foreground(&wi, &fm, &bg, 0, &lines, None);
+        assert_eq!(count(&coarse), 0);
+        let fine = FineTest {
+            img: &img,
+            lut: &lut,
+            scale: 2,
+            white_min: 200,
+            white_sat_max: 0.4,
+            band: None,
+            applies: None,
+        };
+        let fine = foreground(&wi, &fm, &bg, 0, &lines, Some(&fine));
+        assert_eq!(count(&fine), 2 * 30, "both working columns, every row");
+        assert_eq!(
+            fine.iter().filter(|v| **v != 0).count(),
+            2 * 30,
+            "nothing else"
+        );
+    }
+
     #[test]
     fn components_are_eight_connected_and_small_ones_dropped() {
         let (w, h) = (8, 5);

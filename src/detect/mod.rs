@@ -754,6 +754,12 @@ fn join_pieces(
     out
 }
 
+/// A full-profile cut leaves at least this share of the expected height (about half a
+/// person's width) on each side.
+const VALLEY_MARGIN_RATIO: f64 = 0.2;
+/// ... at a valley at most this share of the lower of the two peaks.
+const VALLEY_MAX_DEPTH: f64 = 0.55;
+
 /// Splits a blob part into single people (recursively, at most 4 levels).
 fn split(
     labels: &blobs::Labels,
@@ -783,7 +789,7 @@ fn split(
     if w > p.split_width_ratio * e {
         let counts = labels.column_counts(part.label, part.x0, part.x1, part.y0, part.y1);
         let force = w > p.split_force_ratio * e && w <= p.max_force_width_ratio * e;
-        cut = best_cut(&counts, 0.2 * e, 0.55, force);
+        cut = best_cut(&counts, VALLEY_MARGIN_RATIO * e, VALLEY_MAX_DEPTH, force);
         if cut.is_none() && w > p.max_force_width_ratio * e {
             return; // wide and flat, without the valleys people leave: a board or a banner
         }
@@ -815,29 +821,29 @@ fn split(
                     })
             })
     });
-    {
-        if let Some(cut) = cut {
-            for (a, b) in [(part.x0, part.x0 + cut), (part.x0 + cut, part.x1)] {
-                if let Some((x0, y0, x1, y1, _)) = labels.tight(part.label, a, b, part.y0, part.y1)
-                {
-                    split(
-                        labels,
-                        Part {
-                            label: part.label,
-                            x0,
-                            y0,
-                            x1,
-                            y1,
-                        },
-                        expect,
-                        p,
-                        out,
-                        depth + 1,
-                    );
-                }
+    if cut.is_none() && w > p.max_force_width_ratio * e {
+        return; // no cut both sides of which look like people: a board or a banner
+    }
+    if let Some(cut) = cut {
+        for (a, b) in [(part.x0, part.x0 + cut), (part.x0 + cut, part.x1)] {
+            if let Some((x0, y0, x1, y1, _)) = labels.tight(part.label, a, b, part.y0, part.y1) {
+                split(
+                    labels,
+                    Part {
+                        label: part.label,
+                        x0,
+                        y0,
+                        x1,
+                        y1,
+                    },
+                    expect,
+                    p,
+                    out,
+                    depth + 1,
+                );
             }
-            return;
         }
+        return;
     }
     if h > p.split_height_ratio * e {
         // A near person (feet at the bottom) and a far one (head at the top).
@@ -909,8 +915,9 @@ fn is_board(labels: &blobs::Labels, part: &Part, e: f64, p: &DetectParams) -> bo
 }
 
 /// Column at which to cut a merged blob: the deepest valley of the smoothed column profile
-/// with at least a fifth of the expected height (about half a person's width) on each side; `force` takes the lowest column
-/// of the middle when no valley is deep enough.
+/// with at least `margin_px` columns on each side, if its depth (its count over the lower of
+/// the highest counts on either side) is below `max_depth`; `force` takes the lowest column of
+/// the middle when no valley is deep enough.
 fn best_cut(counts: &[u32], margin_px: f64, max_depth: f64, force: bool) -> Option<usize> {
     let n = counts.len();
     let margin = (margin_px.round() as usize).max(2);
@@ -1072,6 +1079,28 @@ mod tests {
         let mut out = Vec::new();
         split(&one, whole(&one), &expect, &p, &mut out, 0);
         assert_eq!(out.len(), 1, "{out:?}");
+    }
+
+    /// Feet beyond the touch or the goal line by more than `other_beyond_m` are "beyond the
+    /// lines"; inside, on the line or without a pitch position they are not.
+    #[test]
+    fn beyond_the_lines_is_measured_from_the_nearest_line() {
+        let p = DetectParams::default();
+        let at = |pitch: Option<(f64, f64)>| AthleteDetection {
+            image_box: ImageBox::new(0.0, 0.0, 10.0, 40.0),
+            score: 1.0,
+            pitch: pitch.map(|(x, y)| PitchPoint::new(x, y)),
+            appearance: None,
+            expected_height_px: None,
+        };
+        let b = at(Some((10.0, -35.5))).beyond_lines_m().unwrap();
+        assert!((b - 1.5).abs() < 1e-9, "{b}");
+        assert!(at(Some((10.0, -35.5))).is_beyond_lines(&p));
+        assert!(at(Some((-54.0, 3.0))).is_beyond_lines(&p));
+        assert!(!at(Some((-53.0, 3.0))).is_beyond_lines(&p), "0.5 m beyond");
+        assert!(!at(Some((0.0, 34.0))).is_beyond_lines(&p));
+        assert!(at(Some((0.0, 0.0))).beyond_lines_m().unwrap() < 0.0);
+        assert!(!at(None).is_beyond_lines(&p));
     }
 
     #[test]

@@ -255,6 +255,23 @@ fn group_figures(fig: &mut Figures, prefix: &str, frames: &[KnownFrame], label: 
     }
 }
 
+/// A split's figures: `emit(name, selects_group)`.
+type SplitEmit<'e> = dyn FnMut(&str, &dyn Fn(&str) -> bool) + 'e;
+
+/// Calls `emit(name, selects_group)` for the splits of the DFL rows: `all`, `tune`,
+/// `held_out`, then `match.<group>` for every group of `groups`, sorted.
+fn each_split<'a>(groups: impl Iterator<Item = &'a str>, emit: &mut SplitEmit) {
+    emit("all", &|_| true);
+    emit("tune", &|g| is_tune(g));
+    emit("held_out", &|g| !is_tune(g));
+    let mut groups: Vec<&str> = groups.collect();
+    groups.sort_unstable();
+    groups.dedup();
+    for g in groups {
+        emit(&format!("match.{g}"), &|x| x == g);
+    }
+}
+
 /// Calibrates independent frames, with the aspect given or detected.
 fn calibrate_independent(
     files: &[PathBuf],
@@ -447,15 +464,7 @@ fn dfl_boxes(data: &Path, limit: Option<usize>, fig: &mut Figures) -> Result<(),
                 100.0 * share
             );
         };
-        emit("all", &|_| true);
-        emit("tune", &|g| is_tune(g));
-        emit("held_out", &|g| !is_tune(g));
-        let mut groups: Vec<String> = rows.iter().map(|r| r.0.clone()).collect();
-        groups.sort();
-        groups.dedup();
-        for g in &groups {
-            emit(&format!("match.{g}"), &|x| x == g);
-        }
+        each_split(rows.iter().map(|r| r.0.as_str()), &mut emit);
         let all: Vec<&KnownFrame> = paired.iter().collect();
         known_figures(fig, &format!("{prefix}.paired"), &all);
         print_known(fig, &format!("{prefix}.paired"), "frames in keypoints/");
@@ -908,15 +917,7 @@ fn detection(data: &Path, limit: Option<usize>, fig: &mut Figures) -> Result<(),
             c.fp
         );
     };
-    emit("all", &|_| true);
-    emit("tune", &|g| is_tune(g));
-    emit("held_out", &|g| !is_tune(g));
-    let mut groups: Vec<String> = rows.iter().map(|r| r.0.clone()).collect();
-    groups.sort();
-    groups.dedup();
-    for g in &groups {
-        emit(&format!("match.{g}"), &|x| x == g);
-    }
+    each_split(rows.iter().map(|r| r.0.as_str()), &mut emit);
     // SNMOT-060 as a clip.
     let seq = data.join("sequences/snmot060");
     let files = list_frames(&seq.join("img1")).map_err(input)?;

@@ -311,18 +311,23 @@ impl ClipDetector {
             white_min,
             white_sat_max: 0.4,
             band: band.as_deref(),
-            applies: camera_prior.as_ref().map(|pr| {
-                let mut a = vec![0u8; wi.width * wi.height];
-                for y in 0..wi.height {
-                    for x in (0..wi.width).step_by(8) {
-                        let e = pr.height_px((x as f64 + 4.0) * s, (y as f64 + 0.5) * s);
-                        let on = e.is_some_and(|e| e < p.fine_max_height_px) as u8;
-                        let end = (x + 8).min(wi.width);
-                        a[y * wi.width + x..y * wi.width + end].fill(on);
+            // A finite limit needs the expected height per pixel; the default (infinite)
+            // applies everywhere and builds nothing.
+            applies: camera_prior
+                .as_ref()
+                .filter(|_| p.fine_max_height_px.is_finite())
+                .map(|pr| {
+                    let mut a = vec![0u8; wi.width * wi.height];
+                    for y in 0..wi.height {
+                        for x in (0..wi.width).step_by(8) {
+                            let e = pr.height_px((x as f64 + 4.0) * s, (y as f64 + 0.5) * s);
+                            let on = e.is_some_and(|e| e < p.fine_max_height_px) as u8;
+                            let end = (x + 8).min(wi.width);
+                            a[y * wi.width + x..y * wi.width + end].fill(on);
+                        }
                     }
-                }
-                a
-            }),
+                    a
+                }),
         });
         let fg = blobs::foreground(
             &wi,

@@ -7,7 +7,10 @@ use clap::{Args, ValueEnum};
 
 use super::Failure;
 use gsr::dataset::{write_atomic, Split};
-use gsr::eval::{evaluate_dataset, report, EvalParams, EvalSpace};
+use gsr::eval::gs_hota::{find_mot_predictions, resolve_tracker};
+use gsr::eval::{
+    evaluate_dataset, evaluate_sequence_files, report, EvalError, EvalParams, EvalSpace,
+};
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
 pub enum SpaceArg {
@@ -20,10 +23,13 @@ pub enum SpaceArg {
 /// Which ground truth and predictions a scoring command reads (`gsr eval`, `gsr eval-id`).
 #[derive(Args, Debug)]
 pub struct EvalInputs {
-    /// Ground-truth root holding <split>/SNGS-XXX/Labels-GameState.json.
+    /// Ground-truth root holding <split>/SNGS-XXX/Labels-GameState.json (or MOT-format
+    /// sequences <split>/<name>/gt/gt.txt, SoccerNet-Tracking); `gsr eval` also takes one
+    /// sequence folder.
     #[arg(long)]
     pub gt: PathBuf,
-    /// Prediction root holding SoccerNetGS-<split>/<tracker>/SNGS-XXX.json.
+    /// Prediction root holding SoccerNetGS-<split>/<tracker>/SNGS-XXX.json (or <name>.txt, MOT
+    /// rows); `gsr eval` of one sequence folder also takes the prediction file itself.
     #[arg(long)]
     pub pred: PathBuf,
     /// Split: train, valid, test or challenge.
@@ -59,9 +65,19 @@ pub struct EvalArgs {
     /// Similarity a CLEAR (MOTA) or Identity (IDF1) match needs.
     #[arg(long, default_value_t = 0.5)]
     match_threshold: f64,
+    /// Identities of a MOT-format sequence (`trackletID_N= player team left;10` lines) when
+    /// the sequence folder has no gameinfo.ini of its own; only with one sequence folder as
+    /// --gt.
+    #[arg(long)]
+    gameinfo: Option<PathBuf>,
     /// Also write every figure at full precision to this JSON file.
     #[arg(long)]
     json: Option<PathBuf>,
+}
+
+/// Whether `dir` is one sequence folder rather than a dataset root.
+fn is_sequence_folder(dir: &std::path::Path) -> bool {
+    dir.join(gsr::dataset::LABELS_FILE).is_file() || gsr::dataset::is_mot_sequence(dir)
 }
 
 pub fn run(a: EvalArgs) -> Result<(), Failure> {
@@ -81,15 +97,44 @@ pub fn run(a: EvalArgs) -> Result<(), Failure> {
         },
         match_threshold: a.match_threshold,
     };
-    let rep = evaluate_dataset(
-        &i.gt,
-        &i.pred,
-        split,
-        i.tracker.as_deref(),
-        i.seqs.as_deref(),
-        &params,
-    )
-    .map_err(|e| Failure::Input(e.into()))?;
+    let input = |e: EvalError| Failure::Input(e.into());
+    let rep = if is_sequence_folder(&i.gt) {
+        if i.seqs.is_some() {
+            return Err(Failure::Input(anyhow::anyhow!(
+                "--seqs chooses sequences of a dataset root, but {} is one sequence folder",
+                i.gt.display()
+            )));
+        }
+        let pred_file = if i.pred.is_dir() {
+            let name =
+                i.gt.file_name()
+                    .map(|n| n.to_string_lossy().into_owned())
+                    .unwrap_or_default();
+            let tracker = resolve_tracker(&i.pred, split, i.tracker.as_deref()).map_err(input)?;
+            find_mot_predictions(&i.pred, split, &tracker, &name).map_err(input)?
+        } else {
+            i.pred.clone()
+        };
+        evaluate_sequence_files(&i.gt, &pred_file, a.gameinfo.as_deref(), &params, split)
+            .map_err(input)?
+    } else {
+        if let Some(g) = &a.gameinfo {
+            return Err(Failure::Input(anyhow::anyhow!(
+                "--gameinfo {}: only with one sequence folder as --gt ({} is a dataset root; put a gameinfo.ini in each MOT sequence folder)",
+                g.display(),
+                i.gt.display()
+            )));
+        }
+        evaluate_dataset(
+            &i.gt,
+            &i.pred,
+            split,
+            i.tracker.as_deref(),
+            i.seqs.as_deref(),
+            &params,
+        )
+        .map_err(input)?
+    };
     print!("{}", report::table(&rep));
     if let Some(path) = &a.json {
         let text = serde_json::to_string_pretty(&report::report_json(&rep))

@@ -18,7 +18,11 @@
 //! - `sn22_lines`, `wc14/test_lines`: accuracy@5 of the line solver, labelled and unlabelled.
 //! - `detection`: athlete detection precision, recall and F1 at IoU 0.5 on `dfl/boxes` (per
 //!   split and match, people beyond the lines left out as the labels leave them out) and on
-//!   SNMOT-060 (as one clip, against `gt.txt`).
+//!   SNMOT-060 (as one clip, against `gt.txt`), with the recall of athletes in crowds (boxes
+//!   overlapping another labelled box).
+//! - `tracking`: SNMOT-060 through the whole pipeline, scored in image space against
+//!   `gt.txt` with the identities of `tests/data/snmot060/gameinfo.ini`: HOTA, MOTA, IDF1,
+//!   predicted tracks per true track.
 
 use std::collections::{BTreeMap, HashMap};
 use std::path::{Path, PathBuf};
@@ -31,15 +35,22 @@ use serde_json::json;
 
 use super::Failure;
 use gsr::calib::{CalibParams, FrameStatus};
-use gsr::dataset::{list_frames, read_yolo_labels, write_atomic};
+use gsr::dataset::{
+    list_frames, mot_predictions, mot_rows, mot_sequence_with, parse_gameinfo, read_yolo_labels,
+    write_atomic, ImageId, MotSequence, Split,
+};
 use gsr::detect::DetectParams;
-use gsr::eval::detection::{DetectionBox, DetectionCounts, DEFAULT_IOU_THRESHOLD};
+use gsr::eval::detection::{match_image, DetectionBox, DetectionCounts, DEFAULT_IOU_THRESHOLD};
+use gsr::eval::hota::mean;
+use gsr::eval::{score_sequence, EvalParams, EvalSpace};
 use gsr::geom::ImageBox;
 use gsr::geom::{Camera, WorldPoint};
 use gsr::pipeline::calibration::{
     calibrate_clip_files, calibrate_files, CalibratedFrame, FrameOptions,
 };
 use gsr::pipeline::detection::detect_files;
+use gsr::pipeline::run::{run_clip, RunParams};
+use gsr::state::{GameState, Role};
 
 /// The DFL matches the calibration was tuned on; every other match is reported apart.
 pub const TUNE_MATCHES: [&str; 4] = ["08fd33", "121364", "2e57b9", "42ba34"];
@@ -60,7 +71,7 @@ pub struct RealReportArgs {
     #[arg(long)]
     floors: Option<PathBuf>,
     /// Only these sections (dfl-keypoints, dfl-boxes, wc14, broadcast, snmot060, video,
-    /// sequences, lines, detection); all by default.
+    /// sequences, lines, detection, tracking); all by default.
     #[arg(long, value_delimiter = ',')]
     only: Vec<String>,
     /// At most this many frames per DFL set (a quick look; figures then differ).
@@ -642,37 +653,33 @@ fn clip_counts(calibs: &[CalibratedFrame]) -> (usize, usize, usize) {
     (with, fitted, filled)
 }
 
-/// The athlete boxes of SNMOT-060's `gt/gt.txt` (MOT rows `frame,id,x,y,w,h,...`) on frames
-/// 1..=`frames`, as (frame, id, box); the ball (id 18 in this sequence, its README) left out.
-/// A field that is not a number is an error naming the file, line and field.
+/// The identities shipped for SNMOT-060, whose copy in `../shared` has no gameinfo.ini (id 18
+/// is the ball).
+const SNMOT060_GAMEINFO: &str = include_str!("../../tests/data/snmot060/gameinfo.ini");
+
+/// SNMOT-060's `gt/gt.txt` as ground truth (MOT reader, cut to the frames present), with the
+/// shipped identities.
+fn snmot060_gt(seq: &Path) -> Result<MotSequence, Failure> {
+    let label = Path::new("tests/data/snmot060/gameinfo.ini");
+    let ids = parse_gameinfo(label, SNMOT060_GAMEINFO).map_err(input)?;
+    mot_sequence_with(seq, Some((label.to_path_buf(), ids)), Split::Valid).map_err(input)
+}
+
+/// The athlete boxes of SNMOT-060's `gt/gt.txt` on frames 1..=`frames`, as (frame, id, box);
+/// the ball left out.
 fn snmot060_boxes(seq: &Path, frames: usize) -> Result<Vec<(usize, u32, ImageBox)>, Failure> {
-    let gt_file = seq.join("gt/gt.txt");
-    let text = std::fs::read_to_string(&gt_file)
-        .with_context(|| format!("{}: cannot read", gt_file.display()))
-        .map_err(Failure::Input)?;
-    let mut out = Vec::new();
-    for (i, line) in text.lines().enumerate() {
-        let f: Vec<&str> = line.split(',').collect();
-        if f.len() < 6 {
-            continue;
-        }
-        let num = |k: usize| -> Result<f64, Failure> {
-            f[k].trim().parse::<f64>().map_err(|_| {
-                input(anyhow::anyhow!(
-                    "{}: line {}: field {} is not a number",
-                    gt_file.display(),
-                    i + 1,
-                    k + 1
-                ))
-            })
-        };
-        let (frame, id) = (num(0)? as usize, num(1)? as u32);
-        if id == 18 || frame == 0 || frame > frames {
-            continue;
-        }
-        out.push((frame, id, ImageBox::new(num(2)?, num(3)?, num(4)?, num(5)?)));
-    }
-    Ok(out)
+    let gt = snmot060_gt(seq)?;
+    Ok(gt
+        .labels
+        .persons
+        .iter()
+        .filter(|p| p.attributes.role != Role::Ball)
+        .filter_map(|p| {
+            let frame = ImageId::parse(&p.image_id)?.frame as usize;
+            let b = p.bbox_image.as_ref()?.to_box();
+            (frame >= 1 && frame <= frames).then_some((frame, p.track_id as u32, b))
+        })
+        .collect())
 }
 
 fn snmot060(data: &Path, fig: &mut Figures) -> Result<(), Failure> {
@@ -841,6 +848,38 @@ fn lines(data: &Path, fig: &mut Figures) -> Result<(), Failure> {
     Ok(())
 }
 
+/// Share of the smaller box two labelled athletes must share for both to count as "in a crowd".
+const CROWD_OVERLAP: f64 = 0.1;
+
+/// Labelled athletes in a crowd (their box overlaps another labelled box by at least
+/// [`CROWD_OVERLAP`] of the smaller one) and how many of them the predictions found at IoU 0.5.
+fn crowd_counts(gt: &[DetectionBox], pred: &[DetectionBox]) -> (u64, u64) {
+    let overlap = |a: &ImageBox, b: &ImageBox| {
+        let w = (a.x_px + a.w_px).min(b.x_px + b.w_px) - a.x_px.max(b.x_px);
+        let h = (a.y_px + a.h_px).min(b.y_px + b.h_px) - a.y_px.max(b.y_px);
+        let small = a.area_px2().min(b.area_px2());
+        if w <= 0.0 || h <= 0.0 || small <= 0.0 {
+            0.0
+        } else {
+            w * h / small
+        }
+    };
+    let crowded: Vec<bool> = gt
+        .iter()
+        .enumerate()
+        .map(|(i, g)| {
+            gt.iter()
+                .enumerate()
+                .any(|(j, o)| i != j && overlap(&g.image_box, &o.image_box) >= CROWD_OVERLAP)
+        })
+        .collect();
+    let found = match_image(gt, pred, DEFAULT_IOU_THRESHOLD)
+        .iter()
+        .filter(|m| crowded[m.gt_index])
+        .count() as u64;
+    (crowded.iter().filter(|&&c| c).count() as u64, found)
+}
+
 /// Precision, recall and F1 of summed counts, as figures `{prefix}.{precision,recall,f1}`.
 fn detection_scores(fig: &mut Figures, prefix: &str, c: &DetectionCounts) -> (f64, f64, f64) {
     let sc = c.scores();
@@ -871,7 +910,7 @@ fn detection(data: &Path, limit: Option<usize>, fig: &mut Figures) -> Result<(),
         calibrate_clip_files(&files, &CalibParams::default(), options, &|_| {}).map_err(input)?;
     let detected = detect_files(&files, &clip, &params, &|_| {}).map_err(input)?;
     let ms = 1e3 * t.elapsed().as_secs_f64() / files.len().max(1) as f64;
-    let mut rows: Vec<(String, DetectionCounts)> = Vec::new();
+    let mut rows: Vec<(String, DetectionCounts, (u64, u64))> = Vec::new();
     for (f, d) in files.iter().zip(&detected) {
         let key = f
             .file_stem()
@@ -893,6 +932,7 @@ fn detection(data: &Path, limit: Option<usize>, fig: &mut Figures) -> Result<(),
         rows.push((
             dfl_match(&key),
             DetectionCounts::of_image(&gt, &pred, DEFAULT_IOU_THRESHOLD),
+            crowd_counts(&gt, &pred),
         ));
     }
     println!(
@@ -901,20 +941,26 @@ fn detection(data: &Path, limit: Option<usize>, fig: &mut Figures) -> Result<(),
     );
     let mut emit = |name: &str, sel: &dyn Fn(&str) -> bool| {
         let mut c = DetectionCounts::default();
-        let mut n = 0;
-        for (_, r) in rows.iter().filter(|r| sel(&r.0)) {
+        let (mut n, mut crowd, mut crowd_found) = (0, 0, 0);
+        for (_, r, (g, f)) in rows.iter().filter(|r| sel(&r.0)) {
             c.merge(r);
             n += 1;
+            crowd += g;
+            crowd_found += f;
         }
-        let (p, r, f1) = detection_scores(fig, &format!("detection.dfl_boxes.{name}"), &c);
+        let prefix = format!("detection.dfl_boxes.{name}");
+        let (p, r, f1) = detection_scores(fig, &prefix, &c);
+        let crowd_recall = crowd_found as f64 / (crowd as f64).max(1.0);
+        fig.set(format!("{prefix}.crowd_recall"), crowd_recall);
         println!(
-            "  {name:<22} {n:>4} frames  precision {:>5.1}%  recall {:>5.1}%  F1 {:.3}  ({} of {} labelled found, {} false)",
+            "  {name:<22} {n:>4} frames  precision {:>5.1}%  recall {:>5.1}%  F1 {:.3}  ({} of {} labelled found, {} false); in crowds {crowd_found} of {crowd} found ({:.1}%)",
             100.0 * p,
             100.0 * r,
             f1,
             c.tp,
             c.tp + c.fn_,
-            c.fp
+            c.fp,
+            100.0 * crowd_recall
         );
     };
     each_split(rows.iter().map(|r| r.0.as_str()), &mut emit);
@@ -933,6 +979,7 @@ fn detection(data: &Path, limit: Option<usize>, fig: &mut Figures) -> Result<(),
         gt[frame - 1].push(DetectionBox::new(b, None));
     }
     let mut c = DetectionCounts::default();
+    let (mut crowd, mut crowd_found) = (0, 0);
     for (g, d) in gt.iter().zip(&detected) {
         let pred: Vec<DetectionBox> = d
             .detections
@@ -940,17 +987,87 @@ fn detection(data: &Path, limit: Option<usize>, fig: &mut Figures) -> Result<(),
             .map(|x| DetectionBox::new(x.image_box, x.pitch))
             .collect();
         c.merge(&DetectionCounts::of_image(g, &pred, DEFAULT_IOU_THRESHOLD));
+        let (n, f) = crowd_counts(g, &pred);
+        crowd += n;
+        crowd_found += f;
     }
     let (p, r, f1) = detection_scores(fig, "detection.snmot060", &c);
+    let crowd_recall = crowd_found as f64 / (crowd as f64).max(1.0);
+    fig.set("detection.snmot060.crowd_recall", crowd_recall);
     println!(
-        "detection on sequences/snmot060: {} frames, IoU 0.5  precision {:>5.1}%  recall {:>5.1}%  F1 {:.3}  ({} of {} labelled found, {} false)",
+        "detection on sequences/snmot060: {} frames, IoU 0.5  precision {:>5.1}%  recall {:>5.1}%  F1 {:.3}  ({} of {} labelled found, {} false); in crowds {crowd_found} of {crowd} found ({:.1}%)",
         files.len(),
         100.0 * p,
         100.0 * r,
         f1,
         c.tp,
         c.tp + c.fn_,
-        c.fp
+        c.fp,
+        100.0 * crowd_recall
+    );
+    Ok(())
+}
+
+/// Tracking on SNMOT-060 as `gsr run --format mot` makes it (defaults, 25 fps): every athlete
+/// of every frame, scored in image space (box IoU) by the evaluator against `gt.txt` with the
+/// shipped identities (the ball left out): HOTA, DetA, AssA, MOTA, IDF1, identity switches,
+/// and fragmentation (predicted tracks matched to a true track, averaged over the true tracks
+/// matched at all).
+fn tracking(data: &Path, fig: &mut Figures) -> Result<(), Failure> {
+    let seq = data.join("sequences/snmot060");
+    let files = list_frames(&seq.join("img1")).map_err(input)?;
+    let gt = snmot060_gt(&seq)?;
+    let t = Instant::now();
+    let run = run_clip(&files, None, &RunParams::at_fps(25.0), &|_| {}).map_err(input)?;
+    let ms = 1e3 * t.elapsed().as_secs_f64() / files.len().max(1) as f64;
+    let rows = mot_rows(&GameState::from_tracks(&run.tracks));
+    let preds = mot_predictions(&rows, Split::Valid);
+    let params = EvalParams {
+        space: EvalSpace::Image,
+        ..EvalParams::default()
+    };
+    let sc = score_sequence(
+        "snmot060",
+        &gt.labels,
+        &preds,
+        &params,
+        Split::Valid,
+        &seq.join("gt/gt.txt"),
+        Path::new("(gsr run predictions)"),
+    )
+    .map_err(input)?;
+    let h = &sc.result;
+    let (hota, det_a, ass_a) = (mean(&h.hota), mean(&h.det_a), mean(&h.ass_a));
+    let (c, i) = (&sc.clear, &sc.identity);
+    let k = "tracking.snmot060";
+    fig.set(format!("{k}.hota"), hota);
+    fig.set(format!("{k}.det_a"), det_a);
+    fig.set(format!("{k}.ass_a"), ass_a);
+    fig.set(format!("{k}.mota"), c.mota);
+    fig.set(format!("{k}.idf1"), i.idf1);
+    fig.set(format!("{k}.idsw"), c.counts.idsw as f64);
+    fig.set(format!("{k}.tracks_per_gt"), c.tracks_per_gt);
+    fig.set(format!("{k}.pred_tracks"), sc.counts.pred_ids as f64);
+    fig.set(format!("{k}.gt_tracks"), sc.counts.gt_ids as f64);
+    fig.set(format!("{k}.det_precision"), c.precision);
+    fig.set(format!("{k}.det_recall"), c.recall);
+    fig.set(format!("{k}.det_f1"), c.f1);
+    fig.set(format!("{k}.ms_per_frame"), ms);
+    println!(
+        "tracking on sequences/snmot060 ({} frames, gsr run defaults, image space, ball left out): HOTA {:.1} (DetA {:.1}, AssA {:.1}), MOTA {:.1}, IDF1 {:.1}, {} identity switches, {} predicted tracks for {} true ones, {:.2} predicted tracks per true track; detection at IoU 0.5 precision {:.1}% recall {:.1}% F1 {:.3} ({ms:.0} ms per frame for the whole pipeline)",
+        files.len(),
+        100.0 * hota,
+        100.0 * det_a,
+        100.0 * ass_a,
+        100.0 * c.mota,
+        100.0 * i.idf1,
+        c.counts.idsw,
+        sc.counts.pred_ids,
+        sc.counts.gt_ids,
+        c.tracks_per_gt,
+        100.0 * c.precision,
+        100.0 * c.recall,
+        c.f1
     );
     Ok(())
 }
@@ -1012,6 +1129,7 @@ pub fn run(a: RealReportArgs) -> Result<(), Failure> {
         "sequences",
         "lines",
         "detection",
+        "tracking",
     ];
     for s in &a.only {
         if !all.contains(&s.as_str()) {
@@ -1025,7 +1143,7 @@ pub fn run(a: RealReportArgs) -> Result<(), Failure> {
     let mut fig = Figures::default();
     let mut seconds = serde_json::Map::new();
     let t_all = Instant::now();
-    let sections: [(&str, &Section); 9] = [
+    let sections: [(&str, &Section); 10] = [
         ("dfl-keypoints", &|f| dfl_keypoints(&a.data, a.limit, f)),
         ("dfl-boxes", &|f| dfl_boxes(&a.data, a.limit, f)),
         ("wc14", &|f| wc14(&a.data, f)),
@@ -1035,6 +1153,7 @@ pub fn run(a: RealReportArgs) -> Result<(), Failure> {
         ("sequences", &|f| sequences(&a.data, f)),
         ("lines", &|f| lines(&a.data, f)),
         ("detection", &|f| detection(&a.data, a.limit, f)),
+        ("tracking", &|f| tracking(&a.data, f)),
     ];
     for (name, run) in sections {
         if !on(name) {

@@ -16,8 +16,8 @@ use super::render::{frame_boxes, render_clip, write_overlays, RenderOptions};
 use super::track::sequence_of;
 use super::Failure;
 use gsr::dataset::{
-    game_state_records, list_frames, prediction_path, read_labels, write_atomic, write_predictions,
-    Split, LABELS_FILE,
+    game_state_records, list_frames, mot_rows, prediction_path, read_labels, write_atomic,
+    write_mot, write_predictions, Split, LABELS_FILE,
 };
 use gsr::pipeline::calibration::FrameOptions;
 use gsr::pipeline::oracle::{GroundTruth, Oracles};
@@ -40,6 +40,11 @@ pub struct RunArgs {
     /// Tracker folder name.
     #[arg(long, default_value = "gsr")]
     pub tracker: String,
+    /// What to write: gsr (SoccerNet-GSR JSON, athletes with a pitch position only), mot
+    /// (MOT rows frame,id,x,y,w,h,conf,-1,-1,-1 in ROOT/SoccerNetGS-<split>/<tracker>/<input
+    /// folder name>.txt: every athlete, also on frames without a camera) or both.
+    #[arg(long, value_enum, default_value = "gsr")]
+    pub format: OutputFormat,
     /// Frame rate of the clips (the tracker's frame-counted settings are scaled to it).
     #[arg(long, default_value_t = 25.0)]
     pub fps: f64,
@@ -94,6 +99,32 @@ impl RunArgs {
             .expect("fixed arguments of gsr run parse");
         RunArgs::from_arg_matches(&matches).expect("matches of RunArgs' own definition")
     }
+}
+
+/// The prediction files `gsr run` writes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum OutputFormat {
+    /// SoccerNet-GSR JSON.
+    Gsr,
+    /// MOT rows (SoccerNet-Tracking).
+    Mot,
+    /// Both files.
+    Both,
+}
+
+impl OutputFormat {
+    fn gsr(self) -> bool {
+        matches!(self, OutputFormat::Gsr | OutputFormat::Both)
+    }
+    fn mot(self) -> bool {
+        matches!(self, OutputFormat::Mot | OutputFormat::Both)
+    }
+}
+
+/// Where the MOT rows of a clip go: next to its JSON, named after the input folder (the
+/// sequence name of a SoccerNet-Tracking folder), or after the clip for --independent images.
+pub fn mot_path(out: &Path, split: Split, tracker: &str, name: &str) -> PathBuf {
+    prediction_path(out, split, tracker, name).with_extension("txt")
 }
 
 /// Video file extensions read through ffmpeg.
@@ -239,9 +270,10 @@ fn gather(a: &RunArgs) -> Result<Vec<Clip>, Failure> {
                 c.name
             )));
         }
-        if a.overlay.is_some() && !a.independent && !folders.insert(c.folder.clone()) {
+        let by_folder = a.overlay.is_some() || a.format.mot();
+        if by_folder && !a.independent && !folders.insert(c.folder.clone()) {
             return Err(input_err(anyhow::anyhow!(
-                "two inputs are folders named {}: their overlays would mix; run them apart",
+                "two inputs are folders named {}: their overlays or MOT files would mix; run them apart",
                 c.folder
             )));
         }
@@ -295,18 +327,30 @@ fn settings_json(a: &RunArgs, oracles: &Oracles) -> serde_json::Value {
         "fps": a.fps,
         "display_aspect": a.display_aspect,
         "independent": a.independent,
+        "format": format!("{:?}", a.format).to_ascii_lowercase(),
     })
+}
+
+/// The name of a clip's MOT file (without `.txt`).
+fn mot_name(a: &RunArgs, c: &Clip) -> String {
+    if a.independent || c.folder.is_empty() {
+        c.name.clone()
+    } else {
+        c.folder.clone()
+    }
 }
 
 /// True when the clip's predictions and summary exist, were made with the same settings, and
 /// the asked-for render exists.
-fn finished(a: &RunArgs, split: Split, oracles: &Oracles, name: &str) -> bool {
+fn finished(a: &RunArgs, split: Split, oracles: &Oracles, c: &Clip) -> bool {
+    let name = &c.name;
     let summary = summary_path(&a.out, split, &a.tracker, name);
     let same = std::fs::read_to_string(&summary)
         .ok()
         .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
         .is_some_and(|v| v["settings"] == settings_json(a, oracles));
-    same && prediction_path(&a.out, split, &a.tracker, name).is_file()
+    same && (!a.format.gsr() || prediction_path(&a.out, split, &a.tracker, name).is_file())
+        && (!a.format.mot() || mot_path(&a.out, split, &a.tracker, &mot_name(a, c)).is_file())
         && a.render
             .as_ref()
             .is_none_or(|d| d.join(format!("{name}.gif")).is_file())
@@ -409,7 +453,7 @@ pub fn run_args(a: &RunArgs) -> Result<usize, Failure> {
     }
     let todo: Vec<&Clip> = clips
         .iter()
-        .filter(|c| a.force || !finished(a, split, &oracles, &c.name))
+        .filter(|c| a.force || !finished(a, split, &oracles, c))
         .collect();
     for c in clips
         .iter()
@@ -510,8 +554,17 @@ fn run_one(
     .map_err(|e| input_err(e.into()))?;
     let state = GameState::from_tracks(&result.tracks);
     let records = game_state_records(&state, split, c.number);
-    let out = prediction_path(&a.out, split, &a.tracker, &c.name);
-    write_predictions(&out, &records).map_err(|e| input_err(e.into()))?;
+    let mut written = Vec::new();
+    if a.format.gsr() {
+        let out = prediction_path(&a.out, split, &a.tracker, &c.name);
+        write_predictions(&out, &records).map_err(|e| input_err(e.into()))?;
+        written.push(out);
+    }
+    if a.format.mot() {
+        let out = mot_path(&a.out, split, &a.tracker, &mot_name(a, c));
+        write_mot(&out, &mot_rows(&state)).map_err(|e| input_err(e.into()))?;
+        written.push(out);
+    }
     if let Some(dir) = &a.overlay {
         write_overlays(&frames, &dir.join(&c.folder), &|f| {
             frame_boxes(&result.tracks, f)
@@ -562,7 +615,11 @@ fn run_one(
         count(Role::Referee),
         count(Role::Other),
         records.len(),
-        out.display(),
+        written
+            .iter()
+            .map(|p| p.display().to_string())
+            .collect::<Vec<_>>()
+            .join(", "),
         t.calibration_s,
         t.detection_s,
         t.tracking_s,

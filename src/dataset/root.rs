@@ -23,6 +23,11 @@ impl SequenceDir {
         self.path.join(LABELS_FILE)
     }
 
+    /// A MOT-format sequence (SoccerNet-Tracking): `gt/gt.txt` and no `Labels-GameState.json`.
+    pub fn is_mot(&self) -> bool {
+        !self.labels_path().is_file() && super::mot::is_mot_sequence(&self.path)
+    }
+
     /// The number in the folder name (21 for "SNGS-021").
     pub fn number(&self) -> Option<u32> {
         sequence_number(&self.name)
@@ -30,8 +35,9 @@ impl SequenceDir {
 }
 
 /// The sequences of `root/<split>`: every sub-folder (hidden ones aside), sorted by name. As
-/// in the official evaluator, a sub-folder without a `Labels-GameState.json` is an error, and
-/// so are an empty split and a missing folder.
+/// in the official evaluator, a sub-folder without a `Labels-GameState.json` is an error (unless
+/// it is a MOT-format sequence with `gt/gt.txt`), and so are an empty split and a missing
+/// folder.
 pub fn sequence_dirs(root: &Path, split: Split) -> Result<Vec<SequenceDir>, DatasetError> {
     let dir = root.join(split.as_str());
     let entries = fs::read_dir(&dir).map_err(|e| DatasetError::io(&dir, e))?;
@@ -43,10 +49,13 @@ pub fn sequence_dirs(root: &Path, split: Split) -> Result<Vec<SequenceDir>, Data
         if !path.is_dir() || name.starts_with('.') {
             continue;
         }
-        if !path.join(LABELS_FILE).is_file() {
+        if !path.join(LABELS_FILE).is_file() && !super::mot::is_mot_sequence(&path) {
             return Err(DatasetError::Layout {
                 dir: path,
-                reason: format!("sequence folder without a {LABELS_FILE}"),
+                reason: format!(
+                    "sequence folder without a {LABELS_FILE} (or a MOT {})",
+                    super::mot::MOT_GT_FILE
+                ),
             });
         }
         seqs.push(SequenceDir { name, path });
@@ -55,7 +64,7 @@ pub fn sequence_dirs(root: &Path, split: Split) -> Result<Vec<SequenceDir>, Data
     if seqs.is_empty() {
         return Err(DatasetError::Layout {
             dir,
-            reason: format!("no sequence folder with a {LABELS_FILE}"),
+            reason: format!("no sequence folder with a {LABELS_FILE} or a MOT gt/gt.txt"),
         });
     }
     Ok(seqs)

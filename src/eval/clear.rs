@@ -51,6 +51,10 @@ pub struct ClearCounts {
     pub frames: u64,
     /// Sum of the similarities of the matches (MOTP_sum).
     pub motp_sum: f64,
+    /// Not TrackEval: ground-truth ids matched at least once.
+    pub gt_ids_matched: u64,
+    /// Not TrackEval: distinct prediction ids matched to each ground-truth id, summed over ids.
+    pub pred_ids_per_gt_sum: u64,
 }
 
 impl ClearCounts {
@@ -66,6 +70,8 @@ impl ClearCounts {
         self.frag += other.frag;
         self.frames += other.frames;
         self.motp_sum += other.motp_sum;
+        self.gt_ids_matched += other.gt_ids_matched;
+        self.pred_ids_per_gt_sum += other.pred_ids_per_gt_sum;
     }
 }
 
@@ -91,6 +97,10 @@ pub struct ClearResult {
     pub fp_per_frame: f64,
     /// MOTA with log10 of the identity switches.
     pub motal: f64,
+    /// Not TrackEval: track fragmentation, the number of distinct prediction ids matched to a
+    /// ground-truth id, averaged over the ground-truth ids matched at least once (1 is one
+    /// track per athlete; a missed athlete is left out so that misses do not lower it).
+    pub tracks_per_gt: f64,
 }
 
 impl ClearResult {
@@ -115,6 +125,7 @@ impl ClearResult {
             f1: tp / (tp + 0.5 * fn_ + 0.5 * fp).max(1.0),
             fp_per_frame: fp / (c.frames as f64).max(1.0),
             motal: (tp - fp - log_idsw) / gt,
+            tracks_per_gt: c.pred_ids_per_gt_sum as f64 / (c.gt_ids_matched as f64).max(1.0),
         }
     }
 
@@ -155,6 +166,7 @@ pub fn eval_sequence(seq: &HotaSequence, threshold: f64) -> ClearResult {
     let mut gt_count = vec![0u64; ng];
     let mut gt_matched = vec![0u64; ng];
     let mut gt_frag = vec![0u64; ng];
+    let mut gt_preds: Vec<std::collections::BTreeSet<usize>> = vec![Default::default(); ng];
     // Last prediction ever matched to each gt id (for IDSW), and the one matched in the
     // previous frame with both sides present (for the continuation bonus and Frag).
     let mut last_pred: Vec<Option<usize>> = vec![None; ng];
@@ -205,6 +217,7 @@ pub fn eval_sequence(seq: &HotaSequence, threshold: f64) -> ClearResult {
             last_pred[g] = Some(p);
             prev_frame_pred[g] = Some(p);
             gt_matched[g] += 1;
+            gt_preds[g].insert(p);
             if !was_tracked[g] {
                 gt_frag[g] += 1;
             }
@@ -231,6 +244,8 @@ pub fn eval_sequence(seq: &HotaSequence, threshold: f64) -> ClearResult {
     }
     c.ml = ng as u64 - c.mt - c.pt;
     c.frag = gt_frag.iter().map(|&n| n.saturating_sub(1)).sum();
+    c.gt_ids_matched = gt_preds.iter().filter(|s| !s.is_empty()).count() as u64;
+    c.pred_ids_per_gt_sum = gt_preds.iter().map(|s| s.len() as u64).sum();
     ClearResult::from_counts(c)
 }
 
@@ -278,6 +293,7 @@ mod tests {
         assert_eq!(r.mota, 1.0);
         assert!((r.motp - 0.85).abs() < 1e-12);
         assert_eq!(r.counts.frames, 5);
+        assert_eq!(r.tracks_per_gt, 1.0);
     }
 
     #[test]
@@ -301,6 +317,12 @@ mod tests {
         assert_eq!(r.counts.idsw, 2);
         assert_eq!(r.counts.frag, 0);
         assert!((r.mota - (4.0 - 1.0 - 2.0) / 4.0).abs() < 1e-12);
+        // Two switches, but only two distinct predictions followed the one athlete.
+        assert_eq!(
+            (r.counts.gt_ids_matched, r.counts.pred_ids_per_gt_sum),
+            (1, 2)
+        );
+        assert_eq!(r.tracks_per_gt, 2.0);
     }
 
     #[test]

@@ -382,6 +382,10 @@ pub enum EvalError {
     BadTau(f64),
     #[error("the match threshold must be a similarity in [0, 1], got {0}")]
     BadThreshold(f64),
+    #[error("{file}: MOT ground truth has image boxes only; evaluate it with --space image")]
+    MotNeedsImageSpace { file: PathBuf },
+    #[error("{gameinfo}: an identity file is for MOT ground truth, but the sequence has {labels}")]
+    GameinfoWithLabels { gameinfo: PathBuf, labels: PathBuf },
 }
 
 /// The score of one sequence.
@@ -492,8 +496,191 @@ pub fn find_predictions(
     }
 }
 
+/// Scores one sequence: HOTA, CLEAR and Identity over the same similarity matrices.
+pub fn score_sequence(
+    name: &str,
+    labels: &Labels,
+    preds: &Predictions,
+    params: &EvalParams,
+    split: Split,
+    gt_file: &Path,
+    pred_file: &Path,
+) -> Result<SequenceScore, DatasetError> {
+    let (seq, counts) = build_sequence(labels, preds, params, split, name, gt_file, pred_file)?;
+    let thr = params.match_threshold;
+    let (result, (clear, identity)) = rayon::join(
+        || hota::eval_sequence(&seq),
+        || {
+            rayon::join(
+                || clear::eval_sequence(&seq, thr),
+                || identity::eval_sequence(&seq, thr),
+            )
+        },
+    );
+    Ok(SequenceScore {
+        name: name.to_string(),
+        counts,
+        result,
+        clear,
+        identity,
+    })
+}
+
+/// The report of scored sequences: each one, and their combination as TrackEval combines them.
+pub fn combine_scores(tracker: &str, sequences: Vec<SequenceScore>) -> EvalReport {
+    let combined = hota::combine(&sequences.iter().map(|s| &s.result).collect::<Vec<_>>());
+    let combined_clear = clear::combine(&sequences.iter().map(|s| &s.clear).collect::<Vec<_>>());
+    let combined_identity =
+        identity::combine(&sequences.iter().map(|s| &s.identity).collect::<Vec<_>>());
+    EvalReport {
+        tracker: tracker.to_string(),
+        sequences,
+        combined,
+        combined_clear,
+        combined_identity,
+    }
+}
+
+fn check_params(params: &EvalParams) -> Result<(), EvalError> {
+    if !(params.tau_m.is_finite() && params.tau_m >= 1e-3) {
+        return Err(EvalError::BadTau(params.tau_m));
+    }
+    if !(0.0..=1.0).contains(&params.match_threshold) {
+        return Err(EvalError::BadThreshold(params.match_threshold));
+    }
+    Ok(())
+}
+
+/// The prediction file of a sequence in MOT-format ground truth: `<tracker>/<seq>.txt` or
+/// `<tracker>/data/<seq>.txt` (TrackEval's layout), else the JSON of [`find_predictions`].
+pub fn find_mot_predictions(
+    pred_root: &Path,
+    split: Split,
+    tracker: &str,
+    seq: &str,
+) -> Result<PathBuf, EvalError> {
+    let json = prediction_path(pred_root, split, tracker, seq);
+    let txt = json.with_extension("txt");
+    if txt.is_file() {
+        return Ok(txt);
+    }
+    if let Some(f) = json
+        .parent()
+        .map(|p| p.join("data").join(format!("{seq}.txt")))
+        .filter(|f| f.is_file())
+    {
+        return Ok(f);
+    }
+    find_predictions(pred_root, split, tracker, seq)
+}
+
+fn is_mot_file(file: &Path) -> bool {
+    file.extension().and_then(|e| e.to_str()) == Some("txt")
+}
+
+/// Ground truth of a sequence folder: its `Labels-GameState.json`, or its MOT ground truth
+/// (`gt/gt.txt` with the identities of `gameinfo`, default `<dir>/gameinfo.ini`), with the file
+/// to name in errors. MOT ground truth has image boxes only: it needs `EvalSpace::Image`.
+pub fn load_ground_truth(
+    dir: &Path,
+    gameinfo: Option<&Path>,
+    params: &EvalParams,
+    split: Split,
+) -> Result<(Labels, PathBuf, bool), EvalError> {
+    let labels_file = dir.join(dataset::LABELS_FILE);
+    if labels_file.is_file() {
+        if let Some(g) = gameinfo {
+            return Err(EvalError::GameinfoWithLabels {
+                gameinfo: g.to_path_buf(),
+                labels: labels_file,
+            });
+        }
+        return Ok((dataset::read_labels(&labels_file)?, labels_file, false));
+    }
+    let gt_file = dir.join(dataset::MOT_GT_FILE);
+    if !gt_file.is_file() {
+        return Err(DatasetError::Layout {
+            dir: dir.to_path_buf(),
+            reason: format!(
+                "no {} and no MOT {}",
+                dataset::LABELS_FILE,
+                dataset::MOT_GT_FILE
+            ),
+        }
+        .into());
+    }
+    if params.space != EvalSpace::Image {
+        return Err(EvalError::MotNeedsImageSpace { file: gt_file });
+    }
+    let mot = dataset::read_mot_sequence(dir, gameinfo, split)?;
+    Ok((mot.labels, gt_file, true))
+}
+
+/// Reads predictions for a ground truth: a JSON prediction file, or MOT rows (`.txt`) keyed by
+/// frame number; against MOT ground truth, JSON image ids are re-keyed by their frame number.
+pub fn load_predictions(
+    pred_file: &Path,
+    labels: &Labels,
+    mot_gt: bool,
+    split: Split,
+) -> Result<Predictions, DatasetError> {
+    if is_mot_file(pred_file) {
+        let rows = dataset::read_mot_rows(pred_file)?;
+        let mut preds = dataset::mot_predictions(&rows, split);
+        if !mot_gt {
+            // Key the frames like the ground truth's image ids.
+            let seq = labels
+                .images
+                .iter()
+                .find_map(|i| dataset::ImageId::parse(&i.image_id))
+                .map(|id| id.sequence)
+                .unwrap_or(dataset::MOT_SEQUENCE_NUMBER);
+            for (r, row) in preds.records.iter_mut().zip(&rows) {
+                r.image_id = dataset::ImageId::new(split, seq, row.frame).to_string();
+            }
+        }
+        return Ok(preds);
+    }
+    let mut preds = dataset::read_predictions(pred_file)?;
+    if mot_gt {
+        dataset::rekey_to_mot_frames(&mut preds, split);
+    }
+    Ok(preds)
+}
+
+/// Evaluates one sequence folder (SoccerNet-GSR or MOT-format ground truth) against one
+/// prediction file (JSON or MOT rows).
+pub fn evaluate_sequence_files(
+    gt_dir: &Path,
+    pred_file: &Path,
+    gameinfo: Option<&Path>,
+    params: &EvalParams,
+    split: Split,
+) -> Result<EvalReport, EvalError> {
+    check_params(params)?;
+    if !pred_file.is_file() {
+        return Err(EvalError::MissingPredictions {
+            file: pred_file.to_path_buf(),
+        });
+    }
+    let (labels, gt_file, mot) = load_ground_truth(gt_dir, gameinfo, params, split)?;
+    let preds = load_predictions(pred_file, &labels, mot, split)?;
+    let name = gt_dir
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let score = score_sequence(&name, &labels, &preds, params, split, &gt_file, pred_file)?;
+    let tracker = pred_file
+        .file_stem()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    Ok(combine_scores(&tracker, vec![score]))
+}
+
 /// Evaluates the predictions of one tracker against a ground-truth split, sequences in
 /// parallel. `seqs` restricts the evaluation to the named sequences (default: all of the split).
+/// MOT-format sequences (`gt/gt.txt`, SoccerNet-Tracking) are scored in image space against
+/// `<tracker>/<seq>.txt` (or the JSON predictions, keyed by frame number).
 pub fn evaluate_dataset(
     gt_root: &Path,
     pred_root: &Path,
@@ -502,57 +689,36 @@ pub fn evaluate_dataset(
     seqs: Option<&[String]>,
     params: &EvalParams,
 ) -> Result<EvalReport, EvalError> {
-    if !(params.tau_m.is_finite() && params.tau_m >= 1e-3) {
-        return Err(EvalError::BadTau(params.tau_m));
-    }
-    if !(0.0..=1.0).contains(&params.match_threshold) {
-        return Err(EvalError::BadThreshold(params.match_threshold));
-    }
+    check_params(params)?;
     let tracker = resolve_tracker(pred_root, split, tracker)?;
     let dirs = select_sequences(gt_root, split, seqs)?;
     let sequences: Vec<SequenceScore> = dirs
         .par_iter()
         .map(|d| -> Result<SequenceScore, EvalError> {
-            let gt_file = d.labels_path();
-            let pred_file = find_predictions(pred_root, split, &tracker, &d.name)?;
-            let (labels, preds) = rayon::join(
-                || dataset::read_labels(&gt_file),
-                || dataset::read_predictions(&pred_file),
-            );
-            let (labels, preds) = (labels?, preds?);
-            let (seq, counts) = build_sequence(
-                &labels, &preds, params, split, &d.name, &gt_file, &pred_file,
-            )?;
-            let thr = params.match_threshold;
-            let (result, (clear, identity)) = rayon::join(
-                || hota::eval_sequence(&seq),
-                || {
-                    rayon::join(
-                        || clear::eval_sequence(&seq, thr),
-                        || identity::eval_sequence(&seq, thr),
-                    )
-                },
-            );
-            Ok(SequenceScore {
-                name: d.name.clone(),
-                counts,
-                result,
-                clear,
-                identity,
-            })
+            let mot = d.is_mot();
+            let pred_file = if mot {
+                find_mot_predictions(pred_root, split, &tracker, &d.name)?
+            } else {
+                find_predictions(pred_root, split, &tracker, &d.name)?
+            };
+            let (labels, preds, gt_file) = if mot {
+                let (labels, gt_file, _) = load_ground_truth(&d.path, None, params, split)?;
+                let preds = load_predictions(&pred_file, &labels, true, split)?;
+                (labels, preds, gt_file)
+            } else {
+                let gt_file = d.labels_path();
+                let (labels, preds) = rayon::join(
+                    || dataset::read_labels(&gt_file),
+                    || dataset::read_predictions(&pred_file),
+                );
+                (labels?, preds?, gt_file)
+            };
+            Ok(score_sequence(
+                &d.name, &labels, &preds, params, split, &gt_file, &pred_file,
+            )?)
         })
         .collect::<Result<_, _>>()?;
-    let combined = hota::combine(&sequences.iter().map(|s| &s.result).collect::<Vec<_>>());
-    let combined_clear = clear::combine(&sequences.iter().map(|s| &s.clear).collect::<Vec<_>>());
-    let combined_identity =
-        identity::combine(&sequences.iter().map(|s| &s.identity).collect::<Vec<_>>());
-    Ok(EvalReport {
-        tracker,
-        sequences,
-        combined,
-        combined_clear,
-        combined_identity,
-    })
+    Ok(combine_scores(&tracker, sequences))
 }
 
 #[cfg(test)]

@@ -17,6 +17,7 @@ pub mod realism;
 pub mod report;
 
 pub use gs_hota::{
-    build_sequence, evaluate_dataset, EvalError, EvalParams, EvalReport, EvalSpace, SequenceScore,
+    build_sequence, combine_scores, evaluate_dataset, evaluate_sequence_files, score_sequence,
+    EvalError, EvalParams, EvalReport, EvalSpace, SequenceScore,
 };
 pub use hota::{HotaResult, HotaSequence};

@@ -53,8 +53,9 @@ pub fn result_json(r: &HotaResult) -> Value {
 }
 
 /// The tracking figures shown next to HOTA, in display order: ratios in percent, counts as
-/// numbers.
-pub fn tracking_summary(c: &ClearResult, i: &IdentityResult) -> [(&'static str, f64); 8] {
+/// numbers; `TRK/GT` (not a TrackEval figure, `tracks_per_gt` in JSON) is the number of
+/// predicted tracks matched to a true track, averaged over the true tracks matched at all.
+pub fn tracking_summary(c: &ClearResult, i: &IdentityResult) -> [(&'static str, f64); 9] {
     [
         ("MOTA", 100.0 * c.mota),
         ("MOTP", 100.0 * c.motp),
@@ -64,6 +65,7 @@ pub fn tracking_summary(c: &ClearResult, i: &IdentityResult) -> [(&'static str, 
         ("IDSW", c.counts.idsw as f64),
         ("MT", c.counts.mt as f64),
         ("ML", c.counts.ml as f64),
+        ("TRK/GT", c.tracks_per_gt),
     ]
 }
 
@@ -99,7 +101,8 @@ fn full_result_json(h: &HotaResult, c: &ClearResult, i: &IdentityResult) -> Valu
             } else {
                 json!(x)
             };
-            o.insert(k.to_string(), value);
+            let key = if k == "TRK/GT" { "tracks_per_gt" } else { k };
+            o.insert(key.to_string(), value);
         }
         o.insert("CLEAR".into(), clear_json(c));
         o.insert("Identity".into(), identity_json(i));

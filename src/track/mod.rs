@@ -211,6 +211,12 @@ pub struct OfflineParams {
     /// Move each box (keeping its size) by the image displacement of its pitch smoothing
     /// correction, where the frame is calibrated. Default true.
     pub snap_boxes_to_pitch: bool,
+    /// Box size smoothing: each box's width and height become the medians over this many
+    /// frames either side (the bottom-middle stays), 0 = off. Default 1: a detector's box
+    /// loses an arm or a leg for a frame, an athlete's size does not change. Measured on
+    /// SNMOT-060 (image-space HOTA 55.8 at 0, 56.2 at 1, 56.5 at 2, 56.6 at 3) and synthetic
+    /// broadcast seeds 1-5 (76.66, 76.69, 75.88, 75.67: rendered boxes follow the pose exactly).
+    pub size_half_window: u32,
     /// Tracklets with fewer detected (not interpolated) points are dropped. Default 8.
     pub min_detections: usize,
     /// Tracklets whose mean detection score is below this are dropped. Default 0.4.
@@ -232,6 +238,7 @@ impl Default for OfflineParams {
             smooth_half_window: 2,
             smooth_max_speed_mps: 12.0,
             snap_boxes_to_pitch: true,
+            size_half_window: 1,
             min_detections: 8,
             min_mean_score: 0.4,
         }
@@ -279,6 +286,7 @@ impl TrackParams {
         p.offline.link_image_max_gap_frames = scale(d.offline.link_image_max_gap_frames, 1);
         p.offline.interp_max_gap_frames = scale(d.offline.interp_max_gap_frames, 1);
         p.offline.smooth_half_window = scale(d.offline.smooth_half_window, 0);
+        p.offline.size_half_window = scale(d.offline.size_half_window, 0);
         p.offline.min_detections = scale(d.offline.min_detections as u32, 3) as usize;
         p
     }

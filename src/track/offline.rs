@@ -20,7 +20,7 @@ use super::{FrameDetections, OfflineParams, TrackParams, Tracklet, TrackletPoint
 /// Linking assignments with more rows + columns than this are solved greedily by cost.
 const MAX_HUNGARIAN_SIZE: usize = 800;
 
-/// All offline steps in order: link, filter, interpolate, smooth.
+/// All offline steps in order: link, filter, interpolate, smooth (pitch path, then box sizes).
 pub fn post_process(
     tracklets: Vec<Tracklet>,
     frames: &[FrameDetections],
@@ -32,7 +32,7 @@ pub fn post_process(
     kept.into_iter()
         .map(|t| {
             let t = interpolate(t, cams, params);
-            smooth(t, cams, params)
+            smooth_sizes(smooth(t, cams, params), &params.offline)
         })
         .collect()
 }
@@ -413,6 +413,51 @@ pub fn smooth(mut t: Tracklet, cams: &FrameCameras, params: &TrackParams) -> Tra
     t
 }
 
+/// Replaces each box's width and height by their medians over the points within
+/// `size_half_window` frames either side, keeping its bottom-middle (where the feet are, and
+/// what the pitch position is of).
+pub fn smooth_sizes(mut t: Tracklet, o: &OfflineParams) -> Tracklet {
+    let w = o.size_half_window;
+    if w == 0 || t.points.len() < 3 {
+        return t;
+    }
+    let median = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        let n = v.len();
+        if n % 2 == 1 {
+            v[n / 2]
+        } else {
+            0.5 * (v[n / 2 - 1] + v[n / 2])
+        }
+    };
+    let sizes: Vec<(u32, f64, f64)> = t
+        .points
+        .iter()
+        .map(|p| (p.frame, p.image_box.w_px, p.image_box.h_px))
+        .collect();
+    let (mut ws, mut hs) = (Vec::new(), Vec::new());
+    let mut lo = 0usize;
+    for p in t.points.iter_mut() {
+        while p.frame - sizes[lo].0 > w {
+            lo += 1;
+        }
+        ws.clear();
+        hs.clear();
+        for &(f, bw, bh) in &sizes[lo..] {
+            if f > p.frame + w {
+                break;
+            }
+            ws.push(bw);
+            hs.push(bh);
+        }
+        let (nw, nh) = (median(&mut ws), median(&mut hs));
+        let b = &mut p.image_box;
+        let (cx, bottom) = (b.x_px + 0.5 * b.w_px, b.y_px + b.h_px);
+        *b = ImageBox::new(cx - 0.5 * nw, bottom - nh, nw, nh);
+    }
+    t
+}
+
 /// Value at `x0` of the least-squares line through (x, y) (per coordinate); the mean when the
 /// x values do not spread.
 fn local_linear(x: &[f64], y: &[[f64; 2]], x0: f64) -> [f64; 2] {
@@ -563,6 +608,45 @@ mod tests {
         // displacement of the correction.
         let bm = s.points[15].image_box.bottom_middle();
         assert!((bm.x_px - (960.0 + 20.0 * 1.6 + 20.0 * (x - 4.6))).abs() < 1e-9);
+    }
+
+    #[test]
+    fn size_smoothing_removes_a_one_frame_dip_and_keeps_the_feet() {
+        let o = OfflineParams {
+            size_half_window: 1,
+            ..OfflineParams::default()
+        };
+        let widths = [40.0, 40.0, 22.0, 40.0, 40.0];
+        let t = Tracklet {
+            id: 1,
+            points: widths
+                .iter()
+                .enumerate()
+                .map(|(i, &w)| TrackletPoint {
+                    frame: i as u32 + 1,
+                    image_box: ImageBox::new(100.0 + 3.0 * i as f64 - w / 2.0, 50.0, w, 100.0),
+                    pitch_m: None,
+                    score: 0.9,
+                    detection: Some(0),
+                })
+                .collect(),
+        };
+        let s = smooth_sizes(t.clone(), &o);
+        for (a, b) in t.points.iter().zip(&s.points) {
+            assert!(
+                (a.image_box.bottom_middle().x_px - b.image_box.bottom_middle().x_px).abs() < 1e-9
+            );
+            assert!(
+                (a.image_box.bottom_middle().y_px - b.image_box.bottom_middle().y_px).abs() < 1e-9
+            );
+            assert!((b.image_box.w_px - 40.0).abs() < 1e-9, "{:?}", b.image_box);
+        }
+        // Off: unchanged.
+        let off = OfflineParams {
+            size_half_window: 0,
+            ..o
+        };
+        assert_eq!(smooth_sizes(t.clone(), &off), t);
     }
 
     #[test]

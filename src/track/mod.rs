@@ -117,7 +117,10 @@ pub struct OnlineParams {
     /// Weight of pitch distance / gate in the cost. Default 0.5.
     pub weight_pitch: f64,
     /// Weight of the appearance (Bhattacharyya) distance in the cost (passes 1 and 3 only).
-    /// Default 0.3.
+    /// Default 4.0: the cost is then mostly the kit-colour distance, with IoU and pitch
+    /// distance as gates and tie-breaks. Measured (`gsr run`, image-space HOTA / IDF1) on
+    /// SNMOT-060: 56.2 / 70.9 at 0.3, 59.6 / 77.3 at 2, 60.4 / 78.6 at 4 (a plateau to 8); on
+    /// synthetic broadcast seeds 1-5: 76.7 at 0.3, 77.2 at 4 (GS-HOTA 83.4, 86.2).
     pub weight_appearance: f64,
     /// Pitch gate in metres for a track updated in the previous frame: pairs further apart
     /// are not matched. Default 2.0.
@@ -159,7 +162,7 @@ impl Default for OnlineParams {
             tentative_match_cost_max: 0.7,
             weight_iou: 0.5,
             weight_pitch: 0.5,
-            weight_appearance: 0.3,
+            weight_appearance: 4.0,
             pitch_gate_m: 2.0,
             pitch_gate_growth_mps: 5.0,
             pitch_gate_max_m: 8.0,

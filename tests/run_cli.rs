@@ -106,6 +106,88 @@ fn run_on_a_split_root_writes_predictions_summaries_and_the_minimap() {
 }
 
 #[test]
+fn frames_of_another_size_or_without_a_pitch_get_no_camera_and_no_athletes() {
+    let r = root();
+    let src = r.gt().join("valid/SNGS-001/img1");
+    let work = tempfile::tempdir().unwrap();
+    let clip = work.path().join("clip");
+    std::fs::create_dir_all(&clip).unwrap();
+    for n in 1..=8 {
+        let name = format!("{n:06}.jpg");
+        match n {
+            // A frame of another size between frames of the clip.
+            4 => image::open(src.join(&name))
+                .unwrap()
+                .resize_exact(480, 270, image::imageops::FilterType::Triangle)
+                .to_rgb8()
+                .save(clip.join(&name))
+                .unwrap(),
+            // An all-black frame (a cut to black).
+            5 => image::RgbImage::new(960, 540)
+                .save(clip.join(&name))
+                .unwrap(),
+            _ => {
+                std::fs::copy(src.join(&name), clip.join(&name)).unwrap();
+            }
+        }
+    }
+    let out = work.path().join("pred");
+    let run = gsr(&[
+        "run",
+        clip.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--format",
+        "both",
+        // At 10 frames/s a track needs 3 detections (8 at 25), so the 6 good frames keep theirs
+        // and gaps of 2 frames would be interpolated.
+        "--fps",
+        "10",
+        "--quiet",
+    ]);
+    assert_eq!(run.code, 0, "{}\n{}", run.stdout, run.stderr);
+    assert!(
+        run.stdout.contains("2 frames without a camera"),
+        "{}",
+        run.stdout
+    );
+    let summary = json(&out.join("summary/valid-gsr/SNGS-001.json"));
+    let why: Vec<(u64, String)> = summary["frames_without_camera"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| {
+            (
+                f["frame"].as_u64().unwrap(),
+                f["reason"].as_str().unwrap().to_string(),
+            )
+        })
+        .collect();
+    assert_eq!(why.len(), 2, "{why:?}");
+    assert_eq!(why[0].0, 4);
+    assert!(
+        why[0].1.contains("480x270 differs from the clip's 960x540"),
+        "{why:?}"
+    );
+    assert_eq!(why[1].0, 5);
+    assert!(why[1].1.contains("no pitch"), "{why:?}");
+    assert_eq!(summary["calibrated_frames"], 6);
+    // No athlete on either frame, in either file; the others keep theirs.
+    let rows = std::fs::read_to_string(out.join("SoccerNetGS-valid/gsr/clip.txt")).unwrap();
+    let frames: std::collections::BTreeSet<u32> = rows
+        .lines()
+        .map(|l| l.split(',').next().unwrap().parse().unwrap())
+        .collect();
+    assert!(!frames.contains(&4) && !frames.contains(&5), "{frames:?}");
+    assert!(frames.contains(&3) && frames.contains(&6), "{frames:?}");
+    let preds = json(&out.join("SoccerNetGS-valid/gsr/SNGS-001.json"));
+    for p in preds["predictions"].as_array().unwrap() {
+        let id = p["image_id"].as_str().unwrap();
+        assert!(!id.ends_with("000004") && !id.ends_with("000005"), "{id}");
+    }
+}
+
+#[test]
 fn a_video_that_cannot_be_decoded_is_a_clear_error() {
     let work = tempfile::tempdir().unwrap();
     let video = work.path().join("clip.mp4");

@@ -376,6 +376,11 @@ fn summary_json(
         "input": clip_input.display().to_string(),
         "frames": r.frames,
         "calibrated_frames": r.calibrated,
+        "frames_without_camera": r
+            .uncalibrated
+            .iter()
+            .map(|(frame, reason)| serde_json::json!({"frame": frame, "reason": reason}))
+            .collect::<Vec<_>>(),
         "detections": r.detections,
         "tracks": r.tracks.len(),
         "tracks_by_role": {
@@ -630,6 +635,19 @@ fn run_one(
             String::new()
         }
     );
+    if !result.uncalibrated.is_empty() {
+        // The reasons that stop a frame from having any camera, not the fit figures.
+        let mut why: std::collections::BTreeMap<&str, usize> = Default::default();
+        for (_, r) in &result.uncalibrated {
+            *why.entry(r.split(" (").next().unwrap_or(r)).or_default() += 1;
+        }
+        let list: Vec<String> = why.iter().map(|(r, n)| format!("{n} x {r}")).collect();
+        line.push_str(&format!(
+            "\n  {} frames without a camera: {} (frame by frame in the summary)",
+            result.uncalibrated.len(),
+            list.join("; ")
+        ));
+    }
     for r in &rendered {
         line.push_str(&format!("\n  rendered {}", r.display()));
     }

@@ -8,8 +8,31 @@ use rayon::prelude::*;
 
 use crate::calib::{calibrate_clip, CalibParams, FrameCalib, FrameEvidence};
 use crate::dataset::{read_frame, DatasetError};
-use crate::field::{FieldParams, GrassModel, GrassParams};
+use crate::field::{analyse_frame, FieldParams, GrassModel, GrassParams};
 use crate::geom::Camera;
+
+/// A frame of a clip whose field mask covers less than this share of the image gets no camera,
+/// not even one interpolated from its neighbours (an all-black or blank frame, a graphic, a
+/// replay wipe): there is no pitch in it to put athletes on.
+pub const MIN_FIELD_FRACTION: f32 = 0.02;
+
+/// Why a frame of a clip cannot have a camera at all, whatever its neighbours have: another
+/// size than the clip's first frame, or (almost) no field in it.
+fn unusable_frame(size: (u32, u32), clip_size: (u32, u32), field_fraction: f32) -> Option<String> {
+    if size != clip_size {
+        return Some(format!(
+            "frame size {}x{} differs from the clip's {}x{} (its first frame's)",
+            size.0, size.1, clip_size.0, clip_size.1
+        ));
+    }
+    (field_fraction < MIN_FIELD_FRACTION).then(|| {
+        format!(
+            "no pitch in the frame (field mask {:.1}% of the image, below {:.0}%)",
+            100.0 * field_fraction,
+            100.0 * MIN_FIELD_FRACTION
+        )
+    })
+}
 
 /// How the frames are read.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -32,6 +55,9 @@ pub struct CalibratedFrame {
     pub calib: FrameCalib,
     pub source_width: u32,
     pub source_height: u32,
+    /// Why this frame of a clip can have no camera and no athletes at all (another size than
+    /// the clip's, no pitch in it); None for a frame of the clip.
+    pub unusable: Option<String>,
     /// The display aspect the frame was resampled to (given or detected); None: as stored.
     pub display_aspect: Option<f64>,
 }
@@ -242,6 +268,7 @@ pub fn calibrate_clip_files(
                     calib,
                     source_width: sw,
                     source_height: sh,
+                    unusable: None,
                     display_aspect: aspect,
                 })
             })
@@ -289,6 +316,7 @@ pub fn calibrate_clip_files(
                         calib: FrameCalib::rejected(w, h, reason.clone()),
                         source_width: sw,
                         source_height: sh,
+                        unusable: None,
                         display_aspect: aspect,
                     })
                 })
@@ -299,25 +327,54 @@ pub fn calibrate_clip_files(
     drop(refs);
     drop(samples);
     let done = std::sync::atomic::AtomicU64::new(0);
-    let evidence: Vec<(FrameEvidence, (u32, u32))> = frames
+    let clip_size = image::image_dimensions(&frames[0]).map_err(|e| DatasetError::Invalid {
+        file: frames[0].clone(),
+        path: "image".into(),
+        reason: e.to_string(),
+    })?;
+    type Analysed = (FrameEvidence, (u32, u32), Option<String>);
+    let evidence: Vec<Analysed> = frames
         .par_iter()
         .map(|f| {
             let stored = read_frame(f)?;
             let size = (stored.width(), stored.height());
             let img = to_display_aspect(stored, aspect, p.field.work_width_px);
-            let ev = FrameEvidence::of_image(&img, &grass, p);
+            let markings = analyse_frame(&img, &grass, &p.field);
+            let unusable = unusable_frame(size, clip_size, markings.field_fraction);
+            let ev = if unusable.is_some() {
+                // Evidence that can carry no camera, so that the clip's tracking, smoothing
+                // and filling never lean on this frame.
+                FrameEvidence {
+                    width: img.width(),
+                    height: img.height(),
+                    groups: Vec::new(),
+                    points: Vec::new(),
+                }
+            } else {
+                FrameEvidence::from_markings(&markings, &p.clip)
+            };
             progress(done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1);
-            Ok((ev, size))
+            Ok((ev, size, unusable))
         })
         .collect::<Result<_, DatasetError>>()?;
-    let (evidence, sizes): (Vec<FrameEvidence>, Vec<(u32, u32)>) = evidence.into_iter().unzip();
-    let frames = calibrate_clip(&evidence, p)
+    let mut ev_list = Vec::with_capacity(evidence.len());
+    let mut rest = Vec::with_capacity(evidence.len());
+    for (ev, size, unusable) in evidence {
+        ev_list.push(ev);
+        rest.push((size, unusable));
+    }
+    let frames = calibrate_clip(&ev_list, p)
         .into_iter()
-        .zip(sizes)
-        .map(|(calib, (w, h))| CalibratedFrame {
-            calib,
+        .zip(rest)
+        .map(|(calib, ((w, h), unusable))| CalibratedFrame {
+            calib: match &unusable {
+                // Not even a camera interpolated from the neighbours.
+                Some(reason) => FrameCalib::rejected(calib.width, calib.height, reason.clone()),
+                None => calib,
+            },
             source_width: w,
             source_height: h,
+            unusable,
             display_aspect: aspect,
         })
         .collect();

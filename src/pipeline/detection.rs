@@ -82,12 +82,28 @@ pub fn detect_files_with(
     }
     let shared = grass.map(|g| ClipDetector::new(g.clone(), params.clone()));
     let done = std::sync::atomic::AtomicU64::new(0);
+    // In a clip, a frame of another size than the first is no frame of that clip: no athletes
+    // (its calibration says why).
+    let clip_size = match (&shared, frames.first()) {
+        (Some(_), Some(first)) => {
+            Some(
+                image::image_dimensions(first).map_err(|e| DatasetError::Invalid {
+                    file: first.clone(),
+                    path: "image".into(),
+                    reason: e.to_string(),
+                })?,
+            )
+        }
+        _ => None,
+    };
     frames
         .par_iter()
         .zip(cameras.par_iter())
         .map(|(f, camera)| {
             let img = read_frame(f)?;
+            let foreign = clip_size.is_some_and(|s| s != (img.width(), img.height()));
             let detections = match &shared {
+                _ if foreign => Vec::new(),
                 Some(d) => d.detect(&img, camera.as_ref()),
                 None => match GrassModel::fit(&[&img], &GrassParams::default()) {
                     Ok(g) => ClipDetector::new(g, params.clone()).detect(&img, camera.as_ref()),

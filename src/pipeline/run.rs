@@ -11,7 +11,7 @@ use super::calibration::{calibrate_clip_files, fit_clip_grass, FrameOptions};
 use super::detection::{detect_files_with, track_frames_sourced, DetectedFrame};
 use super::identification::{identify_tracks, DetectionEvidence, Observer, SourcedTrack};
 use super::oracle::{apply_attribute_oracles, track_attributes, GroundTruth, Oracles};
-use crate::calib::CalibParams;
+use crate::calib::{CalibParams, FrameStatus};
 use crate::dataset::{read_frame, DatasetError};
 use crate::detect::{AthleteDetection, DetectParams};
 use crate::geom::{Camera, ImageBox, PitchBox, PitchPoint};
@@ -70,6 +70,9 @@ pub struct ClipRun {
     pub frames: usize,
     /// Frames with a camera.
     pub calibrated: usize,
+    /// The frames without a camera (1-based frame number) and why (empty under the calibration
+    /// oracle).
+    pub uncalibrated: Vec<(u32, String)>,
     pub detections: usize,
     pub times: StageTimes,
 }
@@ -157,18 +160,36 @@ pub fn run_clip(
     let n = frames.len() as u64;
     // 1. Calibration (and the clip's grass model).
     let t0 = Instant::now();
-    let (cameras, grass) = match gt.filter(|_| o.calibration) {
+    let (cameras, grass, uncalibrated, unusable) = match gt.filter(|_| o.calibration) {
         Some(g) => {
             progress(n);
             (
                 g.cameras(),
                 fit_clip_grass(frames, p.frames.display_aspect)?,
+                Vec::new(),
+                std::collections::BTreeSet::new(),
             )
         }
         None => {
             let clip = calibrate_clip_files(frames, &p.calib, p.frames, progress)?;
             let cams = clip.frames.iter().map(|f| f.camera()).collect();
-            (cams, clip.grass)
+            let why = clip
+                .frames
+                .iter()
+                .enumerate()
+                .filter_map(|(i, f)| match &f.calib.status {
+                    FrameStatus::Rejected { reason } => Some((i as u32 + 1, reason.clone())),
+                    _ => None,
+                })
+                .collect();
+            let unusable = clip
+                .frames
+                .iter()
+                .enumerate()
+                .filter(|(_, f)| f.unusable.is_some())
+                .map(|(i, _)| i as u32 + 1)
+                .collect();
+            (cams, clip.grass, why, unusable)
         }
     };
     let t1 = Instant::now();
@@ -228,6 +249,23 @@ pub fn run_clip(
             track_frames_sourced(&detected, &tp)
         }
     };
+    // Frames that are no frames of this clip (another size, no pitch) keep no athlete, not
+    // even one interpolated across them.
+    if !unusable.is_empty() {
+        for t in &mut tracks {
+            let keep: Vec<bool> = t
+                .track
+                .points
+                .iter()
+                .map(|q| !unusable.contains(&q.frame))
+                .collect();
+            let mut k = keep.iter();
+            t.track.points.retain(|_| *k.next().unwrap_or(&true));
+            let mut k = keep.iter();
+            t.sources.retain(|_| *k.next().unwrap_or(&true));
+        }
+        tracks.retain(|t| !t.track.points.is_empty());
+    }
     let t3 = Instant::now();
     // 4. Identification.
     let evidence: Vec<Vec<DetectionEvidence>> =
@@ -252,6 +290,7 @@ pub fn run_clip(
     Ok(ClipRun {
         frames: frames.len(),
         calibrated: cameras.iter().filter(|c| c.is_some()).count(),
+        uncalibrated,
         detections: detected.iter().map(|d| d.detections.len()).sum(),
         tracks,
         times: StageTimes {

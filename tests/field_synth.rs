@@ -43,6 +43,7 @@ fn render(seed: u64) -> Rendered {
         height: 540,
         seed,
         preset: Preset::Broadcast,
+        scene: Default::default(),
     };
     synth_clip(dir.path(), &p, &|_| {}).unwrap();
     let seq = dir.path().join("valid/SNGS-003");

@@ -30,6 +30,7 @@ fn render(preset: Preset, seed: u64) -> Rendered {
         height: 540,
         seed,
         preset,
+        scene: Default::default(),
     };
     synth_clip(dir.path(), &p, &|_| {}).unwrap();
     let root = dir.path().to_path_buf();

@@ -51,6 +51,7 @@ pub fn run(a: DemoArgs) -> Result<(), Failure> {
         height: 1080,
         seed: a.seed,
         preset,
+        scene: Default::default(),
     };
     let bar = super::calib::frame_bar(a.quiet, a.frames as u64, "render");
     synth_clip(&gt, &params, &|n| bar.set_position(n)).map_err(|e| Failure::Input(e.into()))?;

@@ -8,7 +8,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use super::Failure;
 use gsr::dataset::Split;
 use gsr::synth::clip::{synth_clip, SynthError, SynthParams};
-use gsr::synth::scene::Preset;
+use gsr::synth::scene::{Preset, SceneKind};
 
 #[derive(Args, Debug)]
 pub struct SynthArgs {
@@ -36,6 +36,10 @@ pub struct SynthArgs {
     /// Difficulty: easy, broadcast or hard.
     #[arg(long, default_value = "broadcast")]
     preset: String,
+    /// What happens: open (open play) or corner (a corner kick: a crowd of 16-18 athletes in
+    /// the penalty area, attackers closely marked, the camera on the goalmouth).
+    #[arg(long, default_value = "open")]
+    scene: String,
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
@@ -50,6 +54,7 @@ pub fn run(a: SynthArgs) -> Result<(), Failure> {
     let bad = |m: String| Failure::Input(anyhow::anyhow!(m));
     let split: Split = a.split.parse().map_err(bad)?;
     let preset: Preset = a.preset.parse().map_err(bad)?;
+    let scene: SceneKind = a.scene.parse().map_err(bad)?;
     let (width, height) = parse_size(&a.size)
         .ok_or_else(|| bad(format!("--size {:?} is not WIDTHxHEIGHT", a.size)))?;
     let params = SynthParams {
@@ -61,6 +66,7 @@ pub fn run(a: SynthArgs) -> Result<(), Failure> {
         height,
         seed: a.seed,
         preset,
+        scene,
     };
     let bar = if a.quiet {
         ProgressBar::hidden()

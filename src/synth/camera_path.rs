@@ -42,11 +42,7 @@ pub fn camera_path(
             r.range(params.fov_wide_deg.0, params.fov_wide_deg.1)
         }
     };
-    let first = scene
-        .ball
-        .first()
-        .map(|b| (b.x_m, b.y_m))
-        .unwrap_or((0.0, 0.0));
+    let first = scene.focus.first().copied().unwrap_or((0.0, 0.0));
     let mut aim = first;
     let mut fov = log_fov(r);
     let mut fov_target = fov;
@@ -54,8 +50,8 @@ pub fn camera_path(
     let mut fast_left_s = 0.0f64;
     let mut fast_offset = (0.0, 0.0);
     let mut t = 0.0;
-    let mut out = Vec::with_capacity(scene.ball.len());
-    for b in &scene.ball {
+    let mut out = Vec::with_capacity(scene.focus.len());
+    for &(fx, fy) in &scene.focus {
         t += dt;
         if t >= next_zoom_s {
             fov_target = log_fov(r);
@@ -68,11 +64,11 @@ pub fn camera_path(
         }
         let (goal_x, goal_y, tau) = if fast_left_s > 0.0 {
             fast_left_s -= dt;
-            (b.x_m + fast_offset.0, b.y_m + fast_offset.1, 0.25)
+            (fx + fast_offset.0, fy + fast_offset.1, 0.25)
         } else {
             // Frame the play with the ball in the lower half: aim a little beyond it, towards
             // the far side and the pitch centre, as broadcast directors do.
-            (b.x_m * 0.92, b.y_m * 0.8 - aim_beyond_m, 0.9)
+            (fx * 0.92, fy * 0.8 - aim_beyond_m, 0.9)
         };
         let k = 1.0 - (-dt / tau).exp();
         aim.0 += (goal_x - aim.0) * k;

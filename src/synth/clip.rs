@@ -16,7 +16,7 @@ use rayon::prelude::*;
 use super::camera_path::camera_path;
 use super::figure::{draw_text, render_athlete, render_ball, render_goal, Fonts};
 use super::raster::{Canvas, Patch};
-use super::scene::{Preset, Scene, SceneParams};
+use super::scene::{Preset, Scene, SceneKind, SceneParams};
 use super::stadium::Stadium;
 use crate::dataset::{
     self, BboxImage, BboxPitch, DatasetError, ImageId, ImageInfo, JsonScalar, Labels,
@@ -39,6 +39,8 @@ pub struct SynthParams {
     pub height: u32,
     pub seed: u64,
     pub preset: Preset,
+    /// What happens (default open play).
+    pub scene: SceneKind,
 }
 
 impl Default for SynthParams {
@@ -52,6 +54,7 @@ impl Default for SynthParams {
             height: 1080,
             seed: 1,
             preset: Preset::Broadcast,
+            scene: SceneKind::Open,
         }
     }
 }
@@ -376,7 +379,7 @@ pub fn synth_clip(
     }
     let params = SceneParams::preset(p.preset);
     let mut r = Rng::new(p.seed);
-    let scene = Scene::simulate(&mut r, &params, p.frames, p.fps);
+    let scene = Scene::simulate_kind(&mut r, &params, p.frames, p.fps, p.scene);
     let cameras = camera_path(&mut r, &params, &scene, p.width, p.height, p.fps);
     for c in &cameras {
         c.validate()?;

@@ -31,6 +31,29 @@ impl std::str::FromStr for Preset {
     }
 }
 
+/// What happens in a clip.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum SceneKind {
+    /// Open play: passes over the whole pitch, players in a 4-4-2 block following the ball.
+    #[default]
+    Open,
+    /// A corner kick: the ball at a corner flag for 2-4 s, then crossed into the penalty area;
+    /// 8-9 attackers in the goal area and penalty area, each closely marked by a defender
+    /// (within a metre), the goalkeeper on the goal line; the camera frames the goalmouth.
+    Corner,
+}
+
+impl std::str::FromStr for SceneKind {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "open" => Ok(SceneKind::Open),
+            "corner" => Ok(SceneKind::Corner),
+            _ => Err(format!("unknown scene {s:?} (expected open or corner)")),
+        }
+    }
+}
+
 /// Everything that makes a clip easy or hard, with the values of each preset.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SceneParams {
@@ -338,6 +361,9 @@ pub struct Scene {
     /// `poses[frame][agent]`.
     pub poses: Vec<Vec<AgentPose>>,
     pub ball: Vec<BallPose>,
+    /// Where the camera operator looks, per frame (pitch metres): the ball in open play, the
+    /// goalmouth with the ball at a corner.
+    pub focus: Vec<(f64, f64)>,
     pub kits: Kits,
 }
 
@@ -376,6 +402,12 @@ fn hair(r: &mut Rng) -> Rgb {
         rgb(200, 170, 110),
         rgb(30, 30, 30),
     ])
+}
+
+/// A fixed pseudo-random value in [lo, hi) for agent index `i` (positions that do not move).
+fn r_slot(i: usize, lo: f64, hi: f64) -> f64 {
+    let k = ((i as u64 + 1).wrapping_mul(2654435761) % 1000) as f64 / 1000.0;
+    lo + (hi - lo) * k
 }
 
 /// Steers a pose towards a target with speed and acceleration limits, advancing the running
@@ -619,11 +651,202 @@ impl Scene {
             all_poses.push(poses.clone());
             all_ball.push(ball);
         }
+        let focus = all_ball.iter().map(|b| (b.x_m, b.y_m)).collect();
         Scene {
             agents,
             poses: all_poses,
             ball: all_ball,
+            focus,
             kits,
+        }
+    }
+
+    /// Simulates a clip of the given kind ([`Scene::simulate`] for open play).
+    pub fn simulate_kind(
+        r: &mut Rng,
+        params: &SceneParams,
+        frames: u32,
+        fps: f64,
+        kind: SceneKind,
+    ) -> Scene {
+        let open = Self::simulate(r, params, frames, fps);
+        match kind {
+            SceneKind::Open => open,
+            SceneKind::Corner => Self::corner(r, params, open, frames, fps),
+        }
+    }
+
+    /// A corner kick for team 0 (attacking +x) on the agents, kits and staff of `base`.
+    fn corner(r: &mut Rng, params: &SceneParams, base: Scene, frames: u32, fps: f64) -> Scene {
+        let agents = base.agents;
+        let dt = 1.0 / fps;
+        let side = if r.chance(0.5) { 1.0 } else { -1.0 };
+        let flag = (52.0, side * 33.6);
+        let wait_s = r.range(2.0, 4.0);
+        let cross_s = r.range(0.9, 1.4);
+        let landing = (r.range(45.0, 50.0), r.range(-6.0, 6.0));
+        let attackers: Vec<usize> = (0..agents.len())
+            .filter(|&i| agents[i].team_index == Some(0) && agents[i].role == Role::Player)
+            .collect();
+        let defenders: Vec<usize> = (0..agents.len())
+            .filter(|&i| agents[i].team_index == Some(1) && agents[i].role == Role::Player)
+            .collect();
+        // The taker, 8 attackers in the box, one back; 8 markers, one on the near post, one up.
+        let taker = attackers[attackers.len() - 1];
+        let in_box: Vec<usize> = attackers[1..9].to_vec();
+        let markers: Vec<usize> = defenders[..8].to_vec();
+        let spot = |r: &mut Rng| (r.range(41.0, 51.5), r.range(-10.0, 10.0));
+        let mut targets: Vec<(f64, f64)> = in_box.iter().map(|_| spot(r)).collect();
+        let mut retarget_s: Vec<f64> = in_box.iter().map(|_| r.range(0.5, 2.0)).collect();
+        let near_post = (51.5, side * 3.2);
+        let mut poses: Vec<AgentPose> = agents
+            .iter()
+            .map(|_| AgentPose {
+                x_m: 0.0,
+                y_m: 0.0,
+                vx_mps: 0.0,
+                vy_mps: 0.0,
+                facing_rad: r.range(-3.1, 3.1),
+                phase_rad: r.range(0.0, std::f64::consts::TAU),
+            })
+            .collect();
+        // Where everybody else stands.
+        let rest = |i: usize, a: &AgentSpec, ball: (f64, f64), t: f64| -> (f64, f64) {
+            match (a.role, a.team_index) {
+                (Role::Goalkeeper, Some(1)) => (52.0, (ball.1 * 0.08).clamp(-2.5, 2.5)),
+                (Role::Goalkeeper, _) => (-46.0, 0.0),
+                (Role::Player, Some(0)) => (r_slot(i, 2.0, 8.0), r_slot(i + 5, -15.0, 15.0)),
+                (Role::Player, _) => (r_slot(i, 28.0, 34.0), r_slot(i + 3, -12.0, 12.0)),
+                (Role::Referee, _) => match a.track_id % 3 {
+                    0 => (35.0, -side * 10.0),
+                    1 => (38.0, -34.8),
+                    _ => (38.0, 34.8),
+                },
+                _ => (a.slot.0 + 3.0 * (t * 0.2).sin(), a.slot.1),
+            }
+        };
+        for (i, a) in agents.iter().enumerate() {
+            let (x, y) = if let Some(k) = in_box.iter().position(|&j| j == i) {
+                targets[k]
+            } else if i == taker {
+                (flag.0 + 1.0, flag.1 + side * 0.8)
+            } else {
+                rest(i, a, flag, 0.0)
+            };
+            poses[i].x_m = x + r.range(-0.5, 0.5);
+            poses[i].y_m = y + r.range(-0.5, 0.5);
+        }
+        for (k, &m) in markers.iter().enumerate() {
+            let a = poses[in_box[k]];
+            poses[m].x_m = a.x_m + 0.7;
+            poses[m].y_m = a.y_m + r.range(-0.4, 0.4);
+        }
+        let mut all_poses = Vec::with_capacity(frames as usize);
+        let mut all_ball = Vec::with_capacity(frames as usize);
+        let mut focus = Vec::with_capacity(frames as usize);
+        let mut ball: BallPose;
+        let mut loose_target = landing;
+        let mut loose_from = landing;
+        let mut loose_t = 0.0;
+        let mut loose_len = 0.0;
+        for f in 0..frames {
+            let t = f as f64 * dt;
+            // The ball: still at the flag, crossed, then loose in the box.
+            if t < wait_s {
+                ball = BallPose {
+                    x_m: flag.0,
+                    y_m: flag.1,
+                    z_m: 0.0,
+                };
+            } else if t < wait_s + cross_s {
+                let u = (t - wait_s) / cross_s;
+                ball = BallPose {
+                    x_m: flag.0 + (landing.0 - flag.0) * u,
+                    y_m: flag.1 + (landing.1 - flag.1) * u,
+                    z_m: -6.0 * 4.0 * u * (1.0 - u),
+                };
+            } else {
+                loose_t += dt;
+                if loose_t >= loose_len {
+                    loose_from = loose_target;
+                    loose_target = (r.range(38.0, 51.0), r.range(-14.0, 14.0));
+                    let d = ((loose_target.0 - loose_from.0).powi(2)
+                        + (loose_target.1 - loose_from.1).powi(2))
+                    .sqrt();
+                    loose_len = d / r.range(6.0, 14.0) + r.range(0.2, 1.0);
+                    loose_t = 0.0;
+                }
+                let u = (loose_t / loose_len).min(1.0);
+                ball = BallPose {
+                    x_m: loose_from.0 + (loose_target.0 - loose_from.0) * u,
+                    y_m: loose_from.1 + (loose_target.1 - loose_from.1) * u,
+                    z_m: 0.0,
+                };
+            }
+            let live = t >= wait_s;
+            // Jostling before the kick, a rush to the ball after it.
+            let box_speed = if live { params.max_speed_mps } else { 3.5 };
+            for k in 0..in_box.len() {
+                retarget_s[k] -= dt;
+                if retarget_s[k] <= 0.0 {
+                    targets[k] = if live && k % 3 == 0 {
+                        (ball.x_m, ball.y_m)
+                    } else {
+                        let (x, y) = targets[k];
+                        (
+                            (x + r.range(-3.0, 3.0)).clamp(40.0, 51.8),
+                            (y + r.range(-3.0, 3.0)).clamp(-12.0, 12.0),
+                        )
+                    };
+                    retarget_s[k] = r.range(0.5, 2.0);
+                }
+            }
+            let ball_xy = (ball.x_m, ball.y_m);
+            let prev = poses.clone();
+            for (i, a) in agents.iter().enumerate() {
+                let (tx, ty, speed) = if let Some(k) = in_box.iter().position(|&j| j == i) {
+                    (targets[k].0, targets[k].1, box_speed)
+                } else if let Some(k) = markers.iter().position(|&j| j == i) {
+                    // Goal side of the attacker, within a metre.
+                    let p = prev[in_box[k]];
+                    (p.x_m + 0.7, p.y_m + 0.2, params.max_speed_mps)
+                } else if i == taker {
+                    if live {
+                        (47.0, side * 12.0, params.max_speed_mps)
+                    } else {
+                        (flag.0 + 1.0, flag.1 + side * 0.8, 2.0)
+                    }
+                } else if a.role == Role::Player && a.team_index == Some(1) && i == defenders[8] {
+                    (near_post.0, near_post.1, 4.0)
+                } else {
+                    let (x, y) = rest(i, a, ball_xy, t);
+                    (x, y, 5.0)
+                };
+                steer(
+                    &mut poses[i],
+                    tx,
+                    ty,
+                    speed * (a.height_m / 1.95).sqrt(),
+                    params.max_accel_mps2,
+                    dt,
+                    Some(ball_xy),
+                );
+            }
+            all_poses.push(poses.clone());
+            all_ball.push(ball);
+            // The director frames the goalmouth with the taker in view before the kick.
+            let w = if live { 0.45 } else { 0.3 };
+            focus.push((
+                47.0 * (1.0 - w) + ball.x_m * w,
+                side * 6.0 * (1.0 - w) + ball.y_m * w,
+            ));
+        }
+        Scene {
+            agents,
+            poses: all_poses,
+            ball: all_ball,
+            focus,
+            kits: base.kits,
         }
     }
 
@@ -673,6 +896,68 @@ impl Scene {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_corner_crowds_the_penalty_area_with_marked_attackers() {
+        let p = SceneParams::preset(Preset::Broadcast);
+        let a = Scene::simulate_kind(&mut Rng::new(7), &p, 150, 25.0, SceneKind::Corner);
+        let b = Scene::simulate_kind(&mut Rng::new(7), &p, 150, 25.0, SceneKind::Corner);
+        assert_eq!(a.poses, b.poses);
+        assert_eq!(
+            (a.poses.len(), a.focus.len(), a.ball.len()),
+            (150, 150, 150)
+        );
+        // The ball starts at a corner flag.
+        assert!(
+            a.ball[0].x_m > 51.0 && a.ball[0].y_m.abs() > 33.0,
+            "{:?}",
+            a.ball[0]
+        );
+        for (f, poses) in a.poses.iter().enumerate().step_by(10) {
+            let in_area: Vec<&AgentPose> = poses
+                .iter()
+                .filter(|q| q.x_m > 52.5 - 16.5 && q.y_m.abs() < 20.16)
+                .collect();
+            assert!(
+                in_area.len() >= 14,
+                "frame {f}: {} in the area",
+                in_area.len()
+            );
+            // Before the kick every attacker in the area has a marker within 1.5 m.
+            if f < 40 {
+                for (i, q) in poses.iter().enumerate() {
+                    let att = a.agents[i].team_index == Some(0)
+                        && a.agents[i].role == Role::Player
+                        && q.x_m > 40.0
+                        && q.y_m.abs() < 12.0;
+                    if !att {
+                        continue;
+                    }
+                    let marked = poses.iter().enumerate().any(|(j, o)| {
+                        a.agents[j].team_index == Some(1)
+                            && ((o.x_m - q.x_m).powi(2) + (o.y_m - q.y_m).powi(2)).sqrt() < 1.5
+                    });
+                    assert!(marked, "frame {f}: attacker {i} unmarked");
+                }
+            }
+        }
+        // Speed limits hold as in open play.
+        for f in 1..a.poses.len() {
+            for (i, q) in a.poses[f].iter().enumerate() {
+                let o = a.poses[f - 1][i];
+                let d = ((q.x_m - o.x_m).powi(2) + (q.y_m - o.y_m).powi(2)).sqrt();
+                assert!(d * 25.0 <= p.max_speed_mps + 1e-9, "agent {i} frame {f}");
+            }
+        }
+        // The camera looks at the goalmouth, not at the flag.
+        assert!(
+            a.focus[0].1.abs() < 20.0 && a.focus[0].0 > 40.0,
+            "{:?}",
+            a.focus[0]
+        );
+        assert_eq!("corner".parse::<SceneKind>(), Ok(SceneKind::Corner));
+        assert!("penalty".parse::<SceneKind>().is_err());
+    }
 
     #[test]
     fn motion_respects_speed_limits_and_is_deterministic() {

@@ -39,6 +39,7 @@ pub fn render_clip_sized(
         height: size.1,
         seed,
         preset,
+        scene: Default::default(),
     };
     gsr::synth::clip::synth_clip(root, &p, &|_| {}).expect("render the clip");
     root.join(format!("valid/SNGS-{sequence:03}"))

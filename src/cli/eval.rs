@@ -7,7 +7,7 @@ use clap::{Args, ValueEnum};
 
 use super::Failure;
 use gsr::dataset::{write_atomic, Split};
-use gsr::eval::gs_hota::{find_mot_predictions, resolve_tracker};
+use gsr::eval::gs_hota::{find_mot_predictions, find_predictions, resolve_tracker};
 use gsr::eval::{
     evaluate_dataset, evaluate_sequence_files, report, EvalError, EvalParams, EvalSpace,
 };
@@ -105,18 +105,37 @@ pub fn run(a: EvalArgs) -> Result<(), Failure> {
                 i.gt.display()
             )));
         }
-        let pred_file = if i.pred.is_dir() {
+        let (pred_file, tracker) = if i.pred.is_dir() {
             let name =
                 i.gt.file_name()
                     .map(|n| n.to_string_lossy().into_owned())
                     .unwrap_or_default();
             let tracker = resolve_tracker(&i.pred, split, i.tracker.as_deref()).map_err(input)?;
-            find_mot_predictions(&i.pred, split, &tracker, &name).map_err(input)?
+            // MOT rows for MOT ground truth; the JSON for a SoccerNet-GSR sequence (as a
+            // dataset root is scored), even when `--format both` wrote rows beside it.
+            let file = if i.gt.join(gsr::dataset::LABELS_FILE).is_file() {
+                find_predictions(&i.pred, split, &tracker, &name).map_err(input)?
+            } else {
+                find_mot_predictions(&i.pred, split, &tracker, &name).map_err(input)?
+            };
+            (file, tracker)
         } else {
-            i.pred.clone()
+            let stem = i
+                .pred
+                .file_stem()
+                .map(|n| n.to_string_lossy().into_owned())
+                .unwrap_or_default();
+            (i.pred.clone(), i.tracker.clone().unwrap_or(stem))
         };
-        evaluate_sequence_files(&i.gt, &pred_file, a.gameinfo.as_deref(), &params, split)
-            .map_err(input)?
+        evaluate_sequence_files(
+            &i.gt,
+            &pred_file,
+            a.gameinfo.as_deref(),
+            &params,
+            split,
+            &tracker,
+        )
+        .map_err(input)?
     } else {
         if let Some(g) = &a.gameinfo {
             return Err(Failure::Input(anyhow::anyhow!(

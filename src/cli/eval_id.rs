@@ -57,6 +57,13 @@ pub fn run(a: EvalIdArgs) -> Result<(), Failure> {
     let per_seq: Vec<(String, AttributeCounts)> = dirs
         .par_iter()
         .map(|d| {
+            if d.is_mot() {
+                return Err(input(anyhow::anyhow!(
+                    "{}: a MOT sequence (gt/gt.txt) has no annotated identities per detection; gsr eval-id needs a {}, gsr eval --space image scores MOT sequences",
+                    d.path.display(),
+                    gsr::dataset::LABELS_FILE
+                )));
+            }
             let labels = read_labels(&d.labels_path()).map_err(|e| input(e.into()))?;
             let file =
                 find_predictions(&a.pred, split, &tracker, &d.name).map_err(|e| input(e.into()))?;

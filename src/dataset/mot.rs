@@ -584,12 +584,22 @@ pub fn mot_sequence_with(
     })
 }
 
-/// Prediction records with 10-digit image ids re-keyed to [`mot_image_id`] by their frame
-/// number (a `gsr run` JSON scored against a MOT sequence); other ids are kept as they are.
+/// Prediction records re-keyed to [`mot_image_id`] by their frame number (a JSON scored
+/// against a MOT sequence): a 10-digit image id by its frame, another id as the official
+/// evaluator reads it (its last 4 characters a 0-based frame index); ids that are neither are
+/// kept as they are (and so not scored).
 pub fn rekey_to_mot_frames(preds: &mut Predictions, split: Split) {
     for r in &mut preds.records {
         if let Some(id) = ImageId::parse(&r.image_id) {
             r.image_id = mot_image_id(split, id.frame);
+            continue;
+        }
+        let chars: Vec<char> = r.image_id.chars().collect();
+        let tail: String = chars[chars.len().saturating_sub(4)..].iter().collect();
+        if let Ok(index) = tail.trim().parse::<u32>() {
+            if index < 999_999 {
+                r.image_id = mot_image_id(split, index + 1);
+            }
         }
     }
 }

@@ -649,13 +649,14 @@ pub fn load_predictions(
 }
 
 /// Evaluates one sequence folder (SoccerNet-GSR or MOT-format ground truth) against one
-/// prediction file (JSON or MOT rows).
+/// prediction file (JSON or MOT rows); `tracker` names the predictions in the report.
 pub fn evaluate_sequence_files(
     gt_dir: &Path,
     pred_file: &Path,
     gameinfo: Option<&Path>,
     params: &EvalParams,
     split: Split,
+    tracker: &str,
 ) -> Result<EvalReport, EvalError> {
     check_params(params)?;
     if !pred_file.is_file() {
@@ -670,11 +671,7 @@ pub fn evaluate_sequence_files(
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
     let score = score_sequence(&name, &labels, &preds, params, split, &gt_file, pred_file)?;
-    let tracker = pred_file
-        .file_stem()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    Ok(combine_scores(&tracker, vec![score]))
+    Ok(combine_scores(tracker, vec![score]))
 }
 
 /// Evaluates the predictions of one tracker against a ground-truth split, sequences in

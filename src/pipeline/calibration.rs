@@ -11,25 +11,59 @@ use crate::dataset::{read_frame, DatasetError};
 use crate::field::{analyse_frame, FieldParams, GrassModel, GrassParams};
 use crate::geom::Camera;
 
-/// A frame of a clip whose field mask covers less than this share of the image gets no camera,
-/// not even one interpolated from its neighbours (an all-black or blank frame, a graphic, a
-/// replay wipe): there is no pitch in it to put athletes on.
-pub const MIN_FIELD_FRACTION: f32 = 0.02;
+/// The frame size of a clip: the most common size among its frames (header reads only; ties go
+/// to the size met first), so that one odd frame, even the first, does not set it.
+pub fn clip_frame_size(frames: &[PathBuf]) -> Result<(u32, u32), DatasetError> {
+    let sizes: Vec<(u32, u32)> = frames
+        .par_iter()
+        .map(|f| {
+            image::image_dimensions(f).map_err(|e| DatasetError::Invalid {
+                file: f.clone(),
+                path: "image".into(),
+                reason: e.to_string(),
+            })
+        })
+        .collect::<Result<_, _>>()?;
+    let mut counts: Vec<((u32, u32), usize)> = Vec::new();
+    for s in &sizes {
+        match counts.iter_mut().find(|c| c.0 == *s) {
+            Some(c) => c.1 += 1,
+            None => counts.push((*s, 1)),
+        }
+    }
+    // max_by_key keeps the last of equal maxima: searched from the end, that is the first met.
+    counts
+        .iter()
+        .rev()
+        .max_by_key(|c| c.1)
+        .map(|c| c.0)
+        .ok_or_else(|| DatasetError::Invalid {
+            file: PathBuf::new(),
+            path: "frames".into(),
+            reason: "no frames".into(),
+        })
+}
 
 /// Why a frame of a clip cannot have a camera at all, whatever its neighbours have: another
-/// size than the clip's first frame, or (almost) no field in it.
-fn unusable_frame(size: (u32, u32), clip_size: (u32, u32), field_fraction: f32) -> Option<String> {
+/// size than the clip's ([`clip_frame_size`]), or no field in it (the field analysis finds
+/// none under `FieldParams::min_field_share` of the image, 3% by default: an all-black or
+/// blank frame, a graphic, a replay wipe): there is no pitch to put athletes on.
+fn unusable_frame(
+    size: (u32, u32),
+    clip_size: (u32, u32),
+    field_fraction: f32,
+    min_field_share: f32,
+) -> Option<String> {
     if size != clip_size {
         return Some(format!(
-            "frame size {}x{} differs from the clip's {}x{} (its first frame's)",
+            "frame size {}x{} differs from the clip's {}x{} (the size of most of its frames)",
             size.0, size.1, clip_size.0, clip_size.1
         ));
     }
-    (field_fraction < MIN_FIELD_FRACTION).then(|| {
+    (field_fraction <= 0.0).then(|| {
         format!(
-            "no pitch in the frame (field mask {:.1}% of the image, below {:.0}%)",
-            100.0 * field_fraction,
-            100.0 * MIN_FIELD_FRACTION
+            "no pitch in the frame (no field mask: under {:.0}% of the image has the grass colour)",
+            100.0 * min_field_share
         )
     })
 }
@@ -327,11 +361,7 @@ pub fn calibrate_clip_files(
     drop(refs);
     drop(samples);
     let done = std::sync::atomic::AtomicU64::new(0);
-    let clip_size = image::image_dimensions(&frames[0]).map_err(|e| DatasetError::Invalid {
-        file: frames[0].clone(),
-        path: "image".into(),
-        reason: e.to_string(),
-    })?;
+    let clip_size = clip_frame_size(frames)?;
     type Analysed = (FrameEvidence, (u32, u32), Option<String>);
     let evidence: Vec<Analysed> = frames
         .par_iter()
@@ -340,7 +370,12 @@ pub fn calibrate_clip_files(
             let size = (stored.width(), stored.height());
             let img = to_display_aspect(stored, aspect, p.field.work_width_px);
             let markings = analyse_frame(&img, &grass, &p.field);
-            let unusable = unusable_frame(size, clip_size, markings.field_fraction);
+            let unusable = unusable_frame(
+                size,
+                clip_size,
+                markings.field_fraction,
+                p.field.min_field_share,
+            );
             let ev = if unusable.is_some() {
                 // Evidence that can carry no camera, so that the clip's tracking, smoothing
                 // and filling never lean on this frame.

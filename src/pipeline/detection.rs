@@ -82,18 +82,10 @@ pub fn detect_files_with(
     }
     let shared = grass.map(|g| ClipDetector::new(g.clone(), params.clone()));
     let done = std::sync::atomic::AtomicU64::new(0);
-    // In a clip, a frame of another size than the first is no frame of that clip: no athletes
-    // (its calibration says why).
-    let clip_size = match (&shared, frames.first()) {
-        (Some(_), Some(first)) => {
-            Some(
-                image::image_dimensions(first).map_err(|e| DatasetError::Invalid {
-                    file: first.clone(),
-                    path: "image".into(),
-                    reason: e.to_string(),
-                })?,
-            )
-        }
+    // In a clip, a frame of another size than most is no frame of that clip: no athletes (its
+    // calibration says why).
+    let clip_size = match (&shared, frames.is_empty()) {
+        (Some(_), false) => Some(super::calibration::clip_frame_size(frames)?),
         _ => None,
     };
     frames

@@ -38,7 +38,7 @@ pub enum SceneKind {
     #[default]
     Open,
     /// A corner kick: the ball at a corner flag for 2-4 s, then crossed into the penalty area;
-    /// 8-9 attackers in the goal area and penalty area, each closely marked by a defender
+    /// 8 attackers in the goal area and penalty area, each closely marked by a defender
     /// (within a metre), the goalkeeper on the goal line; the camera frames the goalmouth.
     Corner,
 }

@@ -206,6 +206,29 @@ fn a_run_written_as_mot_rows_scores_alike_against_mot_and_gsr_ground_truth() {
 }
 
 #[test]
+fn one_soccernet_gsr_folder_is_scored_on_its_json_even_with_mot_rows_beside_it() {
+    let r = root();
+    let out = tempfile::tempdir().unwrap();
+    let o = out.path().display().to_string();
+    let seq = r.gsr_seq().display().to_string();
+    let run = gsr(&["run", &seq, "--out", &o, "--format", "both", "--quiet"]);
+    assert_eq!(run.code, 0, "{}\n{}", run.stdout, run.stderr);
+    let dir = out.path().join("SoccerNetGS-valid/gsr");
+    assert!(dir.join("SNGS-001.json").is_file() && dir.join("SNGS-001.txt").is_file());
+    let by_root = eval_json(&r.gsr_seq(), out.path(), &[]);
+    let by_file = eval_json(&r.gsr_seq(), &dir.join("SNGS-001.json"), &[]);
+    assert_eq!(
+        by_root["combined"]["GS-HOTA"],
+        by_file["combined"]["GS-HOTA"]
+    );
+    assert_eq!(
+        by_root["sequences"]["SNGS-001"]["counts"],
+        by_file["sequences"]["SNGS-001"]["counts"]
+    );
+    assert_eq!(by_root["tracker"], "gsr");
+}
+
+#[test]
 fn mot_input_errors_name_the_file_and_the_field() {
     let r = root();
     let mot = r.mot_seq().display().to_string();

@@ -415,3 +415,33 @@ pub fn calibrate_clip_files(
         .collect();
     Ok(clip(frames, Some(grass)))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_clip_size_is_the_most_common_one_and_ties_go_to_the_first() {
+        let d = std::env::temp_dir().join(format!("gsr-clipsize-{}", std::process::id()));
+        std::fs::create_dir_all(&d).unwrap();
+        let write = |name: &str, w: u32, h: u32| {
+            let f = d.join(name);
+            image::RgbImage::new(w, h).save(&f).unwrap();
+            f
+        };
+        let odd = write("a.png", 32, 18);
+        let b1 = write("b.png", 64, 36);
+        let b2 = write("c.png", 64, 36);
+        assert_eq!(
+            clip_frame_size(&[odd.clone(), b1.clone(), b2]).unwrap(),
+            (64, 36)
+        );
+        assert_eq!(
+            clip_frame_size(&[odd.clone(), b1.clone()]).unwrap(),
+            (32, 18)
+        );
+        assert_eq!(clip_frame_size(&[b1, odd]).unwrap(), (64, 36));
+        assert!(clip_frame_size(&[d.join("missing.png")]).is_err());
+        let _ = std::fs::remove_dir_all(&d);
+    }
+}

@@ -103,6 +103,22 @@ fn root() -> &'static Root {
     })
 }
 
+/// `gsr run SEQ --format both` into a new folder; the run must succeed.
+fn run_both(seq: &Path) -> (tempfile::TempDir, common::Run) {
+    let out = tempfile::tempdir().unwrap();
+    let run = gsr(&[
+        "run",
+        seq.to_str().unwrap(),
+        "--out",
+        out.path().to_str().unwrap(),
+        "--format",
+        "both",
+        "--quiet",
+    ]);
+    assert_eq!(run.code, 0, "{}\n{}", run.stdout, run.stderr);
+    (out, run)
+}
+
 fn eval_json(gt: &Path, pred: &Path, extra: &[&str]) -> serde_json::Value {
     let out = tempfile::tempdir().unwrap();
     let json = out.path().join("e.json");
@@ -146,11 +162,7 @@ fn perfect_mot_rows_score_100_and_the_ball_and_frames_beyond_the_clip_are_left_o
 #[test]
 fn a_run_written_as_mot_rows_scores_alike_against_mot_and_gsr_ground_truth() {
     let r = root();
-    let out = tempfile::tempdir().unwrap();
-    let o = out.path().display().to_string();
-    let mot = r.mot_seq().display().to_string();
-    let run = gsr(&["run", &mot, "--out", &o, "--format", "both", "--quiet"]);
-    assert_eq!(run.code, 0, "{}\n{}", run.stdout, run.stderr);
+    let (out, run) = run_both(&r.mot_seq());
     let txt = out.path().join("SoccerNetGS-valid/gsr/SNMOT-001.txt");
     let json = out.path().join("SoccerNetGS-valid/gsr/SNGS-001.json");
     assert!(txt.is_file() && json.is_file(), "{}", run.stdout);
@@ -208,11 +220,7 @@ fn a_run_written_as_mot_rows_scores_alike_against_mot_and_gsr_ground_truth() {
 #[test]
 fn one_soccernet_gsr_folder_is_scored_on_its_json_even_with_mot_rows_beside_it() {
     let r = root();
-    let out = tempfile::tempdir().unwrap();
-    let o = out.path().display().to_string();
-    let seq = r.gsr_seq().display().to_string();
-    let run = gsr(&["run", &seq, "--out", &o, "--format", "both", "--quiet"]);
-    assert_eq!(run.code, 0, "{}\n{}", run.stdout, run.stderr);
+    let (out, _) = run_both(&r.gsr_seq());
     let dir = out.path().join("SoccerNetGS-valid/gsr");
     assert!(dir.join("SNGS-001.json").is_file() && dir.join("SNGS-001.txt").is_file());
     let by_root = eval_json(&r.gsr_seq(), out.path(), &[]);

@@ -855,13 +855,11 @@ const CROWD_OVERLAP: f64 = 0.1;
 /// [`CROWD_OVERLAP`] of the smaller one) and how many of them the predictions found at IoU 0.5.
 fn crowd_counts(gt: &[DetectionBox], pred: &[DetectionBox]) -> (u64, u64) {
     let overlap = |a: &ImageBox, b: &ImageBox| {
-        let w = (a.x_px + a.w_px).min(b.x_px + b.w_px) - a.x_px.max(b.x_px);
-        let h = (a.y_px + a.h_px).min(b.y_px + b.h_px) - a.y_px.max(b.y_px);
         let small = a.area_px2().min(b.area_px2());
-        if w <= 0.0 || h <= 0.0 || small <= 0.0 {
+        if small <= 0.0 {
             0.0
         } else {
-            w * h / small
+            a.intersection_px2(b) / small
         }
     };
     let crowded: Vec<bool> = gt
@@ -880,13 +878,30 @@ fn crowd_counts(gt: &[DetectionBox], pred: &[DetectionBox]) -> (u64, u64) {
     (crowded.iter().filter(|&&c| c).count() as u64, found)
 }
 
-/// Precision, recall and F1 of summed counts, as figures `{prefix}.{precision,recall,f1}`.
-fn detection_scores(fig: &mut Figures, prefix: &str, c: &DetectionCounts) -> (f64, f64, f64) {
+/// The detection figures of summed counts and crowd counts (labelled in crowds, found), as
+/// figures `{prefix}.{precision,recall,f1,crowd_recall}`, and their text for the report line.
+fn detection_figures(
+    fig: &mut Figures,
+    prefix: &str,
+    c: &DetectionCounts,
+    (crowd, crowd_found): (u64, u64),
+) -> String {
     let sc = c.scores();
     fig.set(format!("{prefix}.precision"), sc.precision);
     fig.set(format!("{prefix}.recall"), sc.recall);
     fig.set(format!("{prefix}.f1"), sc.f1);
-    (sc.precision, sc.recall, sc.f1)
+    let crowd_recall = crowd_found as f64 / (crowd as f64).max(1.0);
+    fig.set(format!("{prefix}.crowd_recall"), crowd_recall);
+    format!(
+        "precision {:>5.1}%  recall {:>5.1}%  F1 {:.3}  ({} of {} labelled found, {} false); in crowds {crowd_found} of {crowd} found ({:.1}%)",
+        100.0 * sc.precision,
+        100.0 * sc.recall,
+        sc.f1,
+        c.tp,
+        c.tp + c.fn_,
+        c.fp,
+        100.0 * crowd_recall
+    )
 }
 
 /// Athlete detection on real frames, IoU 0.5: the `dfl/boxes` frames as `gsr detect
@@ -948,20 +963,13 @@ fn detection(data: &Path, limit: Option<usize>, fig: &mut Figures) -> Result<(),
             crowd += g;
             crowd_found += f;
         }
-        let prefix = format!("detection.dfl_boxes.{name}");
-        let (p, r, f1) = detection_scores(fig, &prefix, &c);
-        let crowd_recall = crowd_found as f64 / (crowd as f64).max(1.0);
-        fig.set(format!("{prefix}.crowd_recall"), crowd_recall);
-        println!(
-            "  {name:<22} {n:>4} frames  precision {:>5.1}%  recall {:>5.1}%  F1 {:.3}  ({} of {} labelled found, {} false); in crowds {crowd_found} of {crowd} found ({:.1}%)",
-            100.0 * p,
-            100.0 * r,
-            f1,
-            c.tp,
-            c.tp + c.fn_,
-            c.fp,
-            100.0 * crowd_recall
+        let line = detection_figures(
+            fig,
+            &format!("detection.dfl_boxes.{name}"),
+            &c,
+            (crowd, crowd_found),
         );
+        println!("  {name:<22} {n:>4} frames  {line}");
     };
     each_split(rows.iter().map(|r| r.0.as_str()), &mut emit);
     // SNMOT-060 as a clip.
@@ -991,19 +999,10 @@ fn detection(data: &Path, limit: Option<usize>, fig: &mut Figures) -> Result<(),
         crowd += n;
         crowd_found += f;
     }
-    let (p, r, f1) = detection_scores(fig, "detection.snmot060", &c);
-    let crowd_recall = crowd_found as f64 / (crowd as f64).max(1.0);
-    fig.set("detection.snmot060.crowd_recall", crowd_recall);
+    let line = detection_figures(fig, "detection.snmot060", &c, (crowd, crowd_found));
     println!(
-        "detection on sequences/snmot060: {} frames, IoU 0.5  precision {:>5.1}%  recall {:>5.1}%  F1 {:.3}  ({} of {} labelled found, {} false); in crowds {crowd_found} of {crowd} found ({:.1}%)",
-        files.len(),
-        100.0 * p,
-        100.0 * r,
-        f1,
-        c.tp,
-        c.tp + c.fn_,
-        c.fp,
-        100.0 * crowd_recall
+        "detection on sequences/snmot060: {} frames, IoU 0.5  {line}",
+        files.len()
     );
     Ok(())
 }

@@ -96,6 +96,14 @@ impl fmt::Display for ImageId {
     }
 }
 
+/// The official evaluator's reading of a prediction image id that is not 10 characters long:
+/// its last 4 characters are a 0-based frame index (None when they are not a number).
+pub fn legacy_frame_index(image_id: &str) -> Option<u64> {
+    let chars: Vec<char> = image_id.chars().collect();
+    let tail: String = chars[chars.len().saturating_sub(4)..].iter().collect();
+    tail.trim().parse().ok()
+}
+
 /// The sequence number of a sequence folder name ("SNGS-021" -> 21).
 pub fn sequence_number(name: &str) -> Option<u32> {
     name.rsplit('-').next()?.parse().ok()

@@ -24,7 +24,7 @@ pub use detections::{
 };
 pub use error::DatasetError;
 pub use frames::{list_frames, read_frame, FRAME_EXTENSIONS};
-pub use image_id::{sequence_number, ImageId, Split};
+pub use image_id::{legacy_frame_index, sequence_number, ImageId, Split};
 pub use json::write_atomic;
 pub use labels::{
     frame_order_key, read_labels, write_labels, CameraAnnotation, Category, ImageInfo, Labels,

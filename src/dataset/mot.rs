@@ -12,7 +12,7 @@ use std::collections::{BTreeMap, HashSet};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use super::image_id::{ImageId, Split};
+use super::image_id::{legacy_frame_index, ImageId, Split};
 use super::json::{read_bytes, write_atomic};
 use super::labels::{ImageInfo, Labels, SequenceInfo};
 use super::predictions::Predictions;
@@ -98,12 +98,16 @@ pub fn parse_tracklet_class(value: &str) -> Result<MotIdentity, String> {
     Ok(MotIdentity { role, team, jersey })
 }
 
+/// A whole text file, naming it when it cannot be read or is not UTF-8.
+fn read_text(file: &Path) -> Result<String, DatasetError> {
+    String::from_utf8(read_bytes(file)?)
+        .map_err(|e| DatasetError::invalid(file, "(document)", format!("not UTF-8: {e}")))
+}
+
 /// `key=value` lines of an ini file (section headers, blank lines and `;`/`#` comments
 /// skipped), with their 1-based line numbers.
 fn ini_entries(file: &Path) -> Result<Vec<(usize, String, String)>, DatasetError> {
-    let bytes = read_bytes(file)?;
-    let text = String::from_utf8(bytes)
-        .map_err(|e| DatasetError::invalid(file, "(document)", format!("not UTF-8: {e}")))?;
+    let text = read_text(file)?;
     ini_text_entries(file, &text)
 }
 
@@ -133,9 +137,7 @@ fn ini_text_entries(file: &Path, text: &str) -> Result<Vec<(usize, String, Strin
 /// Reads the identities of a `gameinfo.ini`: ground-truth id -> who it is. Errors name the file,
 /// the line and the key.
 pub fn read_gameinfo(file: &Path) -> Result<BTreeMap<u64, MotIdentity>, DatasetError> {
-    let bytes = read_bytes(file)?;
-    let text = String::from_utf8(bytes)
-        .map_err(|e| DatasetError::invalid(file, "(document)", format!("not UTF-8: {e}")))?;
+    let text = read_text(file)?;
     parse_gameinfo(file, &text)
 }
 
@@ -231,9 +233,7 @@ fn integral(field: &str) -> Option<u64> {
 /// columns; frame >= 1 and id >= 0 integers, a finite box with positive width and height, each
 /// (frame, id) once. Errors name the file, the line and the column.
 pub fn read_mot_rows(file: &Path) -> Result<Vec<MotRow>, DatasetError> {
-    let bytes = read_bytes(file)?;
-    let text = String::from_utf8(bytes)
-        .map_err(|e| DatasetError::invalid(file, "(document)", format!("not UTF-8: {e}")))?;
+    let text = read_text(file)?;
     let mut rows = Vec::new();
     let mut seen = HashSet::new();
     for (i, line) in text.lines().enumerate() {
@@ -594,12 +594,8 @@ pub fn rekey_to_mot_frames(preds: &mut Predictions, split: Split) {
             r.image_id = mot_image_id(split, id.frame);
             continue;
         }
-        let chars: Vec<char> = r.image_id.chars().collect();
-        let tail: String = chars[chars.len().saturating_sub(4)..].iter().collect();
-        if let Ok(index) = tail.trim().parse::<u32>() {
-            if index < 999_999 {
-                r.image_id = mot_image_id(split, index + 1);
-            }
+        if let Some(index) = legacy_frame_index(&r.image_id).filter(|&i| i < 999_999) {
+            r.image_id = mot_image_id(split, index as u32 + 1);
         }
     }
 }

@@ -194,9 +194,7 @@ fn geometry_of(
 /// The official evaluator's fallback for prediction image ids that are not 10 characters long:
 /// the last 4 characters are a 0-based frame index.
 fn legacy_image_id(image_id: &str, split: Split, seq_name: &str) -> Option<String> {
-    let chars: Vec<char> = image_id.chars().collect();
-    let tail: String = chars[chars.len().saturating_sub(4)..].iter().collect();
-    let frame: u64 = tail.trim().parse().ok()?;
+    let frame = dataset::legacy_frame_index(image_id)?;
     let seq_id = seq_name.rsplit('-').next()?;
     Some(format!("{}{}{:06}", split.index(), seq_id, frame + 1))
 }

@@ -43,6 +43,15 @@ impl ImageBox {
         ImagePoint::new(self.x_px + self.w_px, self.y_px + self.h_px)
     }
 
+    /// Area shared with `other`, square pixels (0 when they do not overlap).
+    pub fn intersection_px2(&self, other: &ImageBox) -> f64 {
+        let iw = ((self.x_px + self.w_px).min(other.x_px + other.w_px) - self.x_px.max(other.x_px))
+            .max(0.0);
+        let ih = ((self.y_px + self.h_px).min(other.y_px + other.h_px) - self.y_px.max(other.y_px))
+            .max(0.0);
+        iw * ih
+    }
+
     /// Intersection over union in [0, 1]; 0 when either box is empty.
     ///
     /// Computed as the official evaluator does (TrackEval `_calculate_box_ious`, xywh): boxes
@@ -52,9 +61,7 @@ impl ImageBox {
         let (ax1, ay1) = (self.x_px + self.w_px, self.y_px + self.h_px);
         let (bx0, by0) = (other.x_px, other.y_px);
         let (bx1, by1) = (other.x_px + other.w_px, other.y_px + other.h_px);
-        let iw = (ax1.min(bx1) - ax0.max(bx0)).max(0.0);
-        let ih = (ay1.min(by1) - ay0.max(by0)).max(0.0);
-        let inter = iw * ih;
+        let inter = self.intersection_px2(other);
         let area_a = (ax1 - ax0) * (ay1 - ay0);
         let area_b = (bx1 - bx0) * (by1 - by0);
         let union = area_a + area_b - inter;

@@ -11,10 +11,9 @@ use crate::dataset::{read_frame, DatasetError};
 use crate::field::{analyse_frame, FieldParams, GrassModel, GrassParams};
 use crate::geom::Camera;
 
-/// The frame size of a clip: the most common size among its frames (header reads only; ties go
-/// to the size met first), so that one odd frame, even the first, does not set it.
-pub fn clip_frame_size(frames: &[PathBuf]) -> Result<(u32, u32), DatasetError> {
-    let sizes: Vec<(u32, u32)> = frames
+/// The stored size of each frame (header reads only), naming a frame that cannot be read.
+fn frame_sizes(frames: &[PathBuf]) -> Result<Vec<(u32, u32)>, DatasetError> {
+    frames
         .par_iter()
         .map(|f| {
             image::image_dimensions(f).map_err(|e| DatasetError::Invalid {
@@ -23,7 +22,13 @@ pub fn clip_frame_size(frames: &[PathBuf]) -> Result<(u32, u32), DatasetError> {
                 reason: e.to_string(),
             })
         })
-        .collect::<Result<_, _>>()?;
+        .collect()
+}
+
+/// The frame size of a clip: the most common size among its frames (header reads only; ties go
+/// to the size met first), so that one odd frame, even the first, does not set it.
+pub fn clip_frame_size(frames: &[PathBuf]) -> Result<(u32, u32), DatasetError> {
+    let sizes = frame_sizes(frames)?;
     let mut counts: Vec<((u32, u32), usize)> = Vec::new();
     for s in &sizes {
         match counts.iter_mut().find(|c| c.0 == *s) {
@@ -185,16 +190,7 @@ fn independent_aspects(
     given: Option<f64>,
     p: &CalibParams,
 ) -> Result<std::collections::HashMap<(u32, u32), Option<f64>>, DatasetError> {
-    let sizes: Vec<(u32, u32)> = frames
-        .par_iter()
-        .map(|f| {
-            image::image_dimensions(f).map_err(|e| DatasetError::Invalid {
-                file: f.clone(),
-                path: "image".into(),
-                reason: e.to_string(),
-            })
-        })
-        .collect::<Result<_, _>>()?;
+    let sizes = frame_sizes(frames)?;
     let mut out = std::collections::HashMap::new();
     for (i, size) in sizes.iter().enumerate() {
         if out.contains_key(size) {

@@ -86,24 +86,33 @@ pub struct DetectParams {
     /// A box shorter than this multiple of the expected height grows through weak evidence
     /// up to it; default 0.95.
     pub grow_height_ratio: f64,
-    /// A box narrower than this share of its height grows sideways through weak evidence
-    /// up to it; default 0.32 (real athletes' boxes are 0.19-0.35 of their height, 10th to
-    /// 90th percentile on `dfl/boxes`; 0.45 grew into the neighbour of a pair).
+    /// A box narrower than this share of its height (display widths, as every width ratio
+    /// here: see [`ClipDetector::detect_with_aspect`]) grows sideways through weak evidence
+    /// up to it; default 0.44 (labelled athletes are 0.34-0.63 of their height on
+    /// `dfl/boxes` and 0.36-0.68 on SNMOT-060, 10th to 90th percentile; 0.32 left out the
+    /// striding legs of green-shorted players, 0.56 grew into neighbours).
     pub grow_width_ratio: f64,
+    /// A column joins a box sideways with weak evidence in this share of its rows; default
+    /// 0.09 (a leg at 30 degrees crosses a column in about a tenth of the height; 0.125
+    /// stopped at it).
+    pub grow_col_need: f64,
     /// Weak evidence: saturation below this share of the frame's median grass saturation ...;
     /// default 0.75.
     pub weak_sat_share: f32,
     /// ... or brightness below this share (or above its inverse) of the local grass;
     /// default 0.8.
     pub weak_dark_ratio: f32,
+    /// Side columns of a box whose evidence lies only in this bottom share of its height are
+    /// trimmed (cast shadows beside the feet); default 0.12.
+    pub shadow_band_ratio: f64,
     /// Share of grass the ground around the feet needs; default 0.35.
     pub min_ground_grass: f64,
     /// With a camera, feet further than this outside the pitch lines are rejected, metres;
     /// default 4 (assistants and staff stand within about 3 m of the touchline).
     pub pitch_margin_m: f64,
-    /// A blob wider than this share of the expected height (one athlete's box is 0.2-0.35 of
-    /// it, 0.42 at the 97th percentile on real DFL frames) is split between two heads: at a
-    /// valley of the column profile of its top rows; default 0.42.
+    /// A blob wider than this share of the expected height is split between two heads: at a
+    /// valley of the column profile of its top rows; default 0.42 (set on stored widths of
+    /// the squashed DFL frames; in display widths 0.42 and 0.55 measure the same).
     pub head_split_ratio: f64,
     /// ... the band of top rows, share of the expected height; default 0.35.
     pub head_band_ratio: f64,
@@ -166,9 +175,11 @@ impl Default for DetectParams {
             grass_frame_val_factor: 1.25,
             dark_ratio: 0.6,
             grow_height_ratio: 0.95,
-            grow_width_ratio: 0.32,
+            grow_width_ratio: 0.44,
+            grow_col_need: 0.09,
             weak_sat_share: 0.75,
             weak_dark_ratio: 0.8,
+            shadow_band_ratio: 0.12,
             min_ground_grass: 0.35,
             pitch_margin_m: 4.0,
             head_split_ratio: 0.42,
@@ -259,8 +270,27 @@ impl ClipDetector {
     }
 
     /// The athletes of one frame. `camera` (for this image's pixels) gives the size prior and
-    /// the pitch positions; without it the prior comes from the blobs.
+    /// the pitch positions; without it the prior comes from the blobs. The pixel aspect is
+    /// the camera's ([`pixel_aspect`]), square without one.
     pub fn detect(&self, img: &RgbImage, camera: Option<&Camera>) -> Vec<AthleteDetection> {
+        self.detect_with_aspect(img, camera, camera.map_or(1.0, pixel_aspect))
+    }
+
+    /// [`ClipDetector::detect`] for an image whose pixels are `pixel_aspect` times wider
+    /// than tall on the display (a 16:9 broadcast stored squashed at 1280x1280: 16/9). Every
+    /// width-to-height rule (splits, growth, aspect, boards) compares display widths, so an
+    /// athlete keeps the same proportions in squashed and in square frames.
+    pub fn detect_with_aspect(
+        &self,
+        img: &RgbImage,
+        camera: Option<&Camera>,
+        pixel_aspect: f64,
+    ) -> Vec<AthleteDetection> {
+        let pa = if pixel_aspect.is_finite() && pixel_aspect > 0.0 {
+            pixel_aspect
+        } else {
+            1.0
+        };
         let p = &self.params;
         let (width, height) = (img.width(), img.height());
         if width < 8 || height < 8 {
@@ -345,15 +375,15 @@ impl ClipDetector {
         let labels = blobs::components(&fg, wi.width, wi.height, p.min_blob_pixels);
         let prior = match camera_prior {
             Some(pr) => pr,
-            None => blob_prior(&labels, s),
+            None => blob_prior(&labels, s, pa),
         };
         // Expected height in work pixels at a work-pixel foot position.
         let expect = |x: f64, y_bottom: f64| prior.height_px(x * s, y_bottom * s).map(|h| h / s);
         let mut labels = labels;
-        let joined = join_pieces(&mut labels, &expect, p.join_gap_ratio);
+        let joined = join_pieces(&mut labels, &expect, p.join_gap_ratio, pa);
         let mut parts = Vec::new();
         for g in &joined {
-            split(&labels, *g, &expect, p, &mut parts, 0);
+            split(&labels, *g, &expect, p, pa, &mut parts, 0);
         }
         // Background at full resolution: grass colour and not darker than the local grass.
         let sc = wi.scale;
@@ -377,7 +407,7 @@ impl ClipDetector {
             .iter()
             .filter_map(|part| {
                 self.finish(
-                    img, &labels, &fm, &bg, wi.scale, part, &prior, camera, &is_grass, &weak,
+                    img, &labels, &fm, wi.scale, part, &prior, camera, pa, &is_grass, &weak,
                 )
             })
             .collect();
@@ -393,11 +423,11 @@ impl ClipDetector {
         img: &RgbImage,
         labels: &blobs::Labels,
         fm: &crate::field::mask::FieldMask,
-        bg: &blobs::Background,
         scale: usize,
         part: &Part,
         prior: &HeightPrior,
         camera: Option<&Camera>,
+        pa: f64,
         is_grass: &dyn Fn(usize, usize, [u8; 3]) -> bool,
         weak: &dyn Fn(usize, usize, [u8; 3]) -> bool,
     ) -> Option<AthleteDetection> {
@@ -411,6 +441,9 @@ impl ClipDetector {
         let wy1 = ((part.y1 + 1).min(lh) * scale).min(h);
         let raw = img.as_raw();
         let (mut bx0, mut by0, mut bx1, mut by1, mut n) = (usize::MAX, usize::MAX, 0, 0, 0usize);
+        // Per window column: topmost strong pixel and count (cast shadows are trimmed below).
+        let mut col_top = vec![usize::MAX; wx1.saturating_sub(wx0)];
+        let mut col_n = vec![0usize; wx1.saturating_sub(wx0)];
         for y in wy0..wy1 {
             let cy = (y / scale).clamp(part.y0, part.y1 - 1);
             for x in wx0..wx1 {
@@ -427,10 +460,25 @@ impl ClipDetector {
                 by0 = by0.min(y);
                 by1 = by1.max(y + 1);
                 n += 1;
+                col_top[x - wx0] = col_top[x - wx0].min(y);
+                col_n[x - wx0] += 1;
             }
         }
         if n == 0 {
             return None;
+        }
+        // Cast shadows: columns at the sides whose evidence lies only in the bottom band of
+        // the box (a shadow on the ground beside the feet) are not the athlete.
+        {
+            let band = by1 - ((p.shadow_band_ratio * (by1 - by0) as f64) as usize).max(1);
+            while bx1 - bx0 > 2 && col_top[bx0 - wx0] >= band {
+                n -= col_n[bx0 - wx0];
+                bx0 += 1;
+            }
+            while bx1 - bx0 > 2 && col_top[bx1 - 1 - wx0] >= band {
+                n -= col_n[bx1 - 1 - wx0];
+                bx1 -= 1;
+            }
         }
         let strong_h = (by1 - by0) as f64;
         // Cut by the image border (the working image covers whole cells only, so its edge is
@@ -490,19 +538,16 @@ impl ClipDetector {
                 }
             }
         }
-        // Sideways (arms, pale limbs) through weak evidence that is not just darker grass
-        // (cast shadows lie beside the feet), up to `grow_width_ratio` of the height.
+        // Sideways (arms, pale limbs, legs in a grass-like colour) through weak evidence, up
+        // to `grow_width_ratio` of the height.
         {
-            let max_w = ((p.grow_width_ratio * (by1 - by0) as f64) as usize).max(1);
+            let max_w = ((p.grow_width_ratio * (by1 - by0) as f64 / pa) as usize).max(1);
             let col_has = |x: usize| {
-                let need = ((by1 - by0) / 8).max(1);
+                let need = ((p.grow_col_need * (by1 - by0) as f64) as usize).max(1);
                 (by0..by1)
                     .filter(|&y| {
                         let i = 3 * (y * w + x);
-                        let px = [raw[i], raw[i + 1], raw[i + 2]];
-                        let v = px[0].max(px[1]).max(px[2]) as f32;
-                        let (cx, cy) = ((x / scale).min(lw - 1), (y / scale).min(lh - 1));
-                        weak(x, y, px) && v >= bg.median(cx, cy) as f32 * p.weak_dark_ratio
+                        weak(x, y, [raw[i], raw[i + 1], raw[i + 2]])
                     })
                     .count()
                     >= need
@@ -535,7 +580,7 @@ impl ClipDetector {
                 0.7
             }
         };
-        let aspect = bw / bh;
+        let aspect = bw * pa / bh;
         if !(0.1..=1.3).contains(&aspect) && !cut {
             return None;
         }
@@ -663,13 +708,24 @@ fn grass_brightness(wi: &WorkImage) -> u8 {
     128
 }
 
+/// How much wider than tall a pixel of `camera`'s image is on the display: y over x focal
+/// length (1 for square pixels; 16/9 for a 16:9 broadcast stored at 1280x1280).
+pub fn pixel_aspect(camera: &Camera) -> f64 {
+    let a = camera.y_focal_length / camera.x_focal_length;
+    if a.is_finite() && a > 0.0 {
+        a
+    } else {
+        1.0
+    }
+}
+
 /// Height prior from the blobs that look like one upright person.
-fn blob_prior(labels: &blobs::Labels, scale: f64) -> HeightPrior {
+fn blob_prior(labels: &blobs::Labels, scale: f64, pa: f64) -> HeightPrior {
     let samples: Vec<(f64, f64)> = labels
         .blobs
         .iter()
         .filter(|b| {
-            let (w, h) = (b.width() as f64, b.height() as f64);
+            let (w, h) = (b.width() as f64 * pa, b.height() as f64);
             h >= 6.0 && (0.12..=0.7).contains(&(w / h)) && b.pixels as f64 >= 0.25 * w * h
         })
         .map(|b| (b.y1 as f64 * scale, b.height() as f64 * scale))
@@ -686,6 +742,7 @@ fn join_pieces(
     labels: &mut blobs::Labels,
     expect: &dyn Fn(f64, f64) -> Option<f64>,
     max_gap: f64,
+    pa: f64,
 ) -> Vec<Part> {
     let mut parts: Vec<Option<Part>> = labels
         .blobs
@@ -732,7 +789,7 @@ fn join_pieces(
             let (x0, y0) = (grown.x0.min(b.x0), grown.y0.min(b.y0));
             let (x1, y1) = (grown.x1.max(b.x1), grown.y1.max(b.y1));
             let eh = expect(0.5 * (x0 + x1) as f64, y1 as f64).unwrap_or(e);
-            if (y1 - y0) as f64 > 1.2 * eh || (x1 - x0) as f64 > 0.7 * eh {
+            if (y1 - y0) as f64 > 1.2 * eh || (x1 - x0) as f64 * pa > 0.7 * eh {
                 continue;
             }
             // Relabel b into a.
@@ -771,10 +828,12 @@ fn split(
     part: Part,
     expect: &dyn Fn(f64, f64) -> Option<f64>,
     p: &DetectParams,
+    pa: f64,
     out: &mut Vec<Part>,
     depth: usize,
 ) {
-    let (w, h) = ((part.x1 - part.x0) as f64, (part.y1 - part.y0) as f64);
+    // Width in display units (times the pixel aspect), compared with the expected height.
+    let (w, h) = ((part.x1 - part.x0) as f64 * pa, (part.y1 - part.y0) as f64);
     let cx = 0.5 * (part.x0 + part.x1) as f64;
     let Some(e) = expect(cx, part.y1 as f64) else {
         out.push(part);
@@ -786,7 +845,7 @@ fn split(
     if depth == 0 && w > p.board_min_width_ratio * e && is_board(labels, &part, e, p) {
         return; // straight top and bottom edges: a board or a carpet advert, not people
     }
-    if depth >= 4 || w < 4.0 {
+    if depth >= 4 || part.x1 - part.x0 < 4 {
         out.push(part);
         return;
     }
@@ -794,7 +853,12 @@ fn split(
     if w > p.split_width_ratio * e {
         let counts = labels.column_counts(part.label, part.x0, part.x1, part.y0, part.y1);
         let force = w > p.split_force_ratio * e && w <= p.max_force_width_ratio * e;
-        cut = best_cut(&counts, VALLEY_MARGIN_RATIO * e, VALLEY_MAX_DEPTH, force);
+        cut = best_cut(
+            &counts,
+            VALLEY_MARGIN_RATIO * e / pa,
+            VALLEY_MAX_DEPTH,
+            force,
+        );
         if cut.is_none() && w > p.max_force_width_ratio * e {
             return; // wide and flat, without the valleys people leave: a board or a banner
         }
@@ -807,7 +871,13 @@ fn split(
         // A head fills the band's rows in some column on each side; an arm held out at
         // shoulder height is a thin horizontal piece.
         let full = p.head_fill * (band_y1 - part.y0) as f64;
-        cut = best_cut(&counts, p.head_margin_ratio * e, p.head_valley_depth, false).filter(|&c| {
+        cut = best_cut(
+            &counts,
+            p.head_margin_ratio * e / pa,
+            p.head_valley_depth,
+            false,
+        )
+        .filter(|&c| {
             let peak = |s: &[u32]| s.iter().copied().max().unwrap_or(0) as f64;
             peak(&counts[..c]) >= full && peak(&counts[c..]) >= full
         });
@@ -843,6 +913,7 @@ fn split(
                     },
                     expect,
                     p,
+                    pa,
                     out,
                     depth + 1,
                 );
@@ -1076,13 +1147,29 @@ mod tests {
             &[(10, 2, 18, 48), (22, 2, 30, 48), (18, 30, 22, 40)],
         );
         let mut out = Vec::new();
-        split(&pair, whole(&pair), &expect, &p, &mut out, 0);
+        split(&pair, whole(&pair), &expect, &p, 1.0, &mut out, 0);
         assert_eq!(out.len(), 2, "{out:?}");
         assert!(out.iter().all(|q| q.x1 - q.x0 <= 12), "{out:?}");
         // One person 8 wide with a head and an arm held out to one side at shoulder height.
         let one = mask(50, 60, &[(15, 8, 23, 48), (16, 2, 22, 8), (23, 9, 33, 11)]);
         let mut out = Vec::new();
-        split(&one, whole(&one), &expect, &p, &mut out, 0);
+        split(&one, whole(&one), &expect, &p, 1.0, &mut out, 0);
+        assert_eq!(out.len(), 1, "{out:?}");
+    }
+
+    /// The same pair stored squashed to half its width (a 16:9 frame kept at a square size)
+    /// is cut like the display one when the pixel aspect is given, and taken for one narrow
+    /// person when the squashed pixels are read as square.
+    #[test]
+    fn a_squashed_pair_is_cut_with_its_pixel_aspect() {
+        let p = DetectParams::default();
+        let expect = |_: f64, _: f64| Some(40.0);
+        let pair = mask(25, 60, &[(5, 2, 9, 48), (11, 2, 15, 48), (9, 30, 11, 40)]);
+        let mut out = Vec::new();
+        split(&pair, whole(&pair), &expect, &p, 2.0, &mut out, 0);
+        assert_eq!(out.len(), 2, "{out:?}");
+        let mut out = Vec::new();
+        split(&pair, whole(&pair), &expect, &p, 1.0, &mut out, 0);
         assert_eq!(out.len(), 1, "{out:?}");
     }
 

@@ -112,6 +112,22 @@ impl CalibratedFrame {
         self.calib.refused.map(|c| self.to_source(c.to_camera()))
     }
 
+    /// How much wider than tall a stored pixel is on the display: the display aspect over
+    /// the stored one (16/9 for a 16:9 frame stored at 1280x1280), 1 when not resampled.
+    pub fn pixel_aspect(&self) -> f64 {
+        match self.display_aspect {
+            Some(a) if self.source_width > 0 && self.source_height > 0 => {
+                let pa = a * self.source_height as f64 / self.source_width as f64;
+                if pa.is_finite() && pa > 0.0 {
+                    pa
+                } else {
+                    1.0
+                }
+            }
+            _ => 1.0,
+        }
+    }
+
     fn to_source(&self, cam: Camera) -> Camera {
         cam.rescaled(
             self.source_width as f64 / self.calib.width as f64,

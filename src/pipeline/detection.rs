@@ -8,7 +8,7 @@ use rayon::prelude::*;
 use super::calibration::CalibratedClip;
 use super::identification::{DetectionEvidence, Observer, SourcedTrack};
 use crate::dataset::{read_frame, DatasetError};
-use crate::detect::{AthleteDetection, ClipDetector, DetectParams};
+use crate::detect::{pixel_aspect, AthleteDetection, ClipDetector, DetectParams};
 use crate::field::{GrassModel, GrassParams};
 use crate::geom::{Camera, ImageBox, PitchBox, PitchPoint};
 use crate::state::{Attributes, Role, Track, TrackPoint};
@@ -48,9 +48,11 @@ pub fn detect_files(
         });
     }
     let cameras: Vec<Option<Camera>> = clip.frames.iter().map(|f| f.camera()).collect();
+    let aspects: Vec<f64> = clip.frames.iter().map(|f| f.pixel_aspect()).collect();
     detect_files_with(
         frames,
         &cameras,
+        Some(&aspects),
         clip.grass.as_ref(),
         params,
         None,
@@ -58,12 +60,15 @@ pub fn detect_files(
     )
 }
 
-/// [`detect_files`] with the cameras given per frame (`cameras[i]` for `frames[i]`) and the
-/// clip's grass model (None: each frame fits its own), and, with an `observer`, the
-/// identification evidence of every detection taken from the same decoded frame.
+/// [`detect_files`] with the cameras given per frame (`cameras[i]` for `frames[i]`), the
+/// display width over height of a stored pixel per frame (None: the camera's, square without
+/// one; see [`ClipDetector::detect_with_aspect`]) and the clip's grass model (None: each frame
+/// fits its own), and, with an `observer`, the identification evidence of every detection
+/// taken from the same decoded frame.
 pub fn detect_files_with(
     frames: &[PathBuf],
     cameras: &[Option<Camera>],
+    pixel_aspects: Option<&[f64]>,
     grass: Option<&GrassModel>,
     params: &DetectParams,
     observer: Option<&Observer>,
@@ -91,14 +96,23 @@ pub fn detect_files_with(
     frames
         .par_iter()
         .zip(cameras.par_iter())
-        .map(|(f, camera)| {
+        .enumerate()
+        .map(|(i, (f, camera))| {
             let img = read_frame(f)?;
+            let pa = pixel_aspects
+                .and_then(|a| a.get(i).copied())
+                .or(camera.as_ref().map(pixel_aspect))
+                .unwrap_or(1.0);
             let foreign = clip_size.is_some_and(|s| s != (img.width(), img.height()));
             let detections = match &shared {
                 _ if foreign => Vec::new(),
-                Some(d) => d.detect(&img, camera.as_ref()),
+                Some(d) => d.detect_with_aspect(&img, camera.as_ref(), pa),
                 None => match GrassModel::fit(&[&img], &GrassParams::default()) {
-                    Ok(g) => ClipDetector::new(g, params.clone()).detect(&img, camera.as_ref()),
+                    Ok(g) => ClipDetector::new(g, params.clone()).detect_with_aspect(
+                        &img,
+                        camera.as_ref(),
+                        pa,
+                    ),
                     Err(_) => Vec::new(),
                 },
             };

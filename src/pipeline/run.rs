@@ -160,11 +160,12 @@ pub fn run_clip(
     let n = frames.len() as u64;
     // 1. Calibration (and the clip's grass model).
     let t0 = Instant::now();
-    let (cameras, grass, uncalibrated, unusable) = match gt.filter(|_| o.calibration) {
+    let (cameras, aspects, grass, uncalibrated, unusable) = match gt.filter(|_| o.calibration) {
         Some(g) => {
             progress(n);
             (
                 g.cameras(),
+                None,
                 fit_clip_grass(frames, p.frames.display_aspect)?,
                 Vec::new(),
                 std::collections::BTreeSet::new(),
@@ -173,6 +174,7 @@ pub fn run_clip(
         None => {
             let clip = calibrate_clip_files(frames, &p.calib, p.frames, progress)?;
             let cams = clip.frames.iter().map(|f| f.camera()).collect();
+            let aspects: Vec<f64> = clip.frames.iter().map(|f| f.pixel_aspect()).collect();
             let why = clip
                 .frames
                 .iter()
@@ -189,7 +191,7 @@ pub fn run_clip(
                 .filter(|(_, f)| f.unusable.is_some())
                 .map(|(i, _)| i as u32 + 1)
                 .collect();
-            (cams, clip.grass, why, unusable)
+            (cams, Some(aspects), clip.grass, why, unusable)
         }
     };
     let t1 = Instant::now();
@@ -229,6 +231,7 @@ pub fn run_clip(
             detect_files_with(
                 frames,
                 &cameras,
+                aspects.as_deref(),
                 grass.as_ref(),
                 &p.detect,
                 Some(&observer),

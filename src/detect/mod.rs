@@ -86,6 +86,11 @@ pub struct DetectParams {
     /// A box shorter than this multiple of the expected height grows through weak evidence
     /// up to it; default 0.95.
     pub grow_height_ratio: f64,
+    /// Growing down, rows are searched this share of the expected height (display width)
+    /// beyond the box's columns on each side (the legs of a stride); default 0.2 (0 lost
+    /// the spread legs of striding players: F1 0.835 / 0.817 against 0.840 / 0.833 on
+    /// `dfl/boxes` / SNMOT-060).
+    pub grow_leg_reach: f64,
     /// A box narrower than this share of its height (display widths, as every width ratio
     /// here: see [`ClipDetector::detect_with_aspect`]) grows sideways through weak evidence
     /// up to it; default 0.44 (labelled athletes are 0.34-0.63 of their height on
@@ -175,6 +180,7 @@ impl Default for DetectParams {
             grass_frame_val_factor: 1.25,
             dark_ratio: 0.6,
             grow_height_ratio: 0.95,
+            grow_leg_reach: 0.2,
             grow_width_ratio: 0.44,
             grow_col_need: 0.09,
             weak_sat_share: 0.75,
@@ -498,9 +504,11 @@ impl ClipDetector {
             }
             let limit = (p.grow_height_ratio * e).ceil() as usize;
             // Only inside the field: above it everything (boards, crowd) is weak evidence.
-            let row_has = |y: usize| {
+            // Downwards the legs of a stride reach beyond the torso's columns.
+            let reach = ((p.grow_leg_reach * e / pa) as usize).min(w);
+            let row_has = |y: usize, reach: usize| {
                 let need = ((bx1 - bx0) / 6).max(1);
-                (bx0..bx1)
+                (bx0.saturating_sub(reach)..(bx1 + reach).min(w))
                     .filter(|&x| {
                         let i = 3 * (y * w + x);
                         let (cx, cy) = ((x / scale).min(lw - 1), (y / scale).min(lh - 1));
@@ -513,7 +521,7 @@ impl ClipDetector {
                 let mut gap = 0;
                 let mut y = by1;
                 while y < h && y < by0 + limit && gap <= 1 {
-                    if row_has(y) {
+                    if row_has(y, reach) {
                         by1 = y + 1;
                         n += bx1 - bx0;
                         gap = 0;
@@ -528,7 +536,7 @@ impl ClipDetector {
                 let mut y = by0;
                 while y > 0 && by1 - (y - 1) <= limit && gap <= 1 {
                     y -= 1;
-                    if row_has(y) {
+                    if row_has(y, 0) {
                         by0 = y;
                         n += bx1 - bx0;
                         gap = 0;

@@ -50,12 +50,15 @@ pub struct DetectParams {
     pub cut_height_share: f64,
     /// Parts taller than this multiple of the expected height are rejected; default 2.4.
     pub max_height_ratio: f64,
-    /// A blob wider than this share of the expected height is split at a clear valley of its
-    /// column profile (one athlete's box is 0.25-0.5 of its height); default 0.5.
+    /// A blob wider than this share of the expected height (display widths, as every width
+    /// ratio here) is split at a clear valley of its column profile (a labelled athlete's box
+    /// is 0.34-0.63 of its height, 10th to 90th percentile on `dfl/boxes`); default 0.5
+    /// (0.65 measures the same).
     pub split_width_ratio: f64,
     /// ... and wider than this share is split at its lowest column even without a valley;
     /// default 0.9 (0.7 cut striding athletes and carpet adverts into false people on real
-    /// DFL frames: F1 0.787 -> 0.803 on the 224 `dfl/boxes` frames).
+    /// DFL frames: F1 0.787 -> 0.803 on the 224 `dfl/boxes` frames, measured on stored widths;
+    /// in display widths 0.9 and 1.2 measure within 0.001).
     pub split_force_ratio: f64,
     /// A blob wider than this multiple of the expected height is not athletes (boards, logos,
     /// worn patches); default 3 (a free-kick wall of five is about 1.4).
@@ -283,9 +286,11 @@ impl ClipDetector {
     }
 
     /// [`ClipDetector::detect`] for an image whose pixels are `pixel_aspect` times wider
-    /// than tall on the display (a 16:9 broadcast stored squashed at 1280x1280: 16/9). Every
-    /// width-to-height rule (splits, growth, aspect, boards) compares display widths, so an
-    /// athlete keeps the same proportions in squashed and in square frames.
+    /// than tall on the display (a 16:9 broadcast stored squashed at 1280x1280: 16/9). The
+    /// width-to-height rules of blobs and boxes (splits, joins, growth, aspect, boards, the
+    /// blob prior) compare display widths, so an athlete keeps the same proportions in
+    /// squashed and in square frames; the marking band, the thin-run test and the gradient
+    /// histogram still work on stored pixels.
     pub fn detect_with_aspect(
         &self,
         img: &RgbImage,
@@ -293,7 +298,7 @@ impl ClipDetector {
         pixel_aspect: f64,
     ) -> Vec<AthleteDetection> {
         let pa = if pixel_aspect.is_finite() && pixel_aspect > 0.0 {
-            pixel_aspect
+            pixel_aspect.clamp(0.1, 10.0)
         } else {
             1.0
         };
@@ -476,7 +481,8 @@ impl ClipDetector {
         // Cast shadows: columns at the sides whose evidence lies only in the bottom band of
         // the box (a shadow on the ground beside the feet) are not the athlete.
         {
-            let band = by1 - ((p.shadow_band_ratio * (by1 - by0) as f64) as usize).max(1);
+            let band =
+                by1.saturating_sub(((p.shadow_band_ratio * (by1 - by0) as f64) as usize).max(1));
             while bx1 - bx0 > 2 && col_top[bx0 - wx0] >= band {
                 n -= col_n[bx0 - wx0];
                 bx0 += 1;
@@ -733,8 +739,8 @@ fn blob_prior(labels: &blobs::Labels, scale: f64, pa: f64) -> HeightPrior {
         .blobs
         .iter()
         .filter(|b| {
-            let (w, h) = (b.width() as f64 * pa, b.height() as f64);
-            h >= 6.0 && (0.12..=0.7).contains(&(w / h)) && b.pixels as f64 >= 0.25 * w * h
+            let (w, h) = (b.width() as f64, b.height() as f64);
+            h >= 6.0 && (0.12..=0.7).contains(&(w * pa / h)) && b.pixels as f64 >= 0.25 * w * h
         })
         .map(|b| (b.y1 as f64 * scale, b.height() as f64 * scale))
         .collect();

@@ -163,9 +163,21 @@ pub fn run_clip(
     let (cameras, aspects, grass, uncalibrated, unusable) = match gt.filter(|_| o.calibration) {
         Some(g) => {
             progress(n);
+            // Frames without an annotated camera still get the display aspect asked for.
+            let aspects = match p
+                .frames
+                .display_aspect
+                .filter(|a| a.is_finite() && *a > 0.0)
+            {
+                Some(a) if !frames.is_empty() => {
+                    let (w, h) = super::calibration::clip_frame_size(frames)?;
+                    Some(vec![a * h as f64 / w.max(1) as f64; frames.len()])
+                }
+                _ => None,
+            };
             (
                 g.cameras(),
-                None,
+                aspects,
                 fit_clip_grass(frames, p.frames.display_aspect)?,
                 Vec::new(),
                 std::collections::BTreeSet::new(),

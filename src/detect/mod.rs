@@ -53,12 +53,12 @@ pub struct DetectParams {
     /// A blob wider than this share of the expected height (display widths, as every width
     /// ratio here) is split at a clear valley of its column profile (a labelled athlete's box
     /// is 0.34-0.63 of its height, 10th to 90th percentile on `dfl/boxes`); default 0.5
-    /// (0.65 measures the same).
+    /// (0.65: the same F1 on `dfl/boxes` and synthetic clips, 0.004 lower on SNMOT-060).
     pub split_width_ratio: f64,
     /// ... and wider than this share is split at its lowest column even without a valley;
     /// default 0.9 (0.7 cut striding athletes and carpet adverts into false people on real
     /// DFL frames: F1 0.787 -> 0.803 on the 224 `dfl/boxes` frames, measured on stored widths;
-    /// in display widths 0.9 and 1.2 measure within 0.001).
+    /// in display widths 1.2 gives 0.001 less on `dfl/boxes` and synthetic clips).
     pub split_force_ratio: f64,
     /// A blob wider than this multiple of the expected height is not athletes (boards, logos,
     /// worn patches); default 3 (a free-kick wall of five is about 1.4).

@@ -115,17 +115,7 @@ impl CalibratedFrame {
     /// How much wider than tall a stored pixel is on the display: the display aspect over
     /// the stored one (16/9 for a 16:9 frame stored at 1280x1280), 1 when not resampled.
     pub fn pixel_aspect(&self) -> f64 {
-        match self.display_aspect {
-            Some(a) if self.source_width > 0 && self.source_height > 0 => {
-                let pa = a * self.source_height as f64 / self.source_width as f64;
-                if pa.is_finite() && pa > 0.0 {
-                    pa
-                } else {
-                    1.0
-                }
-            }
-            _ => 1.0,
-        }
+        pixel_aspect_of(self.display_aspect, self.source_width, self.source_height)
     }
 
     fn to_source(&self, cam: Camera) -> Camera {
@@ -133,6 +123,23 @@ impl CalibratedFrame {
             self.source_width as f64 / self.calib.width as f64,
             self.source_height as f64 / self.calib.height as f64,
         )
+    }
+}
+
+/// How much wider than tall a pixel of a `width` x `height` image is when it is shown at
+/// `display_aspect` (width over height): display over stored aspect; 1 without one or for a
+/// degenerate size.
+pub fn pixel_aspect_of(display_aspect: Option<f64>, width: u32, height: u32) -> f64 {
+    match display_aspect {
+        Some(a) if width > 0 && height > 0 => {
+            let pa = a * height as f64 / width as f64;
+            if pa.is_finite() && pa > 0.0 {
+                pa
+            } else {
+                1.0
+            }
+        }
+        _ => 1.0,
     }
 }
 

@@ -171,7 +171,8 @@ pub fn run_clip(
             {
                 Some(a) if !frames.is_empty() => {
                     let (w, h) = super::calibration::clip_frame_size(frames)?;
-                    Some(vec![a * h as f64 / w.max(1) as f64; frames.len()])
+                    let pa = super::calibration::pixel_aspect_of(Some(a), w, h);
+                    Some(vec![pa; frames.len()])
                 }
                 _ => None,
             };

@@ -177,6 +177,9 @@ pub struct Fit {
 pub struct Model {
     elems: [Element; 26],
     samples: Vec<Vec<Vector3<f64>>>,
+    /// Corners of the axis-aligned bounding box of each class's samples (a convex set that
+    /// holds them all), for a quick test that a class is out of view.
+    corners: Vec<Vec<Vector3<f64>>>,
 }
 
 impl Default for Model {
@@ -187,7 +190,7 @@ impl Default for Model {
 
 impl Model {
     pub fn new() -> Self {
-        let samples = PitchClass::ALL
+        let samples: Vec<Vec<Vector3<f64>>> = PitchClass::ALL
             .iter()
             .map(|c| {
                 c.sample(if c.is_goal() { 0.6 } else { 2.0 })
@@ -196,9 +199,31 @@ impl Model {
                     .collect()
             })
             .collect();
+        let corners = samples
+            .iter()
+            .map(|pts| {
+                let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+                for p in pts {
+                    for a in 0..3 {
+                        lo[a] = lo[a].min(p[a]);
+                        hi[a] = hi[a].max(p[a]);
+                    }
+                }
+                let mut c: Vec<Vector3<f64>> = Vec::with_capacity(8);
+                for i in 0..8 {
+                    let pick = |a: usize| if i >> a & 1 == 0 { lo[a] } else { hi[a] };
+                    let q = Vector3::new(pick(0), pick(1), pick(2));
+                    if !c.contains(&q) {
+                        c.push(q);
+                    }
+                }
+                c
+            })
+            .collect();
         Model {
             elems: elements(),
             samples,
+            corners,
         }
     }
 
@@ -236,6 +261,57 @@ impl Model {
                     .is_some_and(|p| p[0] >= 0.0 && p[1] >= 0.0 && p[0] < width && p[1] < height)
             })
             .count()
+    }
+
+    /// Whether at least `n` coarse samples of class `k` are inside the image: the same answer
+    /// as `visible_samples(..) >= n`, cheaper. Without lens distortion a box in front of the
+    /// camera projects into the convex hull of its projected corners, so when every corner is
+    /// beyond one side of the image no sample is inside; the count stops at `n`.
+    pub fn has_visible_samples(
+        &self,
+        view: &View,
+        k: usize,
+        width: f64,
+        height: f64,
+        n: usize,
+    ) -> bool {
+        if n == 0 {
+            return true;
+        }
+        if view.params.k1 == 0.0 {
+            let mut side = [true; 4];
+            let mut all_in_front = true;
+            for x in &self.corners[k] {
+                match view.project(x) {
+                    Some(p) => {
+                        side[0] &= p[0] < 0.0;
+                        side[1] &= p[1] < 0.0;
+                        side[2] &= p[0] >= width;
+                        side[3] &= p[1] >= height;
+                    }
+                    None => {
+                        all_in_front = false;
+                        break;
+                    }
+                }
+            }
+            if all_in_front && side.iter().any(|&s| s) {
+                return false;
+            }
+        }
+        let mut seen = 0;
+        for x in &self.samples[k] {
+            if view
+                .project(x)
+                .is_some_and(|p| p[0] >= 0.0 && p[1] >= 0.0 && p[0] < width && p[1] < height)
+            {
+                seen += 1;
+                if seen >= n {
+                    return true;
+                }
+            }
+        }
+        false
     }
 }
 
@@ -357,7 +433,33 @@ impl<'a> Problem<'a> {
     }
 
     fn score_with_cap(&self, view: &View, sparse: bool, cap: f64) -> (f64, Vec<Option<usize>>) {
+        self.score_bounded(view, sparse, cap, f64::INFINITY)
+            .expect("an infinite bound never stops the score")
+    }
+
+    /// [`Problem::score_with_cap`], given up (`None`) as soon as a lower bound of the score
+    /// exceeds `bound`: the orientation term plus, per observation, the cheapest class's cost
+    /// over the points seen so far (every term only grows). The search's grid asks only
+    /// whether a camera beats the worst of the best it keeps, and most grid cameras are
+    /// given up after a group or two.
+    fn score_bounded(
+        &self,
+        view: &View,
+        sparse: bool,
+        cap: f64,
+        bound: f64,
+    ) -> Option<(f64, Vec<Option<usize>>)> {
         let cap2 = cap * cap;
+        let orientation = if sparse && self.p.orientation_weight > 0.0 {
+            self.orientation_cost(view)
+        } else {
+            0.0
+        };
+        // Lower bound of the score from the observations finished so far.
+        let mut floor = orientation;
+        if floor > bound {
+            return None;
+        }
         // Raised classes: projected end points, once per view.
         let raised: Vec<Option<([f64; 2], [f64; 2])>> = self
             .model
@@ -378,6 +480,7 @@ impl<'a> Problem<'a> {
                 None => &ALL_CLASSES,
             };
             let mut sums = [0.0f64; 26];
+            let denom = cap2 * pts.len().max(1) as f64;
             for p in pts {
                 let g = view.pixel_to_ground(*p);
                 // Local Jacobian ground -> image: the sparse (search) score uses the linearised
@@ -436,11 +539,17 @@ impl<'a> Problem<'a> {
                 for &k in cand {
                     sums[k] += d2s[k].min(cap2);
                 }
+                if bound.is_finite() {
+                    let least = cand.iter().fold(denom, |m, &k| m.min(sums[k]));
+                    if floor + least / denom > bound {
+                        return None;
+                    }
+                }
             }
-            let denom = cap2 * pts.len().max(1) as f64;
             for &k in cand {
                 costs[i][k] = sums[k] / denom;
             }
+            floor += cand.iter().fold(1.0f64, |m, &k| m.min(costs[i][k]));
         }
         // Assignment: each observation its cheapest class (distinct classes: greedy by cost).
         let mut assign: Vec<Option<usize>> = vec![None; n];
@@ -490,17 +599,69 @@ impl<'a> Problem<'a> {
         }
         let mut total: f64 = group_cost.iter().sum();
         if sparse && self.p.orientation_weight > 0.0 {
-            total += self.orientation_cost(view);
+            total += orientation;
         }
         for (k, u) in used.iter().enumerate() {
             if self.p.unobserved_penalty > 0.0
                 && !u
-                && self.model.visible_samples(view, k, self.width, self.height) >= 3
+                && self
+                    .model
+                    .has_visible_samples(view, k, self.width, self.height, 3)
             {
                 total += self.p.unobserved_penalty;
             }
         }
-        (total, assign)
+        Some((total, assign))
+    }
+}
+
+/// Where the coarse grid of the search starts (degrees): lowest tilt, leftmost pan.
+const GRID_TILT0_DEG: f64 = 40.0;
+const GRID_PAN0_DEG: f64 = -90.0;
+
+/// Whether two search cameras are too close to both be starts of the refinement (pan and
+/// tilt within 2 degrees, focal within 15% in log), with the distances scaled by `scale`.
+fn starts_close(a: &CameraParams, b: &CameraParams, scale: f64) -> bool {
+    (a.pan_deg - b.pan_deg).abs() < 2.0 * scale
+        && (a.tilt_deg - b.tilt_deg).abs() < 2.0 * scale
+        && (a.focal_px / b.focal_px).ln().abs() < 0.15 * scale
+}
+
+/// The largest score of `k` cameras of `scored` that are pairwise not close at twice the
+/// starts' distance (taken greedily, best first), infinite when there are fewer. No camera
+/// is close (at the starts' distance) to two of them, so the first `k` distinct starts are
+/// all found among cameras that score no worse: a camera scoring worse is never a start.
+fn far_apart_bound(scored: &[(f64, CameraParams, f64, f64)], k: usize) -> f64 {
+    let mut order: Vec<&(f64, CameraParams, f64, f64)> =
+        scored.iter().filter(|h| !h.0.is_nan()).collect();
+    order.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut kept: Vec<&CameraParams> = Vec::with_capacity(k);
+    for (s, c, _, _) in order {
+        if !kept.iter().any(|q| starts_close(q, c, 2.0)) {
+            kept.push(c);
+            if kept.len() >= k {
+                return *s;
+            }
+        }
+    }
+    f64::INFINITY
+}
+
+/// A score ordered by `total_cmp` (for the heap of the best grid scores).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct OrdF64(f64);
+
+impl Eq for OrdF64 {}
+
+impl PartialOrd for OrdF64 {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+impl Ord for OrdF64 {
+    fn cmp(&self, other: &Self) -> Ordering {
+        self.0.total_cmp(&other.0)
     }
 }
 
@@ -799,12 +960,13 @@ impl<'a> Support<'a> {
             }
             for (k, u) in used.iter().enumerate() {
                 if !u
-                    && self.groups.model.visible_samples(
+                    && self.groups.model.has_visible_samples(
                         &view,
                         k,
                         self.groups.width,
                         self.groups.height,
-                    ) >= 3
+                        3,
+                    )
                 {
                     total += self.unobserved_weight;
                 }
@@ -862,15 +1024,25 @@ pub fn fit_camera_supported(
         })
     };
     // (score, camera, angle step in degrees, focal step ratio)
-    let mut hyps: Vec<(f64, CameraParams, f64, f64)> = Vec::new();
-    for pos in &p.positions_m {
-        for i in 0..nf {
+    type Hyp = (f64, CameraParams, f64, f64);
+    // Only the best `keep` grid cameras go on (grid cameras are distinct at the beam's
+    // quantisation, so no duplicate takes a place): a camera whose score cannot beat the
+    // worst of the best `keep` so far is given up early. The widest fields of view (fewest
+    // cameras) go first so that the bound is tight early; each field of view keeps its own
+    // list and the lists are joined in the grid's order, so ties sort as without the bound
+    // and the result is the same.
+    let keep = p.beam[0].max(1);
+    let mut best_scores: std::collections::BinaryHeap<OrdF64> = std::collections::BinaryHeap::new();
+    let mut per_fov: Vec<Vec<Hyp>> = vec![Vec::new(); p.positions_m.len() * nf];
+    for (ip, pos) in p.positions_m.iter().enumerate() {
+        for i in (0..nf).rev() {
+            let list = &mut per_fov[ip * nf + i];
             let fov = (lo + (hi - lo) * i as f64 / (nf - 1) as f64).exp();
             let f = w / 2.0 / (fov.to_radians() / 2.0).tan();
             let step = (fov * p.angle_step_fov).max(0.05);
-            let mut tilt = 40.0;
+            let mut tilt = GRID_TILT0_DEG;
             while tilt < 89.5 {
-                let mut pan = -90.0;
+                let mut pan = GRID_PAN0_DEG;
                 while pan <= 90.0 {
                     let c = CameraParams {
                         pan_deg: pan,
@@ -883,8 +1055,20 @@ pub fn fit_camera_supported(
                     };
                     let view = View::new(c);
                     if aim_ok(&view) {
-                        let (s, _) = spr.score_with_cap(&view, true, caps[0]);
-                        hyps.push((s, c, step, fov_ratio));
+                        let bound = if best_scores.len() >= keep {
+                            best_scores.peek().map_or(f64::INFINITY, |b| b.0)
+                        } else {
+                            f64::INFINITY
+                        };
+                        if let Some((s, _)) = spr.score_bounded(&view, true, caps[0], bound) {
+                            list.push((s, c, step, fov_ratio));
+                            if !s.is_nan() {
+                                best_scores.push(OrdF64(s));
+                                if best_scores.len() > keep {
+                                    best_scores.pop();
+                                }
+                            }
+                        }
                     }
                     pan += step;
                 }
@@ -892,7 +1076,9 @@ pub fn fit_camera_supported(
             }
         }
     }
+    let mut hyps: Vec<Hyp> = per_fov.concat();
     // Beam refinement: the best hypotheses' neighbours at half the step, with a tighter cap.
+    let last_level = caps.len() - 1;
     for (level, cap) in caps.iter().enumerate().skip(1) {
         hyps.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap_or(Ordering::Equal));
         // Keep the best distinct hypotheses (neighbours of neighbours repeat).
@@ -907,11 +1093,30 @@ pub fn fit_camera_supported(
         });
         hyps.truncate(p.beam[level - 1]);
         let mut next = Vec::with_capacity(hyps.len() * 27);
+        // Neighbouring parents share children (the half step between two grid cameras):
+        // each child is scored once, keyed by its parent's grid (step and focal) and its
+        // position on the half-step lattice.
+        let mut made = std::collections::HashSet::new();
+        // At the last level only the distinct starts taken below matter: once `quick_k`
+        // scored cameras are pairwise far apart (twice the distinctness distance), every
+        // start comes before the worst of them, so a camera that cannot beat it is given up.
+        let mut bound = f64::INFINITY;
+        let bounded = level == last_level && p.quick_k > 0;
         for (_, c, step, ratio) in &hyps {
             let (h, r) = (step / 2.0, ratio.sqrt());
-            for dp in [-h, 0.0, h] {
-                for dt in [-h, 0.0, h] {
-                    for df in [1.0 / r, 1.0, r] {
+            for (ip, dp) in [-h, 0.0, h].into_iter().enumerate() {
+                for (it, dt) in [-h, 0.0, h].into_iter().enumerate() {
+                    for (jf, df) in [1.0 / r, 1.0, r].into_iter().enumerate() {
+                        let key = (
+                            step.to_bits(),
+                            c.focal_px.to_bits(),
+                            ((c.pan_deg - GRID_PAN0_DEG) / h).round() as i64 + ip as i64,
+                            ((c.tilt_deg - GRID_TILT0_DEG) / h).round() as i64 + it as i64,
+                            jf,
+                        );
+                        if !made.insert(key) {
+                            continue;
+                        }
                         let n = CameraParams {
                             pan_deg: c.pan_deg + dp,
                             tilt_deg: c.tilt_deg + dt,
@@ -919,8 +1124,12 @@ pub fn fit_camera_supported(
                             ..*c
                         };
                         let view = View::new(n);
-                        let (s, _) = spr.score_with_cap(&view, true, *cap);
-                        next.push((s, n, h, r));
+                        if let Some((s, _)) = spr.score_bounded(&view, true, *cap, bound) {
+                            next.push((s, n, h, r));
+                            if bounded && next.len() % 256 == 0 {
+                                bound = bound.min(far_apart_bound(&next, p.quick_k));
+                            }
+                        }
                     }
                 }
             }
@@ -935,12 +1144,7 @@ pub fn fit_camera_supported(
         if starts.len() >= p.quick_k {
             break;
         }
-        let close = starts.iter().any(|s| {
-            (s.pan_deg - c.pan_deg).abs() < 2.0
-                && (s.tilt_deg - c.tilt_deg).abs() < 2.0
-                && (s.focal_px / c.focal_px).ln().abs() < 0.15
-        });
-        if !close {
+        if !starts.iter().any(|s| starts_close(s, c, 1.0)) {
             starts.push(*c);
         }
     }
@@ -1306,6 +1510,139 @@ mod tests {
             };
             let d = image_disagreement(&t, &fit.params).min(image_disagreement(&twin, &fit.params));
             proptest::prop_assert!(d < 2.0, "{d} px: {:?} vs {:?}", fit.params, t);
+        }
+    }
+
+    /// A camera anywhere around the pitch, aimed anywhere near it, of any zoom and lens.
+    fn any_camera(
+        around_deg: f64,
+        dist: f64,
+        height: f64,
+        aim: [f64; 2],
+        fov: f64,
+        k1: f64,
+    ) -> CameraParams {
+        let a = around_deg.to_radians();
+        let pos = [aim[0] + dist * a.cos(), aim[1] + dist * a.sin(), -height];
+        let f = 480.0 / (fov.to_radians() / 2.0).tan();
+        let mut c = CameraParams::looking_at(pos, aim, f, [480.0, 270.0]);
+        c.k1 = k1;
+        c
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig {
+            cases: 256,
+            rng_seed: proptest::test_runner::RngSeed::Fixed(11),
+            failure_persistence: None,
+            ..Default::default()
+        })]
+        /// The quick visibility test gives the count's answer for every class, with and
+        /// without a lens term, including cameras that see a class partly behind them.
+        #[test]
+        fn the_quick_visibility_test_agrees_with_the_count(
+            around_deg in -180.0f64..180.0, dist in 3.0f64..90.0, height in 2.0f64..40.0,
+            ax in -70.0f64..70.0, ay in -45.0f64..45.0, fov in 4.0f64..110.0,
+            lens in 0usize..3, k1 in -0.4f64..0.2, pan_off in -60.0f64..60.0,
+        ) {
+            let mut c = any_camera(around_deg, dist, height, [ax, ay], fov, [0.0, k1, 0.0][lens]);
+            c.pan_deg += pan_off;
+            let view = View::new(c);
+            let model = Model::new();
+            for k in 0..26 {
+                let count = model.visible_samples(&view, k, 960.0, 540.0);
+                for n in 0..5 {
+                    proptest::prop_assert_eq!(
+                        model.has_visible_samples(&view, k, 960.0, 540.0, n),
+                        count >= n,
+                        "class {} n {} count {} camera {:?}", k, n, count, c
+                    );
+                }
+            }
+        }
+
+        /// The bounded score gives up only when the score exceeds the bound, and otherwise
+        /// gives the score and the classes of the unbounded one.
+        #[test]
+        fn the_bounded_score_is_the_score_or_gives_up_above_the_bound(
+            dp in -15.0f64..15.0, dt in -8.0f64..8.0, df in 0.6f64..1.6,
+            bound in 0.0f64..12.0, sparse in proptest::bool::ANY, labelled in proptest::bool::ANY,
+        ) {
+            let t = truth();
+            let obs = observe(&t, labelled);
+            let p = FitParams::default();
+            let model = Model::new();
+            let pr = Problem::new(&model, &obs, 960.0, 540.0, &p);
+            let c = CameraParams {
+                pan_deg: t.pan_deg + dp,
+                tilt_deg: t.tilt_deg + dt,
+                focal_px: t.focal_px * df,
+                ..t
+            };
+            let view = View::new(c);
+            let cap = 0.12 * 960.0;
+            let full = pr.score_with_cap(&view, sparse, cap);
+            match pr.score_bounded(&view, sparse, cap, bound) {
+                Some(b) => proptest::prop_assert_eq!(b, full),
+                None => proptest::prop_assert!(full.0 > bound, "{} <= {}", full.0, bound),
+            }
+        }
+
+    }
+
+    proptest::proptest! {
+        // Many cases: the failure this guards against (a later camera that takes the place
+        // of two earlier starts) needs a crowded draw.
+        #![proptest_config(proptest::prelude::ProptestConfig {
+            cases: 3000,
+            rng_seed: proptest::test_runner::RngSeed::Fixed(12),
+            failure_persistence: None,
+            ..Default::default()
+        })]
+        /// No camera scoring above the far-apart bound of the cameras scored so far is ever
+        /// taken as a start, whatever comes after: dropping the later cameras above it leaves
+        /// the distinct starts of all of them.
+        #[test]
+        fn cameras_above_the_far_apart_bound_are_never_starts(
+            seed in 0u64..1_000_000, n in 1usize..400, k in 1usize..12,
+            spread_deg in 1.0f64..12.0, first_share in 0.0f64..1.0,
+        ) {
+            let mut rng = crate::rng::Rng::new(seed);
+            let t = truth();
+            let scored: Vec<(f64, CameraParams, f64, f64)> = (0..n)
+                .map(|_| {
+                    let c = CameraParams {
+                        pan_deg: t.pan_deg + spread_deg * (rng.uniform() - 0.5),
+                        tilt_deg: t.tilt_deg + spread_deg * (rng.uniform() - 0.5),
+                        focal_px: t.focal_px * (0.5 * (rng.uniform() - 0.5)).exp(),
+                        ..t
+                    };
+                    // Scores on a coarse scale, so that ties happen.
+                    ((rng.uniform() * 20.0).round(), c, 1.0, 1.0)
+                })
+                .collect();
+            let starts = |list: &[(f64, CameraParams, f64, f64)]| {
+                let mut sorted = list.to_vec();
+                sorted.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap_or(Ordering::Equal));
+                let mut kept: Vec<CameraParams> = Vec::new();
+                for (_, c, _, _) in &sorted {
+                    if kept.len() >= k {
+                        break;
+                    }
+                    if !kept.iter().any(|s| starts_close(s, c, 1.0)) {
+                        kept.push(*c);
+                    }
+                }
+                kept
+            };
+            let first = ((n as f64 * first_share) as usize).min(n);
+            let bound = far_apart_bound(&scored[..first], k);
+            let kept: Vec<_> = scored[..first]
+                .iter()
+                .chain(scored[first..].iter().filter(|h| h.0 <= bound))
+                .cloned()
+                .collect();
+            proptest::prop_assert_eq!(starts(&kept), starts(&scored));
         }
     }
 

@@ -142,6 +142,22 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                         )
                         .0
                     });
+                    let support: Vec<[f64; 2]> = ev
+                        .points
+                        .iter()
+                        .flat_map(|o| o.points.iter().copied())
+                        .collect();
+                    let sup = |c: &gsr::calib::CameraParams| {
+                        gsr::calib::fit::support_cost(
+                            &model, &ev.groups, &support, 1920, 1080, c, &fp,
+                        )
+                    };
+                    println!(
+                        "  support: truth {:.4}, refined from it {:?}, found {:?}",
+                        sup(&t),
+                        refined.as_ref().map(|r| sup(&r.params)),
+                        cam.map(|c| sup(&c))
+                    );
                     println!(
                         "  truth camera score {s:.3} (refined from it {:?}, rms {:?}); truth pan {:.1} tilt {:.1} f {:.0} pos ({:.1}, {:.1}, {:.1})",
                         rs,

@@ -114,6 +114,13 @@ pub struct FitParams {
     /// The best this many distinct line hypotheses join the grid's starts. Default 12; 0
     /// turns the line hypotheses off.
     pub line_starts: usize,
+    /// Dolly-zoom restarts of the search's best camera: it is also refined from the camera
+    /// moved back along its line of sight by each factor, with its focal length scaled alike
+    /// (the image at the aim point stays, the perspective changes), and the best supported
+    /// is kept. The grid's prior position is nearer than many main cameras, and a camera
+    /// fitted too near with too short a lens can match the lines around its aim point and
+    /// not the rest. Default none; frames use [1.25, 1.5] (see [`crate::calib::CalibParams`]).
+    pub dolly_factors: Vec<f64>,
 }
 
 impl Default for FitParams {
@@ -153,6 +160,7 @@ impl Default for FitParams {
             hypotheses: HypothesisParams::default(),
             line_starts: 12,
             settle_iterations: 8,
+            dolly_factors: Vec::new(),
         }
     }
 }
@@ -1197,7 +1205,30 @@ pub fn fit_camera_supported(
             best = Some((score, c, a));
         }
     }
-    let (_, mut c, mut a) = best?;
+    let (mut best_score, mut c, mut a) = best?;
+    // Dolly-zoom restarts of the chosen camera: moved back along its line of sight with the
+    // focal length scaled alike, the lines at the aim point keep their image and the
+    // perspective changes.
+    if let Some(g) = View::new(c).pixel_to_ground(c.principal_point) {
+        let base = c;
+        for &s in &p.dolly_factors {
+            let pos = [
+                g[0] + s * (base.position_m[0] - g[0]),
+                g[1] + s * (base.position_m[1] - g[1]),
+                s * base.position_m[2],
+            ];
+            let start = CameraParams {
+                position_m: pos,
+                focal_px: base.focal_px * s,
+                ..base
+            };
+            let (c2, a2) = refine_problem(&pr, start, free, pos, 4, false, 40);
+            let score = sup.cost(&c2);
+            if score < best_score {
+                (best_score, c, a) = (score, c2, a2);
+            }
+        }
+    }
     if p.fit_k1 {
         let (c2, a2) = refine_problem(
             &pr,
@@ -1302,6 +1333,27 @@ pub fn hypothesis_support(
             sup.cost(&c)
         })
         .fold(f64::INFINITY, f64::min)
+}
+
+/// The support cost by which [`fit_camera_supported`] chooses among its refined candidates
+/// (lower is better): the capped residuals of the `support` pixels plus a small penalty per
+/// model class in view without an observation, infinite for an implausible camera. For a look
+/// at why the search preferred one camera to another.
+pub fn support_cost(
+    model: &Model,
+    obs: &[Observation],
+    support: &[[f64; 2]],
+    width: u32,
+    height: u32,
+    camera: &CameraParams,
+    p: &FitParams,
+) -> f64 {
+    let obs = non_empty(obs);
+    let (w, h) = (width as f64, height as f64);
+    let spr = Problem::new(model, &obs, w, h, p);
+    let sup_obs = support_observations(support, p);
+    let sup_params = support_params(p);
+    Support::new(model, &sup_obs, &sup_params, &spr, w, h, p).cost(camera)
 }
 
 /// Refines a camera from a nearby start (the previous frame's) without the coarse search.

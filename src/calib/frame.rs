@@ -92,7 +92,8 @@ pub struct CalibParams {
     pub field: FieldParams,
     /// Default: [`FitParams::default`] with a coarser search grid (`angle_step_fov` 0.15):
     /// inside a clip most frames are tracked, and the search runs only to start or recover;
-    /// and k1 bounded by [`ValidityParams::max_abs_k1`].
+    /// k1 bounded by [`ValidityParams::max_abs_k1`]; dolly-zoom restarts at 1.25 and 1.5
+    /// ([`FitParams::dolly_factors`]).
     pub fit: FitParams,
     pub validity: ValidityParams,
     pub clip: ClipParams,
@@ -113,6 +114,10 @@ impl Default for CalibParams {
                 // A frame's lens is a broadcast lens: a fit that needs more distortion bends
                 // the model onto wrong markings (the same bound refuses such frames).
                 max_abs_k1: ValidityParams::default().max_abs_k1,
+                // Chosen on the DFL keypoint frames of the tuning matches (`gsr eval-calib
+                // --dfl-keypoints`): 183 of 188 within 1.5 m with [1.25, 1.5], 182 without,
+                // 182 with [0.8, 1.25, 1.5] (moved nearer, a frame takes a wrong camera).
+                dolly_factors: vec![1.25, 1.5],
                 ..FitParams::default()
             },
             validity: ValidityParams::default(),
@@ -733,18 +738,78 @@ fn fill_and_smooth(frames: &mut [FrameCalib], p: &CalibParams) {
             frames[a].camera.expect("good"),
             frames[b].camera.expect("good"),
         );
-        if ca.position_m != cb.position_m {
+        // Both ends at the clip's position, or (frames that kept their own camera, see
+        // `ClipParams::max_position_offset_m`) near it: the position is interpolated too.
+        let apart = (0..3)
+            .map(|k| (ca.position_m[k] - cb.position_m[k]).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        if apart > 2.0 * p.clip.max_position_offset_m {
             continue;
         }
         let (va, vb) = (param_vec(&ca), param_vec(&cb));
         for (i, f) in frames.iter_mut().enumerate().take(b).skip(a + 1) {
             let t = (i - a) as f64 / (b - a) as f64;
             let v: [f64; 5] = std::array::from_fn(|k| va[k] + t * (vb[k] - va[k]));
-            f.camera = Some(with_vec(&ca, v));
+            let position_m: [f64; 3] = std::array::from_fn(|k| {
+                ca.position_m[k] + t * (cb.position_m[k] - ca.position_m[k])
+            });
+            f.camera = Some(with_vec(&CameraParams { position_m, ..ca }, v));
             f.status = FrameStatus::Interpolated;
             // The fit figures were those of the refused camera.
             f.rms_px = None;
             f.refused = None;
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn good(camera: CameraParams) -> FrameCalib {
+        FrameCalib {
+            width: 960,
+            height: 540,
+            status: FrameStatus::Ok,
+            camera: Some(camera),
+            refused: None,
+            rms_px: Some(0.5),
+            n_classes: 5,
+            inliers: 300,
+            inlier_fraction: 0.9,
+        }
+    }
+
+    /// Two calibrated frames with three refused between them, the second camera `offset_m`
+    /// metres beside the first and panned 4 degrees further.
+    fn gap(offset_m: f64) -> Vec<FrameCalib> {
+        let a = CameraParams::looking_at([0.0, 57.0, -17.0], [10.0, 0.0], 1000.0, [480.0, 270.0]);
+        let b = CameraParams {
+            pan_deg: a.pan_deg + 4.0,
+            position_m: [offset_m, 57.0, -17.0],
+            ..a
+        };
+        let mut frames = vec![good(a)];
+        frames.extend((0..3).map(|_| FrameCalib::rejected(960, 540, "no pitch markings found")));
+        frames.push(good(b));
+        frames
+    }
+
+    #[test]
+    fn gaps_are_filled_between_cameras_at_nearby_positions() {
+        let p = CalibParams::default();
+        for offset in [0.0, 1.5] {
+            let mut frames = gap(offset);
+            fill_and_smooth(&mut frames, &p);
+            let mid = frames[2].camera.expect("the middle of the gap is filled");
+            assert_eq!(frames[2].status, FrameStatus::Interpolated);
+            assert!((mid.pan_deg - (frames[0].camera.unwrap().pan_deg + 2.0)).abs() < 1e-9);
+            assert!((mid.position_m[0] - offset / 2.0).abs() < 1e-9, "{mid:?}");
+        }
+        // Cameras far apart are two positions: nothing is made up between them.
+        let mut frames = gap(2.5 * p.clip.max_position_offset_m);
+        fill_and_smooth(&mut frames, &p);
+        assert!(frames[1..4].iter().all(|f| f.camera.is_none()));
     }
 }

@@ -119,7 +119,10 @@ pub struct FitParams {
     /// (the image at the aim point stays, the perspective changes), and the best supported
     /// is kept. The grid's prior position is nearer than many main cameras, and a camera
     /// fitted too near with too short a lens can match the lines around its aim point and
-    /// not the rest. Default none; frames use [1.25, 1.5] (see [`crate::calib::CalibParams`]).
+    /// not the rest. Default [1.25, 1.5] (on the DFL keypoint frames of the tuning matches,
+    /// `gsr eval-calib --dfl-keypoints`: 183 of 188 within 1.5 m, 182 without and 182 with
+    /// [0.8, 1.25, 1.5], where a camera moved nearer wins wrongly; sn22_lines unlabelled
+    /// acc@5 88.93% -> 89.36%, labelled 91.82% -> 91.85%).
     pub dolly_factors: Vec<f64>,
 }
 
@@ -160,7 +163,7 @@ impl Default for FitParams {
             hypotheses: HypothesisParams::default(),
             line_starts: 12,
             settle_iterations: 8,
-            dolly_factors: Vec::new(),
+            dolly_factors: vec![1.25, 1.5],
         }
     }
 }

@@ -92,8 +92,7 @@ pub struct CalibParams {
     pub field: FieldParams,
     /// Default: [`FitParams::default`] with a coarser search grid (`angle_step_fov` 0.15):
     /// inside a clip most frames are tracked, and the search runs only to start or recover;
-    /// k1 bounded by [`ValidityParams::max_abs_k1`]; dolly-zoom restarts at 1.25 and 1.5
-    /// ([`FitParams::dolly_factors`]).
+    /// and k1 bounded by [`ValidityParams::max_abs_k1`].
     pub fit: FitParams,
     pub validity: ValidityParams,
     pub clip: ClipParams,
@@ -114,10 +113,6 @@ impl Default for CalibParams {
                 // A frame's lens is a broadcast lens: a fit that needs more distortion bends
                 // the model onto wrong markings (the same bound refuses such frames).
                 max_abs_k1: ValidityParams::default().max_abs_k1,
-                // Chosen on the DFL keypoint frames of the tuning matches (`gsr eval-calib
-                // --dfl-keypoints`): 183 of 188 within 1.5 m with [1.25, 1.5], 182 without,
-                // 182 with [0.8, 1.25, 1.5] (moved nearer, a frame takes a wrong camera).
-                dolly_factors: vec![1.25, 1.5],
                 ..FitParams::default()
             },
             validity: ValidityParams::default(),

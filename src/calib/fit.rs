@@ -767,13 +767,31 @@ fn refine_problem(
             ..LmParams::default()
         };
         let sigma_pos = pr.p.prior_position_m;
+        // The undistorted normalised coordinates of the points, kept while the lens (focal
+        // length, k1, principal point) stays: the Jacobian's columns of the rotation and the
+        // position move only the rest of the projection.
+        let mut lens_key: Option<[u64; 4]> = None;
+        let mut undistorted: Vec<[f64; 2]> = Vec::new();
         let (best, _) = minimise(&x0, &steps, &lm, |x, out| {
             let mut v = full;
             for (j, &i) in idx.iter().enumerate() {
                 v[i] = x[j];
             }
             let view = View::new(from_vec(&v, &cur));
+            let vp = &view.params;
+            let key = [
+                vp.focal_px.to_bits(),
+                vp.k1.to_bits(),
+                vp.principal_point[0].to_bits(),
+                vp.principal_point[1].to_bits(),
+            ];
+            let fresh = lens_key != Some(key);
+            if fresh {
+                undistorted.clear();
+                lens_key = Some(key);
+            }
             out.clear();
+            let mut n = 0;
             for &(i, k) in &pairs {
                 let pts: &[[f64; 2]] = if sparse {
                     &pr.sparse[i]
@@ -781,7 +799,11 @@ fn refine_problem(
                     &pr.obs[i].points
                 };
                 for p in pts {
-                    let g = view.pixel_to_ground(*p);
+                    if fresh {
+                        undistorted.push(view.undistort_normalised(*p));
+                    }
+                    let g = view.ground_of_normalised(undistorted[n]);
+                    n += 1;
                     match pr.model.residual(&view, k, *p, g) {
                         Some(r) => {
                             out.push(r[0].clamp(-cap, cap));

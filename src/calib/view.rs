@@ -213,7 +213,14 @@ impl View {
     /// of the camera (at or above the horizon).
     #[inline]
     pub fn pixel_to_ground(&self, p: [f64; 2]) -> Option<[f64; 2]> {
-        let u = self.undistort_normalised(p);
+        self.ground_of_normalised(self.undistort_normalised(p))
+    }
+
+    /// [`View::pixel_to_ground`] from the pixel's undistorted normalised coordinates (which
+    /// depend on the focal length, k1 and principal point only, so a caller moving the
+    /// rotation or the position can keep them).
+    #[inline]
+    pub fn ground_of_normalised(&self, u: [f64; 2]) -> Option<[f64; 2]> {
         let d = self.rt * Vector3::new(u[0], u[1], 1.0);
         // Ground is z = 0; the camera is at c.z < 0 (above), so the ray must go down (+z).
         if d.z <= 1e-9 {

@@ -67,13 +67,14 @@ pub struct FitParams {
     /// Coarse-score penalty per visible model class without an observation (a group costs at
     /// most 1). Default 0.35.
     pub unobserved_penalty: f64,
-    /// Hypotheses given a quick refinement on the subsampled points. Default 24.
+    /// Hypotheses given a quick refinement on the subsampled points. Default 40.
     pub quick_k: usize,
     /// Of those, hypotheses given the full refinement. Default 4.
     pub top_k: usize,
     /// The last search level caps residuals at this multiple of `cap_px`. Default 3.
     pub search_cap_factor: f64,
-    /// Hypotheses kept after the grid and after the first beam level. Default [150, 60].
+    /// Hypotheses kept after the grid and after the first beam level (only the first is used:
+    /// the search has one beam level). Default [200, 60].
     pub beam: [usize; 2],
     /// Points per group used by the coarse search. Default 5.
     pub search_points: usize,
@@ -122,7 +123,8 @@ pub struct FitParams {
     /// not the rest. Default [1.25, 1.5] (on the DFL keypoint frames of the tuning matches,
     /// `gsr eval-calib --dfl-keypoints`: 183 of 188 within 1.5 m, 182 without and 182 with
     /// [0.8, 1.25, 1.5], where a camera moved nearer wins wrongly; sn22_lines unlabelled
-    /// acc@5 88.93% -> 89.36%, labelled 91.82% -> 91.85%).
+    /// acc@5 88.93% -> 89.36%, labelled 91.82% -> 91.85%; wc14/test_lines, never tuned on,
+    /// 97.39% -> 97.34%). Each restart costs a full refinement.
     pub dolly_factors: Vec<f64>,
 }
 
@@ -222,7 +224,7 @@ impl Model {
                 }
                 let mut c: Vec<Vector3<f64>> = Vec::with_capacity(8);
                 for i in 0..8 {
-                    let pick = |a: usize| if i >> a & 1 == 0 { lo[a] } else { hi[a] };
+                    let pick = |a: usize| if (i >> a) & 1 == 0 { lo[a] } else { hi[a] };
                     let q = Vector3::new(pick(0), pick(1), pick(2));
                     if !c.contains(&q) {
                         c.push(q);
@@ -466,7 +468,9 @@ impl<'a> Problem<'a> {
         } else {
             0.0
         };
-        // Lower bound of the score from the observations finished so far.
+        // Lower bound of the score from the observations finished so far. It is summed in
+        // another order than the score, so it is compared with a margin for rounding.
+        let bound = bound + 1e-9 * (1.0 + bound.abs());
         let mut floor = orientation;
         if floor > bound {
             return None;
@@ -1009,6 +1013,28 @@ impl<'a> Support<'a> {
     }
 }
 
+/// The `search_groups` longest observations (by the diagonal of their points' bounding box),
+/// the ones the search scores.
+fn search_observations(obs: &[Observation], p: &FitParams) -> Vec<Observation> {
+    let extent = |o: &Observation| {
+        let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+        for q in &o.points {
+            for a in 0..2 {
+                lo[a] = lo[a].min(q[a]);
+                hi[a] = hi[a].max(q[a]);
+            }
+        }
+        (hi[0] - lo[0]).hypot(hi[1] - lo[1])
+    };
+    let mut order: Vec<usize> = (0..obs.len()).collect();
+    order.sort_by(|&a, &b| extent(&obs[b]).total_cmp(&extent(&obs[a])));
+    order
+        .iter()
+        .take(p.search_groups.max(1))
+        .map(|&i| obs[i].clone())
+        .collect()
+}
+
 /// [`fit_camera`] with the candidates judged by their support among `support` (marking pixels
 /// of the image; the observations' own points when the caller has no others).
 pub fn fit_camera_supported(
@@ -1026,23 +1052,7 @@ pub fn fit_camera_supported(
     let (w, h) = (width as f64, height as f64);
     let pr = Problem::new(model, &obs, w, h, p);
     // The search looks at the longest observations only; the refinement at all of them.
-    let extent = |o: &Observation| {
-        let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-        for q in &o.points {
-            for a in 0..2 {
-                lo[a] = lo[a].min(q[a]);
-                hi[a] = hi[a].max(q[a]);
-            }
-        }
-        (hi[0] - lo[0]).hypot(hi[1] - lo[1])
-    };
-    let mut order: Vec<usize> = (0..obs.len()).collect();
-    order.sort_by(|&a, &b| extent(&obs[b]).total_cmp(&extent(&obs[a])));
-    let search_obs: Vec<Observation> = order
-        .iter()
-        .take(p.search_groups.max(1))
-        .map(|&i| obs[i].clone())
-        .collect();
+    let search_obs = search_observations(&obs, p);
     let spr = Problem::new(model, &search_obs, w, h, p);
     let pp = [w / 2.0, h / 2.0];
     // Coarse search on a grid of pan, tilt and field of view, scored with a wide residual cap.
@@ -1063,8 +1073,11 @@ pub fn fit_camera_supported(
     // worst of the best `keep` so far is given up early. The widest fields of view (fewest
     // cameras) go first so that the bound is tight early; each field of view keeps its own
     // list and the lists are joined in the grid's order, so ties sort as without the bound
-    // and the result is the same.
+    // and the same cameras go on.
     let keep = p.beam[0].max(1);
+    // With several prior positions, cameras of the same angles and focal length share a
+    // beam key, so the bound holds for one position only.
+    let grid_bound = p.positions_m.len() == 1;
     let mut best_scores: std::collections::BinaryHeap<OrdF64> = std::collections::BinaryHeap::new();
     let mut per_fov: Vec<Vec<Hyp>> = vec![Vec::new(); p.positions_m.len() * nf];
     for (ip, pos) in p.positions_m.iter().enumerate() {
@@ -1088,7 +1101,7 @@ pub fn fit_camera_supported(
                     };
                     let view = View::new(c);
                     if aim_ok(&view) {
-                        let bound = if best_scores.len() >= keep {
+                        let bound = if grid_bound && best_scores.len() >= keep {
                             best_scores.peek().map_or(f64::INFINITY, |b| b.0)
                         } else {
                             f64::INFINITY
@@ -1141,6 +1154,7 @@ pub fn fit_camera_supported(
                 for (it, dt) in [-h, 0.0, h].into_iter().enumerate() {
                     for (jf, df) in [1.0 / r, 1.0, r].into_iter().enumerate() {
                         let key = (
+                            c.position_m.map(f64::to_bits),
                             step.to_bits(),
                             c.focal_px.to_bits(),
                             ((c.pan_deg - GRID_PAN0_DEG) / h).round() as i64 + ip as i64,
@@ -1236,7 +1250,11 @@ pub fn fit_camera_supported(
     // perspective changes.
     if let Some(g) = View::new(c).pixel_to_ground(c.principal_point) {
         let base = c;
-        for &s in &p.dolly_factors {
+        for &s in p
+            .dolly_factors
+            .iter()
+            .filter(|s| s.is_finite() && **s > 0.0 && **s != 1.0)
+        {
             let pos = [
                 g[0] + s * (base.position_m[0] - g[0]),
                 g[1] + s * (base.position_m[1] - g[1]),
@@ -1374,8 +1392,12 @@ pub fn support_cost(
     p: &FitParams,
 ) -> f64 {
     let obs = non_empty(obs);
+    if obs.is_empty() || width == 0 || height == 0 {
+        return f64::INFINITY;
+    }
     let (w, h) = (width as f64, height as f64);
-    let spr = Problem::new(model, &obs, w, h, p);
+    let search_obs = search_observations(&obs, p);
+    let spr = Problem::new(model, &search_obs, w, h, p);
     let sup_obs = support_observations(support, p);
     let sup_params = support_params(p);
     Support::new(model, &sup_obs, &sup_params, &spr, w, h, p).cost(camera)
@@ -1644,10 +1666,11 @@ mod tests {
         fn the_bounded_score_is_the_score_or_gives_up_above_the_bound(
             dp in -15.0f64..15.0, dt in -8.0f64..8.0, df in 0.6f64..1.6,
             bound in 0.0f64..12.0, sparse in proptest::bool::ANY, labelled in proptest::bool::ANY,
+            distinct in proptest::bool::ANY,
         ) {
             let t = truth();
             let obs = observe(&t, labelled);
-            let p = FitParams::default();
+            let p = FitParams { distinct_classes: distinct, ..FitParams::default() };
             let model = Model::new();
             let pr = Problem::new(&model, &obs, 960.0, 540.0, &p);
             let c = CameraParams {

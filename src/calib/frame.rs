@@ -733,13 +733,15 @@ fn fill_and_smooth(frames: &mut [FrameCalib], p: &CalibParams) {
             frames[a].camera.expect("good"),
             frames[b].camera.expect("good"),
         );
-        // Both ends at the clip's position, or (frames that kept their own camera, see
-        // `ClipParams::max_position_offset_m`) near it: the position is interpolated too.
-        let apart = (0..3)
+        // Ends at one position, or at two within twice `ClipParams::max_position_offset_m`
+        // (a frame that kept its own camera near the clip's position; or, in a clip with too
+        // few good frames for a clip position, two per-frame fits): the position is
+        // interpolated too.
+        let apart_m = (0..3)
             .map(|k| (ca.position_m[k] - cb.position_m[k]).powi(2))
             .sum::<f64>()
             .sqrt();
-        if apart > 2.0 * p.clip.max_position_offset_m {
+        if ca.position_m != cb.position_m && apart_m > 2.0 * p.clip.max_position_offset_m.max(0.0) {
             continue;
         }
         let (va, vb) = (param_vec(&ca), param_vec(&cb));

@@ -12,6 +12,7 @@
 //! projected marking; raised classes (posts, crossbars) use the projected 3-D segment.
 
 use std::cmp::Ordering;
+use std::collections::{BinaryHeap, HashSet};
 
 use nalgebra::Vector3;
 
@@ -269,10 +270,7 @@ impl Model {
     pub fn visible_samples(&self, view: &View, k: usize, width: f64, height: f64) -> usize {
         self.samples[k]
             .iter()
-            .filter(|x| {
-                view.project(x)
-                    .is_some_and(|p| p[0] >= 0.0 && p[1] >= 0.0 && p[0] < width && p[1] < height)
-            })
+            .filter(|x| in_image(view, x, width, height))
             .count()
     }
 
@@ -314,10 +312,7 @@ impl Model {
         }
         let mut seen = 0;
         for x in &self.samples[k] {
-            if view
-                .project(x)
-                .is_some_and(|p| p[0] >= 0.0 && p[1] >= 0.0 && p[0] < width && p[1] < height)
-            {
+            if in_image(view, x, width, height) {
                 seen += 1;
                 if seen >= n {
                     return true;
@@ -326,6 +321,12 @@ impl Model {
         }
         false
     }
+}
+
+/// Whether a world point projects inside a `width` x `height` image.
+fn in_image(view: &View, x: &Vector3<f64>, width: f64, height: f64) -> bool {
+    view.project(x)
+        .is_some_and(|p| p[0] >= 0.0 && p[1] >= 0.0 && p[0] < width && p[1] < height)
 }
 
 struct Problem<'a> {
@@ -646,9 +647,8 @@ fn starts_close(a: &CameraParams, b: &CameraParams, scale: f64) -> bool {
 /// starts' distance (taken greedily, best first), infinite when there are fewer. No camera
 /// is close (at the starts' distance) to two of them, so the first `k` distinct starts are
 /// all found among cameras that score no worse: a camera scoring worse is never a start.
-fn far_apart_bound(scored: &[(f64, CameraParams, f64, f64)], k: usize) -> f64 {
-    let mut order: Vec<&(f64, CameraParams, f64, f64)> =
-        scored.iter().filter(|h| !h.0.is_nan()).collect();
+fn far_apart_bound(scored: &[Hyp], k: usize) -> f64 {
+    let mut order: Vec<&Hyp> = scored.iter().filter(|h| !h.0.is_nan()).collect();
     order.sort_by(|a, b| a.0.total_cmp(&b.0));
     let mut kept: Vec<&CameraParams> = Vec::with_capacity(k);
     for (s, c, _, _) in order {
@@ -661,6 +661,9 @@ fn far_apart_bound(scored: &[(f64, CameraParams, f64, f64)], k: usize) -> f64 {
     }
     f64::INFINITY
 }
+
+/// A search hypothesis: score, camera, angle step (degrees), focal step ratio.
+type Hyp = (f64, CameraParams, f64, f64);
 
 /// A score ordered by `total_cmp` (for the heap of the best grid scores).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -1066,8 +1069,6 @@ pub fn fit_camera_supported(
                 && g[1].abs() <= HALF_WIDTH_M + p.aim_margin_m
         })
     };
-    // (score, camera, angle step in degrees, focal step ratio)
-    type Hyp = (f64, CameraParams, f64, f64);
     // Only the best `keep` grid cameras go on (grid cameras are distinct at the beam's
     // quantisation, so no duplicate takes a place): a camera whose score cannot beat the
     // worst of the best `keep` so far is given up early. The widest fields of view (fewest
@@ -1078,7 +1079,7 @@ pub fn fit_camera_supported(
     // With several prior positions, cameras of the same angles and focal length share a
     // beam key, so the bound holds for one position only.
     let grid_bound = p.positions_m.len() == 1;
-    let mut best_scores: std::collections::BinaryHeap<OrdF64> = std::collections::BinaryHeap::new();
+    let mut best_scores: BinaryHeap<OrdF64> = BinaryHeap::new();
     let mut per_fov: Vec<Vec<Hyp>> = vec![Vec::new(); p.positions_m.len() * nf];
     for (ip, pos) in p.positions_m.iter().enumerate() {
         for i in (0..nf).rev() {
@@ -1128,7 +1129,7 @@ pub fn fit_camera_supported(
     for (level, cap) in caps.iter().enumerate().skip(1) {
         hyps.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap_or(Ordering::Equal));
         // Keep the best distinct hypotheses (neighbours of neighbours repeat).
-        let mut seen = std::collections::HashSet::new();
+        let mut seen = HashSet::new();
         hyps.retain(|h| {
             let q = |v: f64| (v / (h.2 * 0.5)).round() as i64;
             seen.insert((
@@ -1142,7 +1143,7 @@ pub fn fit_camera_supported(
         // Neighbouring parents share children (the half step between two grid cameras):
         // each child is scored once, keyed by its parent's grid (step and focal) and its
         // position on the half-step lattice.
-        let mut made = std::collections::HashSet::new();
+        let mut made = HashSet::new();
         // At the last level only the distinct starts taken below matter: once `quick_k`
         // scored cameras are pairwise far apart (twice the distinctness distance), every
         // start comes before the worst of them, so a camera that cannot beat it is given up.
@@ -1709,7 +1710,7 @@ mod tests {
         ) {
             let mut rng = crate::rng::Rng::new(seed);
             let t = truth();
-            let scored: Vec<(f64, CameraParams, f64, f64)> = (0..n)
+            let scored: Vec<Hyp> = (0..n)
                 .map(|_| {
                     let c = CameraParams {
                         pan_deg: t.pan_deg + spread_deg * (rng.uniform() - 0.5),
@@ -1721,7 +1722,7 @@ mod tests {
                     ((rng.uniform() * 20.0).round(), c, 1.0, 1.0)
                 })
                 .collect();
-            let starts = |list: &[(f64, CameraParams, f64, f64)]| {
+            let starts = |list: &[Hyp]| {
                 let mut sorted = list.to_vec();
                 sorted.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap_or(Ordering::Equal));
                 let mut kept: Vec<CameraParams> = Vec::new();

@@ -100,8 +100,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 err = Some(errs.iter().sum::<f64>() / errs.len() as f64);
             }
         }
+        let disagree =
+            cam.map(|c| gsr::calib::fit::field_disagreement(&View::new(c), &ev.field, &p.fit));
         println!(
-            "{name}: {:?} rms {:?} classes {} inliers {} ({:.2}) groups {} err {} ({ms:.0} ms)",
+            "{name}: {:?} rms {:?} classes {} inliers {} ({:.2}) groups {} err {} field disagreement {} ({ms:.0} ms)",
             calib.status,
             calib
                 .rms_px
@@ -111,6 +113,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             calib.inlier_fraction,
             ev.groups.len(),
             err.map(|e| format!("{e:.2} m")).unwrap_or("-".into()),
+            disagree.map(|d| format!("{d:.3}")).unwrap_or("-".into()),
         );
         let fp = p.fit.clone();
         let model = gsr::calib::Model::new();
@@ -149,7 +152,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                         .collect();
                     let sup = |c: &gsr::calib::CameraParams| {
                         gsr::calib::fit::support_cost(
-                            &model, &ev.groups, &support, 1920, 1080, c, &fp,
+                            &model,
+                            &ev.groups,
+                            &support,
+                            &ev.field,
+                            (1920, 1080),
+                            c,
+                            &fp,
                         )
                     };
                     println!(

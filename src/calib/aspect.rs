@@ -172,6 +172,7 @@ mod tests {
             height: h,
             groups,
             points,
+            field: Vec::new(),
         }
     }
 

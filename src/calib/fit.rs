@@ -31,6 +31,93 @@ pub struct Observation {
     pub class: Option<PitchClass>,
 }
 
+/// A point of an image on a regular grid and whether it lies inside the frame's field mask:
+/// what a camera must agree with beside the markings (see [`FitParams::field_weight`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FieldSample {
+    /// Pixels of the image being calibrated.
+    pub point_px: [f64; 2],
+    pub in_field: bool,
+}
+
+/// `nx` x `ny` samples at the centres of a regular grid over a `width` x `height` image, each
+/// inside the field when it is inside `polygon` (the field mask's convex polygon, image
+/// pixels). Empty when the polygon is (no field mask: the term is off).
+pub fn field_samples(
+    polygon: &[[f64; 2]],
+    width: u32,
+    height: u32,
+    nx: usize,
+    ny: usize,
+) -> Vec<FieldSample> {
+    if polygon.len() < 3 || width == 0 || height == 0 || nx == 0 || ny == 0 {
+        return Vec::new();
+    }
+    let inside = |q: [f64; 2]| {
+        // Crossing number: any simple polygon.
+        let mut odd = false;
+        let n = polygon.len();
+        for i in 0..n {
+            let (a, b) = (polygon[i], polygon[(i + 1) % n]);
+            if (a[1] > q[1]) != (b[1] > q[1]) {
+                let x = a[0] + (q[1] - a[1]) / (b[1] - a[1]) * (b[0] - a[0]);
+                if q[0] < x {
+                    odd = !odd;
+                }
+            }
+        }
+        odd
+    };
+    let (w, h) = (width as f64, height as f64);
+    let mut out = Vec::with_capacity(nx * ny);
+    for j in 0..ny {
+        for i in 0..nx {
+            let q = [
+                (i as f64 + 0.5) * w / nx as f64,
+                (j as f64 + 0.5) * h / ny as f64,
+            ];
+            out.push(FieldSample {
+                point_px: q,
+                in_field: inside(q),
+            });
+        }
+    }
+    out
+}
+
+/// Share of the samples on which a camera and the field mask disagree (0 without samples),
+/// with the margins of [`FitParams::field_inner_margin_m`] and
+/// [`FitParams::field_outer_margin_m`].
+pub fn field_disagreement(view: &View, field: &[FieldSample], p: &FitParams) -> f64 {
+    disagreement(view, field, p.field_inner_margin_m, p.field_outer_margin_m)
+}
+
+fn disagreement(view: &View, field: &[FieldSample], inner_m: f64, outer_m: f64) -> f64 {
+    if field.is_empty() {
+        return 0.0;
+    }
+    let bad = field
+        .iter()
+        .filter(|s| {
+            let pitch = match view.pixel_to_ground(s.point_px) {
+                None => Some(false),
+                Some(g) => {
+                    let (ax, ay) = (g[0].abs(), g[1].abs());
+                    if ax <= HALF_LENGTH_M - inner_m && ay <= HALF_WIDTH_M - inner_m {
+                        Some(true)
+                    } else if ax > HALF_LENGTH_M + outer_m || ay > HALF_WIDTH_M + outer_m {
+                        Some(false)
+                    } else {
+                        None
+                    }
+                }
+            };
+            pitch.is_some_and(|p| p != s.in_field)
+        })
+        .count();
+    bad as f64 / field.len() as f64
+}
+
 /// Settings of the camera fit. Pixel figures are for the image being fitted and scale with its
 /// width relative to 960 px (the SoccerNet evaluation width).
 #[derive(Debug, Clone)]
@@ -101,6 +188,27 @@ pub struct FitParams {
     pub support_points: usize,
     /// Support penalty per model class in view without an observation. Default 0.02.
     pub support_unobserved_weight: f64,
+    /// Weight of the field-mask term of the support: the share of the image samples (see
+    /// [`FieldSample`]) where the camera and the field mask disagree, a sample the camera puts
+    /// well inside the pitch lying outside the mask or one it puts far beyond the pitch (or
+    /// above the horizon) inside it. Default 1. Marking pixels alone let a telephoto camera
+    /// aimed at a few metres of pitch explain a few long lines; it also claims the stands
+    /// above them for the pitch. (`gsr eval-calib --dfl-keypoints`, 277 real DFL frames:
+    /// with this and [`FitParams::search_field_weight`] 3, 186 of the 188 frames of the
+    /// tuning matches are within 1.5 m, 183 without; the other matches 78 of 89 either way.)
+    pub field_weight: f64,
+    /// A sample the camera puts this far inside the touchlines and goal lines must be field,
+    /// metres. Default 2 (0, 0.5 and 1 found the same cameras on the frames above plus one
+    /// wrong one, 9 m off, on a frame of the other matches).
+    pub field_inner_margin_m: f64,
+    /// A sample the camera puts this far beyond them must not be field, metres (run-offs and
+    /// grass surrounds reach a few metres). Default 15.
+    pub field_outer_margin_m: f64,
+    /// Weight of the field-mask term in the coarse score of the search (the same disagreement
+    /// as [`FitParams::field_weight`], on every `search_field_step`-th sample). Default 3: a
+    /// group costs at most 1 there.
+    pub search_field_weight: f64,
+    pub search_field_step: usize,
     /// Horizontal fields of view a camera may have, degrees. Default 3 to 120.
     pub plausible_fov_deg: (f64, f64),
     /// Largest roll of a camera, degrees (broadcast cameras are levelled). Default 12.
@@ -160,6 +268,11 @@ impl Default for FitParams {
             support_px: 4.0,
             support_points: 300,
             support_unobserved_weight: 0.02,
+            field_weight: 1.0,
+            field_inner_margin_m: 2.0,
+            field_outer_margin_m: 15.0,
+            search_field_weight: 3.0,
+            search_field_step: 3,
             plausible_fov_deg: (3.0, 120.0),
             plausible_roll_deg: 12.0,
             plausible_min_height_m: 3.0,
@@ -341,6 +454,9 @@ struct Problem<'a> {
     /// Pixel scale relative to 960 wide.
     scale: f64,
     p: &'a FitParams,
+    /// Field-mask samples of the coarse (sparse) score and their weight (none: no term).
+    field: Vec<FieldSample>,
+    field_weight: f64,
 }
 
 /// Midpoint and unit direction of a straight run of points at least `min_len` long (principal
@@ -409,7 +525,23 @@ impl<'a> Problem<'a> {
             height,
             scale,
             p,
+            field: Vec::new(),
+            field_weight: 0.0,
         }
+    }
+
+    /// The same problem with the field-mask term in its coarse score: every
+    /// `search_field_step`-th sample, weighted by `search_field_weight`.
+    fn with_field(mut self, field: &[FieldSample]) -> Self {
+        if self.p.search_field_weight > 0.0 {
+            self.field = field
+                .iter()
+                .step_by(self.p.search_field_step.max(1))
+                .copied()
+                .collect();
+            self.field_weight = self.p.search_field_weight;
+        }
+        self
     }
 
     /// Orientation term of the search: every long straight observation should point at one of
@@ -472,7 +604,18 @@ impl<'a> Problem<'a> {
         // Lower bound of the score from the observations finished so far. It is summed in
         // another order than the score, so it is compared with a margin for rounding.
         let bound = bound + 1e-9 * (1.0 + bound.abs());
-        let mut floor = orientation;
+        let field = if sparse && !self.field.is_empty() {
+            self.field_weight
+                * disagreement(
+                    view,
+                    &self.field,
+                    self.p.field_inner_margin_m,
+                    self.p.field_outer_margin_m,
+                )
+        } else {
+            0.0
+        };
+        let mut floor = orientation + field;
         if floor > bound {
             return None;
         }
@@ -617,6 +760,7 @@ impl<'a> Problem<'a> {
         if sparse && self.p.orientation_weight > 0.0 {
             total += orientation;
         }
+        total += field;
         for (k, u) in used.iter().enumerate() {
             if self.p.unobserved_penalty > 0.0
                 && !u
@@ -919,7 +1063,7 @@ pub fn fit_camera(
     p: &FitParams,
 ) -> Option<Fit> {
     let support: Vec<[f64; 2]> = obs.iter().flat_map(|o| o.points.iter().copied()).collect();
-    fit_camera_supported(model, obs, &support, width, height, p)
+    fit_camera_supported(model, obs, &support, &[], width, height, p)
 }
 
 /// The support of a camera: a truncated quadratic cost (MSAC, Torr and Zisserman, "MLESAC",
@@ -935,6 +1079,9 @@ struct Support<'a> {
     focal_range_px: (f64, f64),
     max_roll_deg: f64,
     min_height_m: f64,
+    field: &'a [FieldSample],
+    field_weight: f64,
+    field_margins_m: (f64, f64),
 }
 
 /// Each support pixel as an observation of its own (evenly thinned).
@@ -978,7 +1125,16 @@ impl<'a> Support<'a> {
             focal_range_px: (fov_f(p.plausible_fov_deg.1), fov_f(p.plausible_fov_deg.0)),
             max_roll_deg: p.plausible_roll_deg,
             min_height_m: p.plausible_min_height_m,
+            field: &[],
+            field_weight: p.field_weight,
+            field_margins_m: (p.field_inner_margin_m, p.field_outer_margin_m),
         }
+    }
+
+    /// The same support with the field-mask term on `field`.
+    fn with_field(mut self, field: &'a [FieldSample]) -> Self {
+        self.field = field;
+        self
     }
 
     fn cost(&self, c: &CameraParams) -> f64 {
@@ -992,6 +1148,15 @@ impl<'a> Support<'a> {
         let view = View::new(*c);
         let (s, _) = self.problem.score_with_cap(&view, false, self.cap_px);
         let mut total = s / self.n;
+        if self.field_weight > 0.0 {
+            total += self.field_weight
+                * disagreement(
+                    &view,
+                    self.field,
+                    self.field_margins_m.0,
+                    self.field_margins_m.1,
+                );
+        }
         if self.unobserved_weight > 0.0 {
             let (_, assign) = self.groups.score(&view, true);
             let mut used = [false; 26];
@@ -1039,11 +1204,13 @@ fn search_observations(obs: &[Observation], p: &FitParams) -> Vec<Observation> {
 }
 
 /// [`fit_camera`] with the candidates judged by their support among `support` (marking pixels
-/// of the image; the observations' own points when the caller has no others).
+/// of the image; the observations' own points when the caller has no others) and their
+/// agreement with the field mask's `field` samples (none: no such term).
 pub fn fit_camera_supported(
     model: &Model,
     obs: &[Observation],
     support: &[[f64; 2]],
+    field: &[FieldSample],
     width: u32,
     height: u32,
     p: &FitParams,
@@ -1056,7 +1223,7 @@ pub fn fit_camera_supported(
     let pr = Problem::new(model, &obs, w, h, p);
     // The search looks at the longest observations only; the refinement at all of them.
     let search_obs = search_observations(&obs, p);
-    let spr = Problem::new(model, &search_obs, w, h, p);
+    let spr = Problem::new(model, &search_obs, w, h, p).with_field(field);
     let pp = [w / 2.0, h / 2.0];
     // Coarse search on a grid of pan, tilt and field of view, scored with a wide residual cap.
     let nf = p.fov_steps.max(2);
@@ -1228,7 +1395,7 @@ pub fn fit_camera_supported(
     // best supported.
     let sup_obs = support_observations(support, p);
     let sup_params = support_params(p);
-    let sup = Support::new(model, &sup_obs, &sup_params, &spr, w, h, p);
+    let sup = Support::new(model, &sup_obs, &sup_params, &spr, w, h, p).with_field(field);
     let mut quick: Vec<(f64, CameraParams)> = starts
         .iter()
         .map(|s| {
@@ -1381,18 +1548,20 @@ pub fn hypothesis_support(
 
 /// The support cost by which [`fit_camera_supported`] chooses among its refined candidates
 /// (lower is better): the capped residuals of the `support` pixels plus a small penalty per
-/// model class in view without an observation, infinite for an implausible camera. For a look
-/// at why the search preferred one camera to another.
+/// model class in view without an observation and the field-mask term on `field`, infinite
+/// for an implausible camera; `size` is the image's width and height. For a look at why the
+/// search preferred one camera to another.
 pub fn support_cost(
     model: &Model,
     obs: &[Observation],
     support: &[[f64; 2]],
-    width: u32,
-    height: u32,
+    field: &[FieldSample],
+    size: (u32, u32),
     camera: &CameraParams,
     p: &FitParams,
 ) -> f64 {
     let obs = non_empty(obs);
+    let (width, height) = size;
     if obs.is_empty() || width == 0 || height == 0 {
         return f64::INFINITY;
     }
@@ -1401,7 +1570,9 @@ pub fn support_cost(
     let spr = Problem::new(model, &search_obs, w, h, p);
     let sup_obs = support_observations(support, p);
     let sup_params = support_params(p);
-    Support::new(model, &sup_obs, &sup_params, &spr, w, h, p).cost(camera)
+    Support::new(model, &sup_obs, &sup_params, &spr, w, h, p)
+        .with_field(field)
+        .cost(camera)
 }
 
 /// Refines a camera from a nearby start (the previous frame's) without the coarse search.
@@ -1511,6 +1682,85 @@ mod tests {
             worst = worst.max(((g[0] - q[0]).powi(2) + (g[1] - q[1]).powi(2)).sqrt());
         }
         worst
+    }
+
+    /// The field mask of a 960 x 540 image seen by `c`: the pitch and 3 m around it.
+    fn mask_of(c: &CameraParams) -> Vec<FieldSample> {
+        let view = View::new(*c);
+        (0..18)
+            .flat_map(|j| (0..32).map(move |i| [(i as f64 + 0.5) * 30.0, (j as f64 + 0.5) * 30.0]))
+            .map(|q| FieldSample {
+                point_px: q,
+                in_field: view.pixel_to_ground(q).is_some_and(|g| {
+                    g[0].abs() <= HALF_LENGTH_M + 3.0 && g[1].abs() <= HALF_WIDTH_M + 3.0
+                }),
+            })
+            .collect()
+    }
+
+    #[test]
+    fn field_samples_follow_the_polygon() {
+        let poly = [[0.0, 200.0], [960.0, 200.0], [960.0, 540.0], [0.0, 540.0]];
+        let s = field_samples(&poly, 960, 540, 32, 18);
+        assert_eq!(s.len(), 576);
+        for q in &s {
+            assert_eq!(q.in_field, q.point_px[1] > 200.0, "{q:?}");
+        }
+        // A triangle: the corner beyond its slanted side is outside.
+        let tri = [[0.0, 0.0], [960.0, 540.0], [0.0, 540.0]];
+        let s = field_samples(&tri, 960, 540, 32, 18);
+        assert!(s
+            .iter()
+            .all(|q| q.in_field == (q.point_px[1] > q.point_px[0] * 540.0 / 960.0)));
+        assert!(field_samples(&poly[..2], 960, 540, 32, 18).is_empty());
+        assert!(field_samples(&poly, 0, 540, 32, 18).is_empty());
+        assert!(field_samples(&poly, 960, 540, 0, 18).is_empty());
+    }
+
+    #[test]
+    fn the_field_mask_tells_a_telephoto_camera_from_the_true_one() {
+        let t = truth();
+        let field = mask_of(&t);
+        let outside = field.iter().filter(|s| !s.in_field).count();
+        assert!(
+            outside > 60,
+            "the view must show beyond the pitch: {outside}"
+        );
+        let p = FitParams::default();
+        assert!(field_disagreement(&View::new(t), &field, &p) < 0.01);
+        // Zoomed in on its aim point, the camera claims the surround for the pitch.
+        let mut tele = t;
+        tele.focal_px *= 6.0;
+        let d = field_disagreement(&View::new(tele), &field, &p);
+        assert!(d > 0.1, "{d}");
+        // No samples, no term.
+        assert_eq!(field_disagreement(&View::new(tele), &[], &p), 0.0);
+        // The support ranks them alike, and the term only adds to it.
+        let obs = observe(&t, false);
+        let support: Vec<[f64; 2]> = obs.iter().flat_map(|o| o.points.clone()).collect();
+        let cost = |c: &CameraParams, f: &[FieldSample]| {
+            support_cost(&Model::new(), &obs, &support, f, (960, 540), c, &p)
+        };
+        assert!((cost(&t, &field) - cost(&t, &[])).abs() < 0.01);
+        assert!(cost(&tele, &field) >= cost(&tele, &[]) + d * p.field_weight - 1e-9);
+    }
+
+    #[test]
+    fn the_search_with_a_field_mask_recovers_the_camera() {
+        let t = truth();
+        let obs = observe(&t, false);
+        let support: Vec<[f64; 2]> = obs.iter().flat_map(|o| o.points.clone()).collect();
+        let fit = fit_camera_supported(
+            &Model::new(),
+            &obs,
+            &support,
+            &mask_of(&t),
+            960,
+            540,
+            &FitParams::default(),
+        )
+        .unwrap();
+        assert!(foot_error(&t, &fit.params) < 0.3, "{:?}", fit.params);
     }
 
     proptest::proptest! {
@@ -1667,13 +1917,15 @@ mod tests {
         fn the_bounded_score_is_the_score_or_gives_up_above_the_bound(
             dp in -15.0f64..15.0, dt in -8.0f64..8.0, df in 0.6f64..1.6,
             bound in 0.0f64..12.0, sparse in proptest::bool::ANY, labelled in proptest::bool::ANY,
-            distinct in proptest::bool::ANY,
+            distinct in proptest::bool::ANY, with_field in proptest::bool::ANY,
         ) {
             let t = truth();
             let obs = observe(&t, labelled);
             let p = FitParams { distinct_classes: distinct, ..FitParams::default() };
             let model = Model::new();
-            let pr = Problem::new(&model, &obs, 960.0, 540.0, &p);
+            // The field-mask term (sparse scores only) counts towards the bound as well.
+            let field = if with_field { mask_of(&t) } else { Vec::new() };
+            let pr = Problem::new(&model, &obs, 960.0, 540.0, &p).with_field(&field);
             let c = CameraParams {
                 pan_deg: t.pan_deg + dp,
                 tilt_deg: t.tilt_deg + dt,

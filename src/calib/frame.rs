@@ -14,7 +14,8 @@
 use image::RgbImage;
 
 use super::fit::{
-    fit_camera_supported, refine_camera, Fit, FitParams, FreeParams, Model, Observation,
+    field_samples, fit_camera_supported, refine_camera, FieldSample, Fit, FitParams, FreeParams,
+    Model, Observation,
 };
 use super::view::{CameraParams, View};
 use crate::field::{analyse_frame, FieldParams, FrameMarkings, GrassModel, MarkingKind};
@@ -136,6 +137,9 @@ pub struct ClipParams {
     pub refine_points: usize,
     /// Points per marking group used by the class fit. Default 12.
     pub group_points: usize,
+    /// Columns and rows of the field-mask samples of the full search
+    /// ([`FitParams::field_weight`]). Default 32 x 18.
+    pub field_grid: (usize, usize),
     /// While no frame can be tracked from, failed camera searches back off exponentially, to
     /// at most one every this many frames (the frames between are recovered by tracking
     /// backwards from the next calibrated frame). Default 10.
@@ -157,6 +161,7 @@ impl Default for ClipParams {
             max_fill_gap: 50,
             refine_points: 400,
             group_points: 12,
+            field_grid: (32, 18),
             search_interval: 10,
             position_candidates: 12,
             position_judges: 12,
@@ -225,6 +230,9 @@ pub struct FrameEvidence {
     pub groups: Vec<Observation>,
     /// Marking points, one observation each, subsampled.
     pub points: Vec<Observation>,
+    /// The field mask on a regular grid (empty when unknown: the full search then judges
+    /// cameras by the markings alone).
+    pub field: Vec<FieldSample>,
 }
 
 fn every_nth<T: Clone>(v: &[T], n: usize) -> Vec<T> {
@@ -261,11 +269,13 @@ impl FrameEvidence {
                 class: None,
             })
             .collect();
+        let polygon: Vec<[f64; 2]> = m.field_polygon.iter().map(|q| [q.x_px, q.y_px]).collect();
         FrameEvidence {
             width: m.width,
             height: m.height,
             groups,
             points,
+            field: field_samples(&polygon, m.width, m.height, p.field_grid.0, p.field_grid.1),
         }
     }
 
@@ -412,7 +422,9 @@ pub fn calibrate_evidence(
         .iter()
         .flat_map(|o| o.points.iter().copied())
         .collect();
-    match fit_camera_supported(model, &ev.groups, &support, ev.width, ev.height, &p.fit) {
+    match fit_camera_supported(
+        model, &ev.groups, &support, &ev.field, ev.width, ev.height, &p.fit,
+    ) {
         Some(fit) => finish_frame(
             model,
             ev,

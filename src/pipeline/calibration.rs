@@ -403,6 +403,7 @@ pub fn calibrate_clip_files(
                     height: img.height(),
                     groups: Vec::new(),
                     points: Vec::new(),
+                    field: Vec::new(),
                 }
             } else {
                 FrameEvidence::from_markings(&markings, &p.clip)

@@ -102,6 +102,26 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
         let disagree =
             cam.map(|c| gsr::calib::fit::field_disagreement(&View::new(c), &ev.field, &p.fit));
+        let visible = cam.map(|c| {
+            let v = View::new(c);
+            PitchClass::ALL
+                .iter()
+                .filter(|k| {
+                    k.sample(1.0)
+                        .into_iter()
+                        .filter_map(|q| v.project(&nalgebra::Vector3::new(q.x_m, q.y_m, q.z_m)))
+                        .filter(|q| {
+                            q[0] >= 0.0
+                                && q[1] >= 0.0
+                                && q[0] < img.width() as f64
+                                && q[1] < img.height() as f64
+                        })
+                        .count()
+                        >= 3
+                })
+                .count()
+        });
+        println!("  visible classes {visible:?}");
         println!(
             "{name}: {:?} rms {:?} classes {} inliers {} ({:.2}) groups {} err {} field disagreement {} ({ms:.0} ms)",
             calib.status,

@@ -25,6 +25,9 @@ use crate::field::{analyse_frame, FieldParams, FrameMarkings, GrassModel, Markin
 pub struct ValidityParams {
     /// Fewest distinct classes explained, an arc counting twice. Default 3.
     pub min_classes: usize,
+    /// Fewest marking groups given a class when the camera comes from the full search (no
+    /// nearby camera to start from). Default 4.
+    pub min_search_groups: usize,
     /// Fewest marking points within twice the fit's Huber threshold (6 px at 960 wide) of their
     /// class. Default 40.
     pub min_inliers: usize,
@@ -54,6 +57,7 @@ impl Default for ValidityParams {
     fn default() -> Self {
         ValidityParams {
             min_classes: 3,
+            min_search_groups: 4,
             min_inliers: 40,
             min_inlier_fraction: 0.55,
             max_rms_px: 1.6,
@@ -93,7 +97,11 @@ pub struct CalibParams {
     pub field: FieldParams,
     /// Default: [`FitParams::default`] with a coarser search grid (`angle_step_fov` 0.15):
     /// inside a clip most frames are tracked, and the search runs only to start or recover;
-    /// and k1 bounded by [`ValidityParams::max_abs_k1`].
+    /// k1 bounded by [`ValidityParams::max_abs_k1`]; and no penalty for classes in view
+    /// without an observation (`unobserved_penalty` 0; `gsr eval-calib --dfl-keypoints`, 277
+    /// real DFL frames: 0.35 gave 186 of 188 tuning frames and 78 of the 89 of the other
+    /// matches within 1.5 m, 0 with [`ValidityParams::min_search_groups`] 4 gives 187 and 81,
+    /// with no more wrong cameras accepted).
     pub fit: FitParams,
     pub validity: ValidityParams,
     pub clip: ClipParams,
@@ -114,6 +122,10 @@ impl Default for CalibParams {
                 // A frame's lens is a broadcast lens: a fit that needs more distortion bends
                 // the model onto wrong markings (the same bound refuses such frames).
                 max_abs_k1: ValidityParams::default().max_abs_k1,
+                // Detected markings miss classes that annotations would have (faint, thin,
+                // worn lines): a class in view without an observation says little, and the
+                // field-mask term keeps telephoto cameras out instead.
+                unobserved_penalty: 0.0,
                 ..FitParams::default()
             },
             validity: ValidityParams::default(),
@@ -285,7 +297,7 @@ impl FrameEvidence {
 }
 
 /// Checks a fit; `Err(reason)` when the frame must be rejected.
-fn check(fit: &Fit, width: u32, v: &ValidityParams) -> Result<(), String> {
+fn check(fit: &Fit, width: u32, v: &ValidityParams, searched: bool) -> Result<(), String> {
     let scale = width as f64 / 960.0;
     let c = &fit.params;
     let height_m = -c.position_m[2];
@@ -317,6 +329,13 @@ fn check(fit: &Fit, width: u32, v: &ValidityParams) -> Result<(), String> {
     if fit.n_classes + arcs < v.min_classes {
         return Err(format!("only {} pitch classes identified", fit.n_classes));
     }
+    let groups = fit.classes.iter().flatten().count();
+    if searched && groups < v.min_search_groups {
+        return Err(format!(
+            "only {groups} marking groups on the pitch model (a camera found from nothing needs {})",
+            v.min_search_groups
+        ));
+    }
     let relaxed = v.relaxed_rms.iter().any(|t| {
         fit.rms_px <= t.max_rms_px * scale
             && fit.n_classes >= t.min_classes
@@ -337,6 +356,7 @@ fn finish_frame(
     ev: &FrameEvidence,
     fit: Fit,
     free: FreeParams,
+    searched: bool,
     p: &CalibParams,
 ) -> FrameCalib {
     let mut fp = p.fit.clone();
@@ -373,7 +393,7 @@ fn finish_frame(
         inlier_fraction: inl_frac,
         ..fit
     };
-    let mut verdict = check(&checked, ev.width, &p.validity);
+    let mut verdict = check(&checked, ev.width, &p.validity, searched);
     if verdict.is_ok()
         && (inliers < p.validity.min_inliers || inl_frac < p.validity.min_inlier_fraction)
     {
@@ -405,7 +425,7 @@ pub fn calibrate_evidence(
     let mut tracked = None;
     if let Some(s) = start {
         if let Some(fit) = refine_camera(model, &ev.groups, ev.width, ev.height, s, free, &p.fit) {
-            let c = finish_frame(model, ev, fit, free, p);
+            let c = finish_frame(model, ev, fit, free, false, p);
             if c.status == FrameStatus::Ok {
                 return c;
             }
@@ -433,6 +453,7 @@ pub fn calibrate_evidence(
                 position: free.position,
                 k1: free.k1,
             },
+            true,
             p,
         ),
         None => FrameCalib::rejected(ev.width, ev.height, "no camera fits the markings"),
@@ -803,6 +824,71 @@ mod tests {
         frames.extend((0..3).map(|_| FrameCalib::rejected(960, 540, "no pitch markings found")));
         frames.push(good(b));
         frames
+    }
+
+    /// The evidence a camera sees of `classes` in a 960 x 540 frame: one group per class.
+    fn evidence_of(c: &CameraParams, classes: &[crate::pitch::PitchClass]) -> FrameEvidence {
+        let view = View::new(*c);
+        let mut ev = FrameEvidence {
+            width: 960,
+            height: 540,
+            ..Default::default()
+        };
+        for class in classes {
+            let pts: Vec<[f64; 2]> = class
+                .sample(0.5)
+                .into_iter()
+                .filter_map(|q| view.project_ground([q.x_m, q.y_m]))
+                .filter(|q| q[0] >= 0.0 && q[1] >= 0.0 && q[0] < 960.0 && q[1] < 540.0)
+                .collect();
+            assert!(pts.len() >= 10, "{class:?} in view");
+            ev.points.extend(pts.iter().map(|q| Observation {
+                points: vec![*q],
+                class: None,
+            }));
+            ev.groups.push(Observation {
+                points: pts,
+                class: None,
+            });
+        }
+        ev
+    }
+
+    #[test]
+    fn a_camera_found_from_nothing_needs_enough_marking_groups() {
+        use crate::pitch::PitchClass::*;
+        let truth =
+            CameraParams::looking_at([0.0, 57.0, -17.0], [-8.0, 6.0], 700.0, [480.0, 270.0]);
+        let p = CalibParams::default();
+        let free = FreeParams {
+            position: true,
+            k1: false,
+        };
+        let model = Model::new();
+        // The halfway line and the centre circle: three classes (an arc counts twice) from two
+        // groups. Tracked from a nearby camera that is enough; searched from nothing it is not.
+        let few = evidence_of(&truth, &[MiddleLine, CircleCentral]);
+        let near = CameraParams {
+            pan_deg: truth.pan_deg + 0.3,
+            ..truth
+        };
+        let tracked = calibrate_evidence(&model, &few, Some(near), free, false, &p);
+        assert_eq!(tracked.status, FrameStatus::Ok, "{tracked:?}");
+        let searched = calibrate_evidence(&model, &few, None, free, true, &p);
+        match &searched.status {
+            FrameStatus::Rejected { reason } => {
+                assert!(reason.contains("marking groups"), "{reason}")
+            }
+            s => panic!("a search on two groups was accepted: {s:?}"),
+        }
+        assert!(searched.camera.is_none() && searched.refused.is_some());
+        // Four groups: the search is trusted.
+        let more = evidence_of(
+            &truth,
+            &[MiddleLine, CircleCentral, SideLineTop, SideLineBottom],
+        );
+        let found = calibrate_evidence(&model, &more, None, free, true, &p);
+        assert_eq!(found.status, FrameStatus::Ok, "{found:?}");
     }
 
     #[test]

@@ -93,29 +93,44 @@ pub fn field_disagreement(view: &View, field: &[FieldSample], p: &FitParams) -> 
 }
 
 fn disagreement(view: &View, field: &[FieldSample], inner_m: f64, outer_m: f64) -> f64 {
+    disagreement_within(view, field, inner_m, outer_m, f64::INFINITY).unwrap_or(1.0)
+}
+
+/// [`disagreement`], or `None` as soon as it is known to exceed `limit`.
+fn disagreement_within(
+    view: &View,
+    field: &[FieldSample],
+    inner_m: f64,
+    outer_m: f64,
+    limit: f64,
+) -> Option<f64> {
     if field.is_empty() {
-        return 0.0;
+        return Some(0.0);
     }
-    let bad = field
-        .iter()
-        .filter(|s| {
-            let pitch = match view.pixel_to_ground(s.point_px) {
-                None => Some(false),
-                Some(g) => {
-                    let (ax, ay) = (g[0].abs(), g[1].abs());
-                    if ax <= HALF_LENGTH_M - inner_m && ay <= HALF_WIDTH_M - inner_m {
-                        Some(true)
-                    } else if ax > HALF_LENGTH_M + outer_m || ay > HALF_WIDTH_M + outer_m {
-                        Some(false)
-                    } else {
-                        None
-                    }
+    let n = field.len() as f64;
+    let mut bad = 0usize;
+    for s in field {
+        let pitch = match view.pixel_to_ground(s.point_px) {
+            None => Some(false),
+            Some(g) => {
+                let (ax, ay) = (g[0].abs(), g[1].abs());
+                if ax <= HALF_LENGTH_M - inner_m && ay <= HALF_WIDTH_M - inner_m {
+                    Some(true)
+                } else if ax > HALF_LENGTH_M + outer_m || ay > HALF_WIDTH_M + outer_m {
+                    Some(false)
+                } else {
+                    None
                 }
-            };
-            pitch.is_some_and(|p| p != s.in_field)
-        })
-        .count();
-    bad as f64 / field.len() as f64
+            }
+        };
+        if pitch.is_some_and(|p| p != s.in_field) {
+            bad += 1;
+            if bad as f64 / n > limit {
+                return None;
+            }
+        }
+    }
+    Some(bad as f64 / n)
 }
 
 /// Settings of the camera fit. Pixel figures are for the image being fitted and scale with its
@@ -604,18 +619,7 @@ impl<'a> Problem<'a> {
         // Lower bound of the score from the observations finished so far. It is summed in
         // another order than the score, so it is compared with a margin for rounding.
         let bound = bound + 1e-9 * (1.0 + bound.abs());
-        let field = if sparse && !self.field.is_empty() {
-            self.field_weight
-                * disagreement(
-                    view,
-                    &self.field,
-                    self.p.field_inner_margin_m,
-                    self.p.field_outer_margin_m,
-                )
-        } else {
-            0.0
-        };
-        let mut floor = orientation + field;
+        let mut floor = orientation;
         if floor > bound {
             return None;
         }
@@ -760,7 +764,19 @@ impl<'a> Problem<'a> {
         if sparse && self.p.orientation_weight > 0.0 {
             total += orientation;
         }
-        total += field;
+        // The field-mask term last: most cameras of the grid are given up on their markings
+        // before it, and it is given up as soon as it takes the score above the bound.
+        if sparse && !self.field.is_empty() {
+            let limit = (bound - total) / self.field_weight;
+            total += self.field_weight
+                * disagreement_within(
+                    view,
+                    &self.field,
+                    self.p.field_inner_margin_m,
+                    self.p.field_outer_margin_m,
+                    limit,
+                )?;
+        }
         for (k, u) in used.iter().enumerate() {
             if self.p.unobserved_penalty > 0.0
                 && !u

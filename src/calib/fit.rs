@@ -42,7 +42,7 @@ pub struct FieldSample {
 
 /// `nx` x `ny` samples at the centres of a regular grid over a `width` x `height` image, each
 /// inside the field when it is inside `polygon` (the field mask's convex polygon, image
-/// pixels). Empty when the polygon is (no field mask: the term is off).
+/// pixels). Empty when the polygon has fewer than 3 vertices (no field mask: the term is off).
 pub fn field_samples(
     polygon: &[[f64; 2]],
     width: u32,
@@ -208,9 +208,11 @@ pub struct FitParams {
     /// well inside the pitch lying outside the mask or one it puts far beyond the pitch (or
     /// above the horizon) inside it. Default 1. Marking pixels alone let a telephoto camera
     /// aimed at a few metres of pitch explain a few long lines; it also claims the stands
-    /// above them for the pitch. (`gsr eval-calib --dfl-keypoints`, 277 real DFL frames:
-    /// with this and [`FitParams::search_field_weight`] 3, 186 of the 188 frames of the
-    /// tuning matches are within 1.5 m, 183 without; the other matches 78 of 89 either way.)
+    /// above them for the pitch. (`gsr eval-calib --dfl-keypoints`, 277 real DFL frames, with
+    /// the coarse score's unobserved-class penalty still at 0.35: with this and
+    /// [`FitParams::search_field_weight`] 3, 186 of the 188 frames of the tuning matches were
+    /// within 1.5 m, 183 without; the other matches 78 of 89 either way. See
+    /// [`crate::calib::CalibParams`] for the figures with the penalty off.)
     pub field_weight: f64,
     /// A sample the camera puts this far inside the touchlines and goal lines must be field,
     /// metres. Default 2 (0, 0.5 and 1 found the same cameras on the frames above plus one

@@ -121,7 +121,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 })
                 .count()
         });
-        println!("  visible classes {visible:?}");
         println!(
             "{name}: {:?} rms {:?} classes {} inliers {} ({:.2}) groups {} err {} field disagreement {} ({ms:.0} ms)",
             calib.status,
@@ -135,6 +134,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             err.map(|e| format!("{e:.2} m")).unwrap_or("-".into()),
             disagree.map(|d| format!("{d:.3}")).unwrap_or("-".into()),
         );
+        println!("  visible classes {visible:?}");
         let fp = p.fit.clone();
         let model = gsr::calib::Model::new();
         if let Some(h) = truth.as_ref() {

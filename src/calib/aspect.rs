@@ -55,7 +55,9 @@ pub fn needs_aspect_test(width: u32, height: u32, p: &AspectParams) -> bool {
 pub fn aspect_costs(ev: &FrameEvidence, p: &CalibParams) -> Vec<f64> {
     let model = Model::new();
     // The marking pixels' fit alone (no penalty for classes in view without an observation:
-    // a stretch changes what is in view, not how well the markings fit).
+    // a stretch changes what is in view, not how well the markings fit). The frames' coarse
+    // score has none either (`CalibParams`), so the hypotheses are ranked without it too
+    // (since 3579699; the real report's detected aspects were the same before and after).
     let fit = super::fit::FitParams {
         support_unobserved_weight: 0.0,
         ..p.fit.clone()

@@ -225,6 +225,7 @@ pub struct FitParams {
     /// as [`FitParams::field_weight`], on every `search_field_step`-th sample). Default 3: a
     /// group costs at most 1 there.
     pub search_field_weight: f64,
+    /// Default 3 (192 of the 576 samples).
     pub search_field_step: usize,
     /// Horizontal fields of view a camera may have, degrees. Default 3 to 120.
     pub plausible_fov_deg: (f64, f64),
@@ -602,7 +603,8 @@ impl<'a> Problem<'a> {
 
     /// [`Problem::score_with_cap`], given up (`None`) as soon as a lower bound of the score
     /// exceeds `bound`: the orientation term plus, per observation, the cheapest class's cost
-    /// over the points seen so far (every term only grows). The search's grid asks only
+    /// over the points seen so far (every term only grows), then the field-mask term of a
+    /// sparse score, sample by sample. The search's grid asks only
     /// whether a camera beats the worst of the best it keeps, and most grid cameras are
     /// given up after a group or two.
     fn score_bounded(
@@ -766,8 +768,9 @@ impl<'a> Problem<'a> {
         if sparse && self.p.orientation_weight > 0.0 {
             total += orientation;
         }
-        // The field-mask term last: most cameras of the grid are given up on their markings
-        // before it, and it is given up as soon as it takes the score above the bound.
+        // The field-mask term after the groups (most cameras of the grid are given up on
+        // their markings before it), given up as soon as it takes the score above the bound;
+        // the unobserved-class penalty, if any, only adds to it.
         if sparse && !self.field.is_empty() {
             let limit = (bound - total) / self.field_weight;
             total += self.field_weight
@@ -1086,8 +1089,9 @@ pub fn fit_camera(
 
 /// The support of a camera: a truncated quadratic cost (MSAC, Torr and Zisserman, "MLESAC",
 /// CVIU 2000) of every marking pixel's distance to its nearest class, mean over the pixels,
-/// plus a small penalty per model class in view with no observation, and infinite for a
-/// focal length outside the plausible range. Lower is better.
+/// plus a small penalty per model class in view with no observation, plus the field-mask
+/// term ([`FitParams::field_weight`]) when the frame's mask is known, and infinite for an
+/// implausible camera. Lower is better.
 struct Support<'a> {
     problem: Problem<'a>,
     groups: &'a Problem<'a>,

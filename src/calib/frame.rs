@@ -3,8 +3,8 @@
 //! Per frame: marking groups from [`crate::field::analyse_frame`] are classified and a camera
 //! fitted ([`fit_camera`], or [`refine_camera`] from the previous frame's camera), then refined
 //! over the marking points themselves (each point snaps to its nearest class), then checked: a
-//! frame with too few classes, too few points on the model or an implausible camera is rejected
-//! rather than guessed.
+//! frame with too few classes, too few points on the model, an implausible camera, or a camera
+//! from the full search that explains too few marking groups is rejected rather than guessed.
 //!
 //! Per clip: the camera position is fixed once (median over the well-calibrated frames), every
 //! frame is re-fitted with only pan, tilt, roll, focal length and k1 free, the parameters are
@@ -26,7 +26,7 @@ pub struct ValidityParams {
     /// Fewest distinct classes explained, an arc counting twice. Default 3.
     pub min_classes: usize,
     /// Fewest marking groups given a class when the camera comes from the full search (no
-    /// nearby camera to start from). Default 4.
+    /// nearby camera to start from, or tracking from it was refused). Default 4.
     pub min_search_groups: usize,
     /// Fewest marking points within twice the fit's Huber threshold (6 px at 960 wide) of their
     /// class. Default 40.
@@ -883,6 +883,14 @@ mod tests {
         }
         assert!(searched.camera.is_none() && searched.refused.is_some());
         // Four groups: the search is trusted.
+        let three = evidence_of(&truth, &[MiddleLine, CircleCentral, SideLineTop]);
+        let searched = calibrate_evidence(&model, &three, None, free, true, &p);
+        match &searched.status {
+            FrameStatus::Rejected { reason } => {
+                assert!(reason.contains("marking groups"), "{reason}")
+            }
+            s => panic!("a search on three groups was accepted: {s:?}"),
+        }
         let more = evidence_of(
             &truth,
             &[MiddleLine, CircleCentral, SideLineTop, SideLineBottom],

@@ -102,23 +102,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         }
         let disagree =
             cam.map(|c| gsr::calib::fit::field_disagreement(&View::new(c), &ev.field, &p.fit));
+        let model = gsr::calib::Model::new();
         let visible = cam.map(|c| {
-            let v = View::new(c);
-            PitchClass::ALL
-                .iter()
-                .filter(|k| {
-                    k.sample(1.0)
-                        .into_iter()
-                        .filter_map(|q| v.project(&nalgebra::Vector3::new(q.x_m, q.y_m, q.z_m)))
-                        .filter(|q| {
-                            q[0] >= 0.0
-                                && q[1] >= 0.0
-                                && q[0] < img.width() as f64
-                                && q[1] < img.height() as f64
-                        })
-                        .count()
-                        >= 3
-                })
+            let (v, w, h) = (View::new(c), img.width() as f64, img.height() as f64);
+            (0..PitchClass::ALL.len())
+                .filter(|&k| model.has_visible_samples(&v, k, w, h, 3))
                 .count()
         });
         println!(
@@ -136,7 +124,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         );
         println!("  visible classes {visible:?}");
         let fp = p.fit.clone();
-        let model = gsr::calib::Model::new();
         if let Some(h) = truth.as_ref() {
             match gsr::calib::hypotheses::camera_from_homography(
                 h,

@@ -89,14 +89,12 @@ pub fn field_samples(
 /// with the margins of [`FitParams::field_inner_margin_m`] and
 /// [`FitParams::field_outer_margin_m`].
 pub fn field_disagreement(view: &View, field: &[FieldSample], p: &FitParams) -> f64 {
-    disagreement(view, field, p.field_inner_margin_m, p.field_outer_margin_m)
+    let (inner, outer) = (p.field_inner_margin_m, p.field_outer_margin_m);
+    disagreement_within(view, field, inner, outer, f64::INFINITY)
+        .expect("an infinite limit is never exceeded")
 }
 
-fn disagreement(view: &View, field: &[FieldSample], inner_m: f64, outer_m: f64) -> f64 {
-    disagreement_within(view, field, inner_m, outer_m, f64::INFINITY).unwrap_or(1.0)
-}
-
-/// [`disagreement`], or `None` as soon as it is known to exceed `limit`.
+/// [`field_disagreement`], or `None` as soon as it is known to exceed `limit`.
 fn disagreement_within(
     view: &View,
     field: &[FieldSample],
@@ -472,9 +470,9 @@ struct Problem<'a> {
     /// Pixel scale relative to 960 wide.
     scale: f64,
     p: &'a FitParams,
-    /// Field-mask samples of the coarse (sparse) score and their weight (none: no term).
+    /// Field-mask samples of the coarse (sparse) score, weighted by
+    /// [`FitParams::search_field_weight`] (none: no term).
     field: Vec<FieldSample>,
-    field_weight: f64,
 }
 
 /// Midpoint and unit direction of a straight run of points at least `min_len` long (principal
@@ -544,7 +542,6 @@ impl<'a> Problem<'a> {
             scale,
             p,
             field: Vec::new(),
-            field_weight: 0.0,
         }
     }
 
@@ -557,7 +554,6 @@ impl<'a> Problem<'a> {
                 .step_by(self.p.search_field_step.max(1))
                 .copied()
                 .collect();
-            self.field_weight = self.p.search_field_weight;
         }
         self
     }
@@ -601,18 +597,44 @@ impl<'a> Problem<'a> {
             .expect("an infinite bound never stops the score")
     }
 
-    /// [`Problem::score_with_cap`], given up (`None`) as soon as a lower bound of the score
-    /// exceeds `bound`: the orientation term plus, per observation, the cheapest class's cost
-    /// over the points seen so far (every term only grows), then the field-mask term of a
-    /// sparse score, sample by sample. The search's grid asks only
-    /// whether a camera beats the worst of the best it keeps, and most grid cameras are
-    /// given up after a group or two.
+    /// The best class per observation of [`Problem::score`], without the field-mask term
+    /// (which moves the score, never the classes).
+    fn assignment(&self, view: &View, sparse: bool) -> Vec<Option<usize>> {
+        self.score_terms(
+            view,
+            sparse,
+            self.p.cap_px * self.scale,
+            f64::INFINITY,
+            false,
+        )
+        .expect("an infinite bound never stops the score")
+        .1
+    }
+
     fn score_bounded(
         &self,
         view: &View,
         sparse: bool,
         cap: f64,
         bound: f64,
+    ) -> Option<(f64, Vec<Option<usize>>)> {
+        self.score_terms(view, sparse, cap, bound, true)
+    }
+
+    /// [`Problem::score_with_cap`], given up (`None`) as soon as a lower bound of the score
+    /// exceeds `bound`: the orientation term plus, per observation, the cheapest class's cost
+    /// over the points seen so far (every term only grows), then the field-mask term of a
+    /// sparse score, sample by sample. The search's grid asks only
+    /// whether a camera beats the worst of the best it keeps, and most grid cameras are
+    /// given up after a group or two. `field_term` false leaves the field-mask term out (for
+    /// callers that want the classes only).
+    fn score_terms(
+        &self,
+        view: &View,
+        sparse: bool,
+        cap: f64,
+        bound: f64,
+        field_term: bool,
     ) -> Option<(f64, Vec<Option<usize>>)> {
         let cap2 = cap * cap;
         let orientation = if sparse && self.p.orientation_weight > 0.0 {
@@ -771,9 +793,10 @@ impl<'a> Problem<'a> {
         // The field-mask term after the groups (most cameras of the grid are given up on
         // their markings before it), given up as soon as it takes the score above the bound;
         // the unobserved-class penalty, if any, only adds to it.
-        if sparse && !self.field.is_empty() {
-            let limit = (bound - total) / self.field_weight;
-            total += self.field_weight
+        if field_term && sparse && !self.field.is_empty() {
+            let weight = self.p.search_field_weight;
+            let limit = (bound - total) / weight;
+            total += weight
                 * disagreement_within(
                     view,
                     &self.field,
@@ -897,7 +920,7 @@ fn refine_problem(
     last_iterations: usize,
 ) -> (CameraParams, Vec<Option<usize>>) {
     let mut cur = start;
-    let mut assign = pr.score(&View::new(cur), sparse).1;
+    let mut assign = pr.assignment(&View::new(cur), sparse);
     let huber = pr.p.huber_px * pr.scale;
     for round in 0..rounds {
         let full = to_vec(&cur);
@@ -1012,7 +1035,7 @@ fn refine_problem(
             break;
         }
         cur = next;
-        let new_assign = pr.score(&View::new(cur), sparse).1;
+        let new_assign = pr.assignment(&View::new(cur), sparse);
         if new_assign == assign && round + 1 < rounds {
             // Converged assignment: one last full solve is enough.
             assign = new_assign;
@@ -1102,8 +1125,6 @@ struct Support<'a> {
     max_roll_deg: f64,
     min_height_m: f64,
     field: &'a [FieldSample],
-    field_weight: f64,
-    field_margins_m: (f64, f64),
 }
 
 /// Each support pixel as an observation of its own (evenly thinned).
@@ -1148,8 +1169,6 @@ impl<'a> Support<'a> {
             max_roll_deg: p.plausible_roll_deg,
             min_height_m: p.plausible_min_height_m,
             field: &[],
-            field_weight: p.field_weight,
-            field_margins_m: (p.field_inner_margin_m, p.field_outer_margin_m),
         }
     }
 
@@ -1170,17 +1189,12 @@ impl<'a> Support<'a> {
         let view = View::new(*c);
         let (s, _) = self.problem.score_with_cap(&view, false, self.cap_px);
         let mut total = s / self.n;
-        if self.field_weight > 0.0 {
-            total += self.field_weight
-                * disagreement(
-                    &view,
-                    self.field,
-                    self.field_margins_m.0,
-                    self.field_margins_m.1,
-                );
+        let fp = self.problem.p;
+        if fp.field_weight > 0.0 {
+            total += fp.field_weight * field_disagreement(&view, self.field, fp);
         }
         if self.unobserved_weight > 0.0 {
-            let (_, assign) = self.groups.score(&view, true);
+            let assign = self.groups.assignment(&view, true);
             let mut used = [false; 26];
             for k in assign.into_iter().flatten() {
                 used[k] = true;

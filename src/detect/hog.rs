@@ -360,22 +360,11 @@ pub(crate) mod tests {
         assert!((v[0] / v[1] - 1.27).abs() < 0.02, "{}", v[0] / v[1]);
         assert!((v.iter().map(|x| x * x).sum::<f32>() - 1.0).abs() < 1e-4);
         // Windows: this box's is inside, one at the border is not.
-        let b = ImageBox::new(80.0, 50.0, 24.0, 60.0);
-        assert!(window_inside(&b, 1.0, &p, 200, 200));
-        assert!(!window_inside(
-            &ImageBox::new(2.0, 50.0, 24.0, 60.0),
-            1.0,
-            &p,
-            200,
-            200
-        ));
-        assert!(!window_inside(
-            &ImageBox::new(80.0, 3.0, 24.0, 60.0),
-            1.0,
-            &p,
-            200,
-            200
-        ));
+        let inside =
+            |x: f64, y: f64| window_inside(&ImageBox::new(x, y, 24.0, 60.0), 1.0, &p, 200, 200);
+        assert!(inside(80.0, 50.0));
+        assert!(!inside(2.0, 50.0));
+        assert!(!inside(80.0, 3.0));
         // Flat image: blocks of zeros, no NaN.
         let flat = RgbImage::from_pixel(100, 100, Rgb([40, 120, 40]));
         let z = descriptor(&flat, &ImageBox::new(20.0, 20.0, 10.0, 30.0), 1.0, &p).unwrap();

@@ -71,6 +71,7 @@ enum Command {
 }
 
 /// A failure, with the exit code it maps to.
+#[derive(Debug)]
 pub enum Failure {
     /// Bad input (missing or malformed files, bad arguments): exit code 2.
     Input(anyhow::Error),

@@ -6,7 +6,9 @@
 //! - `dfl/keypoints` (277 frames, fitted homographies) and `dfl/boxes` (224 frames, athlete
 //!   boxes): share calibrated, ground error over the visible pitch (mean per frame; median and
 //!   p90 over calibrated frames), share within 1.5 m, the refusal rule's quality, the share of
-//!   labelled feet on the pitch; per match, on the tuning matches and on the others apart;
+//!   labelled feet on the pitch; the reprojection error of the labelled keypoints that lie on
+//!   markings, through the camera found and through the fitted homography (a figure that does
+//!   not rest on the approximate homographies); per match, on the tuning matches and on the others apart;
 //!   each with `--display-aspect 16:9` (`flag`) and with the aspect detected (`auto`).
 //! - `wc14/16.jpg` (exact homography): mean ground error.
 //! - `broadcast/` (7 frames): calibrated, reprojection error of hand-labelled keypoints
@@ -178,6 +180,138 @@ struct KnownFrame {
     calibrated: bool,
     error_m: Option<f64>,
     refused_error_m: Option<f64>,
+    /// Calibrated frames with labelled keypoints: the mean reprojection error (pixels of the
+    /// 1920x1080 frame) of the well-defined visible keypoints through the camera found and
+    /// through the fitted homography.
+    keypoints_px: Option<KeypointErrors>,
+}
+
+/// Mean reprojection errors (px at 1920x1080) of one frame's labelled keypoints.
+#[derive(Clone, Copy)]
+struct KeypointErrors {
+    camera_px: f64,
+    homography_px: f64,
+}
+
+/// Pitch positions (SoccerNet metres) of the 32 keypoints of the DFL labels, in their order
+/// (roboflow/sports `SoccerPitchConfiguration.vertices` on the 105x68 m model the
+/// homographies were fitted to), `None` for the four that are no marking crossing (vertices
+/// 11, 12, 19 and 20: the goal area's width carried onto a penalty-box line, placed by eye; the
+/// dataset's note names them): the reprojection figure uses only points a labeller can place
+/// on a marking.
+const DFL_KEYPOINTS_M: [Option<[f64; 2]>; 32] = {
+    const L: f64 = 52.5; // half length
+    const W: f64 = 34.0; // half width
+    const PB: f64 = 20.16; // half width of the penalty box
+    const GB: f64 = 9.16; // half width of the goal area
+    const R: f64 = 9.15; // centre circle
+    [
+        Some([-L, -W]),
+        Some([-L, -PB]),
+        Some([-L, -GB]),
+        Some([-L, GB]),
+        Some([-L, PB]),
+        Some([-L, W]),
+        Some([-L + 5.5, -GB]),
+        Some([-L + 5.5, GB]),
+        Some([-L + 11.0, 0.0]),
+        Some([-L + 16.5, -PB]),
+        None,
+        None,
+        Some([-L + 16.5, PB]),
+        Some([0.0, -W]),
+        Some([0.0, -R]),
+        Some([0.0, R]),
+        Some([0.0, W]),
+        Some([L - 16.5, -PB]),
+        None,
+        None,
+        Some([L - 16.5, PB]),
+        Some([L - 11.0, 0.0]),
+        Some([L - 5.5, -GB]),
+        Some([L - 5.5, GB]),
+        Some([L, -W]),
+        Some([L, -PB]),
+        Some([L, -GB]),
+        Some([L, GB]),
+        Some([L, PB]),
+        Some([L, W]),
+        Some([-R, 0.0]),
+        Some([R, 0.0]),
+    ]
+};
+
+/// The visible (v = 2) keypoints of a DFL YOLO-pose label (`class cx cy w h` then 32 times
+/// `x y v`, normalised), as (vertex index, pixel of a `w` x `h` frame).
+fn read_dfl_keypoints(path: &Path, w: f64, h: f64) -> Result<Vec<(usize, [f64; 2])>, Failure> {
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("{}: cannot read", path.display()))
+        .map_err(Failure::Input)?;
+    let line = text.lines().find(|l| !l.trim().is_empty()).unwrap_or("");
+    let vals: Vec<f64> = line
+        .split_whitespace()
+        .enumerate()
+        .map(|(i, s)| {
+            s.parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| {
+                    Failure::Input(anyhow::anyhow!(
+                        "{}: value {} ({s:?}) is not a number",
+                        path.display(),
+                        i + 1
+                    ))
+                })
+        })
+        .collect::<Result<_, _>>()?;
+    if vals.len() != 5 + 3 * 32 {
+        return Err(Failure::Input(anyhow::anyhow!(
+            "{}: expected 101 values (class, box, 32 keypoints x y v), found {}",
+            path.display(),
+            vals.len()
+        )));
+    }
+    Ok((0..32)
+        .filter(|j| vals[7 + 3 * j] == 2.0)
+        .map(|j| (j, [vals[5 + 3 * j] * w, vals[6 + 3 * j] * h]))
+        .collect())
+}
+
+/// Reprojection errors of the well-defined keypoints of `kps` (pixels of a `tw` x `th`
+/// frame) through `cam` (for a `sw` x `sh` image) and through the homography `h`; each point's
+/// error is capped at 100 px. `None` when no well-defined keypoint is visible.
+fn keypoint_errors(
+    cam: &Camera,
+    h: &Matrix3<f64>,
+    kps: &[(usize, [f64; 2])],
+    (tw, th): (f64, f64),
+    (sw, sh): (f64, f64),
+) -> Option<KeypointErrors> {
+    let (mut cs, mut hs, mut n) = (0.0, 0.0, 0usize);
+    for (j, px) in kps {
+        let Some(Some(w)) = DFL_KEYPOINTS_M.get(*j) else {
+            continue;
+        };
+        let dist = |q: Option<[f64; 2]>| {
+            q.map_or(100.0, |q| {
+                ((q[0] - px[0]).powi(2) + (q[1] - px[1]).powi(2))
+                    .sqrt()
+                    .min(100.0)
+            })
+        };
+        let c = cam
+            .project_in_view(WorldPoint::new(w[0], w[1], 0.0))
+            .map(|p| [p.x_px * tw / sw, p.y_px * th / sh]);
+        let p = h * Vector3::new(w[0], w[1], 1.0);
+        let hp = (p.z.abs() > 1e-12).then(|| [p.x / p.z, p.y / p.z]);
+        cs += dist(c);
+        hs += dist(hp);
+        n += 1;
+    }
+    (n > 0).then(|| KeypointErrors {
+        camera_px: cs / n as f64,
+        homography_px: hs / n as f64,
+    })
 }
 
 /// Share figures of frames with a known homography under `prefix`.
@@ -206,6 +340,24 @@ fn known_figures(fig: &mut Figures, prefix: &str, frames: &[&KnownFrame]) {
         format!("{prefix}.good_refused"),
         refused_good as f64 / (good + refused_good).max(1) as f64,
     );
+    let kp: Vec<KeypointErrors> = frames
+        .iter()
+        .filter(|f| f.calibrated)
+        .filter_map(|f| f.keypoints_px)
+        .collect();
+    if !kp.is_empty() {
+        let cam: Vec<f64> = kp.iter().map(|k| k.camera_px).collect();
+        let hom: Vec<f64> = kp.iter().map(|k| k.homography_px).collect();
+        fig.set(format!("{prefix}.keypoints_px_median"), quantile(&cam, 0.5));
+        fig.set(
+            format!("{prefix}.keypoints_homography_px_median"),
+            quantile(&hom, 0.5),
+        );
+        fig.set(
+            format!("{prefix}.keypoints_within_10px"),
+            cam.iter().filter(|e| **e <= 10.0).count() as f64 / kp.len() as f64,
+        );
+    }
 }
 
 fn print_known(fig: &Figures, prefix: &str, label: &str) {
@@ -225,6 +377,15 @@ fn print_known(fig: &Figures, prefix: &str, label: &str) {
         100.0 * g("accepted_within_1_5m"),
         100.0 * g("good_refused"),
     );
+    if fig.0.contains_key(&format!("{prefix}.keypoints_px_median")) {
+        println!(
+            "  {:<22} keypoints: camera median {:.2} px (fitted homography {:.2} px), camera within 10 px {:>5.1}%",
+            "",
+            g("keypoints_px_median"),
+            g("keypoints_homography_px_median"),
+            100.0 * g("keypoints_within_10px"),
+        );
+    }
 }
 
 /// The match of a DFL key `<match>_<clip>_<n>`.
@@ -334,8 +495,15 @@ fn dfl_keypoints(data: &Path, limit: Option<usize>, fig: &mut Figures) -> Result
         .iter()
         .map(|k| dir.join("images").join(format!("{k}.jpg")))
         .collect();
+    let labels: BTreeMap<&String, Vec<(usize, [f64; 2])>> = keys
+        .iter()
+        .map(|k| {
+            let path = dir.join("labels").join(format!("{k}.txt"));
+            Ok((*k, read_dfl_keypoints(&path, 1920.0, 1080.0)?))
+        })
+        .collect::<Result<_, Failure>>()?;
     println!(
-        "dfl/keypoints: {} frames (ground error against the fitted homographies)",
+        "dfl/keypoints: {} frames (ground error against the fitted homographies; reprojection of the labelled keypoints that lie on markings, 1920x1080 pixels)",
         files.len()
     );
     for (mode, aspect) in MODES {
@@ -350,14 +518,18 @@ fn dfl_keypoints(data: &Path, limit: Option<usize>, fig: &mut Figures) -> Result
                 let err = |cam: Option<Camera>| {
                     cam.map(|cam| ground_error(&cam, h, 1920.0, 1080.0, sw, sh))
                 };
-                KnownFrame {
+                let kps = &labels[*k];
+                Ok(KnownFrame {
                     group: dfl_match(k),
                     calibrated: c.calib.camera.is_some(),
                     error_m: err(c.camera()),
                     refused_error_m: err(c.refused_camera()),
-                }
+                    keypoints_px: c
+                        .camera()
+                        .and_then(|cam| keypoint_errors(&cam, h, kps, (1920.0, 1080.0), (sw, sh))),
+                })
             })
-            .collect();
+            .collect::<Result<_, Failure>>()?;
         let secs = t.elapsed().as_secs_f64();
         println!(
             " {} ({:.0} ms per frame on this machine, 2 threads)",
@@ -433,6 +605,7 @@ fn dfl_boxes(data: &Path, limit: Option<usize>, fig: &mut Figures) -> Result<(),
                         calibrated: true,
                         error_m: Some(ground_error(&cam, h, 1920.0, 1080.0, sw, sh)),
                         refused_error_m: None,
+                        keypoints_px: None,
                     });
                 }
             } else if let Some((h, true)) = hs.get(&key) {
@@ -444,6 +617,7 @@ fn dfl_boxes(data: &Path, limit: Option<usize>, fig: &mut Figures) -> Result<(),
                     refused_error_m: c
                         .refused_camera()
                         .map(|cam| ground_error(&cam, h, 1920.0, 1080.0, sw, sh)),
+                    keypoints_px: None,
                 });
             }
             rows.push((group, c.calib.camera.is_some(), feet, on));
@@ -1214,4 +1388,111 @@ pub fn run(a: RealReportArgs) -> Result<(), Failure> {
         println!("every figure within its floor ({})", file.display());
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn camera() -> Camera {
+        Camera::with_angles(3.0, 72.0, 0.5, 1800.0, [960.0, 540.0], [0.5, 57.0, -17.0])
+    }
+
+    /// A label line with the given (vertex, pixel of a 1920x1080 frame) visible.
+    fn label(points: &[(usize, [f64; 2])]) -> String {
+        let mut s = String::from("0 0.5 0.5 1 1");
+        for j in 0..32 {
+            match points.iter().find(|(k, _)| *k == j) {
+                Some((_, p)) => s += &format!(" {} {} 2", p[0] / 1920.0, p[1] / 1080.0),
+                None => s += " 0.5 0.5 0",
+            }
+        }
+        s
+    }
+
+    #[test]
+    fn keypoint_errors_measure_both_cameras_on_well_defined_points() {
+        let cam = camera();
+        let h = *cam.ground_homography().unwrap().pitch_to_image_matrix();
+        // Vertices 9 (left penalty spot), 11 (no marking crossing), 14, 15, 31, 32.
+        let pts: Vec<(usize, [f64; 2])> = [8usize, 10, 13, 14, 30, 31]
+            .iter()
+            .map(|&j| {
+                let w = DFL_KEYPOINTS_M[j].unwrap_or([-36.0, -9.16]);
+                let p = cam.project(WorldPoint::new(w[0], w[1], 0.0)).unwrap();
+                (j, [p.x_px, p.y_px])
+            })
+            .collect();
+        let dir = std::env::temp_dir().join(format!("gsr-kp-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("k.txt");
+        std::fs::write(&path, label(&pts)).unwrap();
+        let read = read_dfl_keypoints(&path, 1920.0, 1080.0).unwrap();
+        assert_eq!(read.len(), 6);
+        let e = keypoint_errors(&cam, &h, &read, (1920.0, 1080.0), (1920.0, 1080.0)).unwrap();
+        assert!(
+            e.camera_px < 1e-6 && e.homography_px < 1e-6,
+            "{:?}",
+            (e.camera_px, e.homography_px)
+        );
+        // A camera for a 960x540 image of the same frame: the pixels are scaled back.
+        let half = cam.clone().rescaled(0.5, 0.5);
+        let e = keypoint_errors(&half, &h, &read, (1920.0, 1080.0), (960.0, 540.0)).unwrap();
+        assert!(e.camera_px < 1e-6, "{}", e.camera_px);
+        // Every labelled point 6 px to the right: both errors are 6 px (vertex 11 left out,
+        // else its misplaced label would show).
+        let moved: Vec<(usize, [f64; 2])> =
+            read.iter().map(|(j, p)| (*j, [p[0] + 6.0, p[1]])).collect();
+        let e = keypoint_errors(&cam, &h, &moved, (1920.0, 1080.0), (1920.0, 1080.0)).unwrap();
+        assert!((e.camera_px - 6.0).abs() < 1e-6 && (e.homography_px - 6.0).abs() < 1e-6);
+        // Only a vertex that is no marking crossing: nothing to measure.
+        assert!(keypoint_errors(
+            &cam,
+            &h,
+            &[(10, [5.0, 5.0])],
+            (1920.0, 1080.0),
+            (1920.0, 1080.0)
+        )
+        .is_none());
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
+    fn message<T>(r: Result<T, Failure>) -> String {
+        match r {
+            Err(Failure::Input(e)) => format!("{e:#}"),
+            Err(Failure::Internal(e)) => panic!("internal error {e:#}"),
+            Ok(_) => panic!("accepted"),
+        }
+    }
+
+    #[test]
+    fn malformed_keypoint_labels_name_the_file_and_the_value() {
+        let dir = std::env::temp_dir().join(format!("gsr-kp-bad-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let short = dir.join("short.txt");
+        std::fs::write(&short, "0 0.5 0.5 1 1 0.2 0.3 2").unwrap();
+        let e = message(read_dfl_keypoints(&short, 1920.0, 1080.0));
+        assert!(e.contains("short.txt") && e.contains("found 8"), "{e}");
+        let bad = dir.join("bad.txt");
+        std::fs::write(&bad, label(&[]).replacen("0.5", "x", 1)).unwrap();
+        let e = message(read_dfl_keypoints(&bad, 1920.0, 1080.0));
+        assert!(e.contains("bad.txt") && e.contains("value 2"), "{e}");
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
+    #[test]
+    fn keypoint_table_is_symmetric_about_the_centre() {
+        // The 28 well-defined vertices: every one's point reflection through the centre spot
+        // is in the table too, and all lie on the 105x68 m pitch.
+        let pts: Vec<[f64; 2]> = DFL_KEYPOINTS_M.iter().flatten().copied().collect();
+        assert_eq!(pts.len(), 28);
+        for p in &pts {
+            assert!(
+                pts.iter()
+                    .any(|q| (q[0] + p[0]).abs() < 1e-9 && (q[1] + p[1]).abs() < 1e-9),
+                "{p:?}"
+            );
+            assert!(p[0].abs() <= 52.5 && p[1].abs() <= 34.0);
+        }
+    }
 }

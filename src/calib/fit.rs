@@ -684,6 +684,42 @@ impl<'a> Problem<'a> {
                         [(mx[1] - m0[1]) * 2.0, (my[1] - m0[1]) * 2.0],
                     ])
                 });
+                if sparse {
+                    // The search's score: the linearised distance of every class, summed and
+                    // bounded in one pass.
+                    let mut least = denom;
+                    for &k in cand {
+                        let d2 = match (&self.model.elems[k], g) {
+                            (Element::Raised { .. }, _) => match raised[k] {
+                                Some((a, b)) => {
+                                    let c = super::model::closest_on_segment(a, b, *p);
+                                    (p[0] - c[0]).powi(2) + (p[1] - c[1]).powi(2)
+                                }
+                                None => cap2,
+                            },
+                            (e, Some(g)) => match (e.closest_ground(g), jac) {
+                                (Some(m), Some(j)) => {
+                                    let (dx, dy) = (m[0] - g[0], m[1] - g[1]);
+                                    let (u, v) =
+                                        (j[0][0] * dx + j[0][1] * dy, j[1][0] * dx + j[1][1] * dy);
+                                    u * u + v * v
+                                }
+                                _ => cap2,
+                            },
+                            (_, None) => cap2,
+                        };
+                        // Comparisons rather than f64::min (NaN-aware and slower here): the
+                        // same values, a NaN distance counts as the cap either way.
+                        sums[k] += if d2 < cap2 { d2 } else { cap2 };
+                        if sums[k] < least {
+                            least = sums[k];
+                        }
+                    }
+                    if bound.is_finite() && floor + least / denom > bound {
+                        return None;
+                    }
+                    continue;
+                }
                 let mut d2s = [cap2; 26];
                 let mut nearest: [(f64, usize, [f64; 2]); 3] = [(f64::INFINITY, 0, [0.0; 2]); 3];
                 for &k in cand {
@@ -703,7 +739,7 @@ impl<'a> Problem<'a> {
                                     let (u, v) =
                                         (j[0][0] * dx + j[0][1] * dy, j[1][0] * dx + j[1][1] * dy);
                                     let d2 = u * u + v * v;
-                                    if !sparse && d2 < nearest[2].0 {
+                                    if d2 < nearest[2].0 {
                                         nearest[2] = (d2, k, m);
                                         nearest.sort_by(|a, b| a.0.total_cmp(&b.0));
                                     }
@@ -715,14 +751,13 @@ impl<'a> Problem<'a> {
                         (_, None) => cap2,
                     };
                 }
-                if !sparse {
-                    for (d2, k, m) in nearest {
-                        if d2.is_finite() {
-                            d2s[k] = match view.project_ground(m) {
-                                Some(mp) => (p[0] - mp[0]).powi(2) + (p[1] - mp[1]).powi(2),
-                                None => cap2,
-                            };
-                        }
+                // The full score: the exact distance for the three nearest classes.
+                for (d2, k, m) in nearest {
+                    if d2.is_finite() {
+                        d2s[k] = match view.project_ground(m) {
+                            Some(mp) => (p[0] - mp[0]).powi(2) + (p[1] - mp[1]).powi(2),
+                            None => cap2,
+                        };
                     }
                 }
                 for &k in cand {

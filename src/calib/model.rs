@@ -71,6 +71,7 @@ impl Element {
 
     /// Closest point of a ground element to the pitch point `q` (metres). `None` for raised
     /// elements.
+    #[inline]
     pub fn closest_ground(&self, q: [f64; 2]) -> Option<[f64; 2]> {
         match *self {
             Element::Ground { a, b } => Some(closest_on_segment(a, b, q)),
@@ -115,6 +116,7 @@ pub fn class_index(class: PitchClass) -> usize {
 }
 
 /// Closest point to `q` on the segment a-b (2-D).
+#[inline]
 pub fn closest_on_segment(a: [f64; 2], b: [f64; 2], q: [f64; 2]) -> [f64; 2] {
     let (vx, vy) = (b[0] - a[0], b[1] - a[1]);
     let len2 = vx * vx + vy * vy;

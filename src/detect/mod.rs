@@ -175,6 +175,19 @@ pub struct DetectParams {
     /// at -10, 0.871 at -8, but -8 costs SNMOT-060 1 point of recall; see the README); `None`
     /// turns the check off.
     pub hog_min_z: Option<f64>,
+    /// Pairs: a detection at least this many times as wide (for its height) as the frame's
+    /// anchors' median is tried as two athletes, one at each end, each of the anchors' median
+    /// shape; default Some(1.4); `None` turns it off. (The 224 real `dfl/boxes` frames:
+    /// F1 0.865 -> 0.868, 19 more athletes found and 3 fewer false boxes, held-out matches
+    /// 0.854 -> 0.857; synthetic corner scene 0.577 -> 0.587; synthetic broadcast and
+    /// SNMOT-060 unchanged. 1.6 or -2 find fewer, three or more athletes per box or ends slid
+    /// inwards nothing more.)
+    pub hog_pair_aspect: Option<f64>,
+    /// ... and is split when both ends are within this many spreads of the anchors' median
+    /// similarity (see `hog_min_z`) and each is more person-like than the whole box; default
+    /// -4 (without the second condition a single athlete striding is split too: more false
+    /// boxes than athletes found).
+    pub hog_pair_min_z: f64,
     /// Without a prior, parts lower than this are rejected, input pixels; default 10.
     pub min_height_px: f64,
     /// Two detections overlapping by more than this IoU: the weaker is dropped; default 0.6.
@@ -232,6 +245,8 @@ impl Default for DetectParams {
             hog_anchor_score: 0.9,
             hog_min_anchors: 4,
             hog_min_z: Some(-10.0),
+            hog_pair_aspect: Some(1.4),
+            hog_pair_min_z: -4.0,
             min_height_px: 10.0,
             nms_iou: 0.6,
         }
@@ -523,7 +538,10 @@ impl ClipDetector {
             }
         }
         nms(&mut out, p.nms_iou);
-        let hog_rejected = self.hog_check(img, pa, &mut out);
+        let (hog_rejected, shape) = self.hog_check(img, pa, &mut out);
+        if let Some((template, aspect)) = shape {
+            self.split_pairs(img, pa, camera, &template, aspect, &is_grass, &mut out);
+        }
         if let Some(t) = trace {
             t.work_scale = wi.scale;
             t.work_size = (wi.width, wi.height);
@@ -551,15 +569,18 @@ impl ClipDetector {
     /// a detection whose similarity to it is more than `hog_min_z` spreads below theirs is
     /// dropped (returned with [`Rejection::Hog`]). A box whose window is clipped by the image
     /// border (part of a person) is neither an anchor nor tested.
+    /// Also returns the template and the anchors' median aspect (width in display units over
+    /// height) when there were enough anchors.
+    #[allow(clippy::type_complexity)]
     fn hog_check(
         &self,
         img: &RgbImage,
         pa: f64,
         dets: &mut Vec<AthleteDetection>,
-    ) -> Vec<(ImageBox, Rejection)> {
+    ) -> (Vec<(ImageBox, Rejection)>, Option<(hog::HogTemplate, f64)>) {
         let p = &self.params;
         let Some(min_z) = p.hog_min_z else {
-            return Vec::new();
+            return (Vec::new(), None);
         };
         // Only whole windows: a clipped one describes part of a person.
         let (w, h) = (img.width(), img.height());
@@ -573,7 +594,7 @@ impl ClipDetector {
             .filter(|(d, &i)| i && d.score >= p.hog_anchor_score)
             .count();
         if n_anchors < p.hog_min_anchors.max(1) {
-            return Vec::new();
+            return (Vec::new(), None);
         }
         let descs: Vec<Option<Vec<f32>>> = dets
             .iter()
@@ -590,8 +611,15 @@ impl ClipDetector {
             .filter_map(|(_, x)| x.as_deref())
             .collect();
         let Some(template) = hog::HogTemplate::from_descriptors(&anchors, p.hog_min_anchors) else {
-            return Vec::new();
+            return (Vec::new(), None);
         };
+        let mut aspects: Vec<f64> = dets
+            .iter()
+            .zip(&descs)
+            .filter(|(d, x)| d.score >= p.hog_anchor_score && x.is_some())
+            .map(|(d, _)| d.image_box.w_px * pa / d.image_box.h_px.max(1.0))
+            .collect();
+        let aspect = prior::quantile(&mut aspects, 0.5);
         let mut rejected = Vec::new();
         // No descriptor (a window clipped by the border): not tested.
         let mut zs = descs.iter().map(|x| x.as_deref().map(|x| template.z(x)));
@@ -602,7 +630,76 @@ impl ClipDetector {
             }
             _ => true,
         });
-        rejected
+        (rejected, Some((template, aspect)))
+    }
+
+    /// Two athletes side by side boxed as one: a detection `hog_pair_aspect` times as wide as
+    /// the anchors' median `aspect` is replaced by two boxes of that aspect and its height,
+    /// one at each end, when each end's gradient histograms are within `hog_pair_min_z`
+    /// spreads of the anchors' median similarity to the `template` and more person-like than
+    /// the whole box. A single athlete striding or reaching wide leaves one end without a
+    /// person's shape.
+    #[allow(clippy::too_many_arguments)]
+    fn split_pairs(
+        &self,
+        img: &RgbImage,
+        pa: f64,
+        camera: Option<&Camera>,
+        template: &hog::HogTemplate,
+        aspect: f64,
+        is_grass: &dyn Fn(usize, usize, [u8; 3]) -> bool,
+        dets: &mut Vec<AthleteDetection>,
+    ) {
+        let p = &self.params;
+        let Some(ratio) = p.hog_pair_aspect else {
+            return;
+        };
+        if !(aspect.is_finite() && aspect > 0.0) {
+            return;
+        }
+        let (w, h) = (img.width(), img.height());
+        let z_of = |b: &ImageBox| {
+            hog::window_inside(b, pa, &p.hog, w, h)
+                .then(|| hog::descriptor(img, b, pa, &p.hog))
+                .flatten()
+                .map(|d| template.z(&d))
+        };
+        let mut added = Vec::new();
+        dets.retain(|d| {
+            let b = &d.image_box;
+            if b.w_px * pa < ratio * aspect * b.h_px {
+                return true;
+            }
+            let we = aspect * b.h_px / pa;
+            let ends = [
+                ImageBox::new(b.x_px, b.y_px, we, b.h_px),
+                ImageBox::new(b.x_px + b.w_px - we, b.y_px, we, b.h_px),
+            ];
+            let (Some(zw), Some(zl), Some(zr)) = (z_of(b), z_of(&ends[0]), z_of(&ends[1])) else {
+                return true;
+            };
+            let least = zl.min(zr);
+            if least < p.hog_pair_min_z || least <= zw {
+                return true;
+            }
+            for e in ends {
+                let (x0, y0) = (e.x_px.max(0.0) as u32, e.y_px.max(0.0) as u32);
+                let x1 = ((e.x_px + e.w_px).ceil() as u32).min(w);
+                let y1 = ((e.y_px + e.h_px).ceil() as u32).min(h);
+                let pitch = camera
+                    .and_then(|c| c.pixel_to_ground(e.x_px + 0.5 * e.w_px, e.y_px + e.h_px))
+                    .map(|(x, y)| PitchPoint::new(x, y));
+                added.push(AthleteDetection {
+                    image_box: e,
+                    score: d.score,
+                    pitch,
+                    appearance: shape::torso_histogram(img, (x0, y0, x1, y1), is_grass),
+                    expected_height_px: d.expected_height_px,
+                });
+            }
+            false
+        });
+        dets.extend(added);
     }
 
     /// Refines a part to a tight box on the full image, scores it, and adds pitch position and
@@ -1307,7 +1404,7 @@ mod tests {
         dets.push(det(896.0, 150.0, 4.0, 75.0, 0.6));
         let d = ClipDetector::new(grass.clone(), DetectParams::default());
         let mut kept = dets.clone();
-        let dropped = d.hog_check(&img, 1.0, &mut kept);
+        let (dropped, _) = d.hog_check(&img, 1.0, &mut kept);
         let xs: Vec<f64> = kept.iter().map(|k| k.image_box.x_px).collect();
         assert_eq!(xs, vec![20.0, 120.0, 220.0, 320.0, 420.0, 600.0, 896.0]);
         assert_eq!(dropped.len(), 2);
@@ -1323,7 +1420,7 @@ mod tests {
             },
         );
         let mut all = dets.clone();
-        assert!(off.hog_check(&img, 1.0, &mut all).is_empty());
+        assert!(off.hog_check(&img, 1.0, &mut all).0.is_empty());
         assert_eq!(all.len(), dets.len());
         let few = ClipDetector::new(
             grass,
@@ -1333,8 +1430,81 @@ mod tests {
             },
         );
         let mut all = dets.clone();
-        assert!(few.hog_check(&img, 1.0, &mut all).is_empty());
+        assert!(few.hog_check(&img, 1.0, &mut all).0.is_empty());
         assert_eq!(all.len(), dets.len());
+    }
+
+    /// Two figures side by side in one box are split into two boxes at its ends; one figure
+    /// reaching wide (a long arm out to one side) and a figure of ordinary width stay whole.
+    #[test]
+    fn pairs_are_split_and_single_athletes_are_not() {
+        use image::Rgb;
+        let grass = GrassModel::new(100.0, 12.0, 0.3, 0.2, 0.9);
+        let mut img = RgbImage::from_pixel(1000, 300, Rgb([40, 120, 40]));
+        let det = |x: f64, y: f64, w: f64, h: f64, score: f64| AthleteDetection {
+            image_box: ImageBox::new(x, y, w, h),
+            score,
+            pitch: None,
+            appearance: None,
+            expected_height_px: None,
+        };
+        let mut dets = Vec::new();
+        let kits = [[240, 240, 240], [20, 20, 90], [250, 220, 20], [200, 30, 30]];
+        for (i, h) in [60u32, 70, 80, 70, 60].iter().enumerate() {
+            let x = 20 + 100 * i as u32;
+            super::hog::tests::figure(&mut img, x, 30, *h, Rgb(kits[i % 4]));
+            dets.push(det(x as f64, 30.0, (4 * (h / 10)) as f64, *h as f64, 0.95));
+        }
+        // A pair: two 80 px figures (32 px wide) 24 px apart, boxed as one 56 px wide.
+        super::hog::tests::figure(&mut img, 560, 150, 80, Rgb([240, 240, 240]));
+        super::hog::tests::figure(&mut img, 584, 150, 80, Rgb([200, 30, 30]));
+        dets.push(det(560.0, 150.0, 56.0, 80.0, 0.7));
+        // One figure with an arm held out to the right: as wide as the pair.
+        super::hog::tests::figure(&mut img, 700, 150, 80, Rgb([250, 220, 20]));
+        for y in 172..178 {
+            for x in 732..752 {
+                img.put_pixel(x, y, Rgb([250, 220, 20]));
+            }
+        }
+        dets.push(det(700.0, 150.0, 52.0, 80.0, 0.7));
+        // An ordinary figure.
+        super::hog::tests::figure(&mut img, 850, 150, 80, Rgb([20, 20, 90]));
+        dets.push(det(850.0, 150.0, 32.0, 80.0, 0.7));
+        let d = ClipDetector::new(grass.clone(), DetectParams::default());
+        // The template of the five anchors (the arm's box is far from it: the shape check would
+        // drop it; the pair step is tested on every box here).
+        let (_, shape) = d.hog_check(&img, 1.0, &mut dets.clone());
+        let (template, aspect) = shape.expect("five anchors");
+        assert!((aspect - 0.4).abs() < 0.01, "{aspect}");
+        let is_grass = |_: usize, _: usize, px: [u8; 3]| px == [40, 120, 40];
+        let mut out = dets.clone();
+        d.split_pairs(&img, 1.0, None, &template, aspect, &is_grass, &mut out);
+        let mut boxes: Vec<(f64, f64)> = out
+            .iter()
+            .filter(|a| a.image_box.y_px > 100.0)
+            .map(|a| (a.image_box.x_px, a.image_box.w_px))
+            .collect();
+        boxes.sort_by(|a, b| a.0.total_cmp(&b.0));
+        assert_eq!(
+            boxes,
+            vec![(560.0, 32.0), (584.0, 32.0), (700.0, 52.0), (850.0, 32.0)]
+        );
+        assert_eq!(out.len(), dets.len() + 1);
+        // Each half gets its own appearance; off, nothing changes.
+        assert!(out
+            .iter()
+            .filter(|a| (560.0..600.0).contains(&a.image_box.x_px))
+            .all(|a| a.appearance.is_some()));
+        let off = ClipDetector::new(
+            grass,
+            DetectParams {
+                hog_pair_aspect: None,
+                ..DetectParams::default()
+            },
+        );
+        let mut same = dets.clone();
+        off.split_pairs(&img, 1.0, None, &template, aspect, &is_grass, &mut same);
+        assert_eq!(same, dets);
     }
 
     /// Odd sizes (smaller than a cell, not a multiple of the downscale, very thin) give a

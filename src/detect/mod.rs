@@ -1358,6 +1358,33 @@ fn nms(dets: &mut Vec<AthleteDetection>, iou: f64) {
 mod tests {
     use super::*;
 
+    /// A detection box with no pitch position or appearance.
+    fn det(x: f64, y: f64, w: f64, h: f64, score: f64) -> AthleteDetection {
+        AthleteDetection {
+            image_box: ImageBox::new(x, y, w, h),
+            score,
+            pitch: None,
+            appearance: None,
+            expected_height_px: None,
+        }
+    }
+
+    /// A `width` x 300 frame of grass with a figure of each height of `heights` in a row along
+    /// the top (kits of four colours in turn), each boxed as a confident detection (a HOG
+    /// anchor).
+    fn anchored_frame(width: u32, heights: &[u32]) -> (RgbImage, Vec<AthleteDetection>) {
+        use image::Rgb;
+        let mut img = RgbImage::from_pixel(width, 300, Rgb([40, 120, 40]));
+        let kits = [[240, 240, 240], [20, 20, 90], [250, 220, 20], [200, 30, 30]];
+        let mut dets = Vec::new();
+        for (i, h) in heights.iter().enumerate() {
+            let x = 20 + 100 * i as u32;
+            super::hog::tests::figure(&mut img, x, 30, *h, Rgb(kits[i % 4]));
+            dets.push(det(x as f64, 30.0, (4 * (h / 10)) as f64, *h as f64, 0.95));
+        }
+        (img, dets)
+    }
+
     /// The HOG check keeps figures like the frame's confident ones, drops a piece of line and
     /// a board even when they scored well, never tests a box at the image border, and does
     /// nothing without enough anchors or when turned off.
@@ -1365,21 +1392,7 @@ mod tests {
     fn hog_check_drops_lines_and_boards_and_keeps_figures() {
         use image::Rgb;
         let grass = GrassModel::new(100.0, 12.0, 0.3, 0.2, 0.9);
-        let mut img = RgbImage::from_pixel(900, 300, Rgb([40, 120, 40]));
-        let det = |x: f64, y: f64, w: f64, h: f64, score: f64| AthleteDetection {
-            image_box: ImageBox::new(x, y, w, h),
-            score,
-            pitch: None,
-            appearance: None,
-            expected_height_px: None,
-        };
-        let mut dets = Vec::new();
-        let kits = [[240, 240, 240], [20, 20, 90], [250, 220, 20], [200, 30, 30]];
-        for (i, h) in [50u32, 60, 70, 80, 90].iter().enumerate() {
-            let x = 20 + 100 * i as u32;
-            super::hog::tests::figure(&mut img, x, 30, *h, Rgb(kits[i % 4]));
-            dets.push(det(x as f64, 30.0, (4 * (h / 10)) as f64, *h as f64, 0.95));
-        }
+        let (mut img, mut dets) = anchored_frame(900, &[50, 60, 70, 80, 90]);
         // A weaker figure, a bar (a piece of line) and a board.
         super::hog::tests::figure(&mut img, 600, 150, 70, Rgb([230, 230, 255]));
         dets.push(det(600.0, 150.0, 28.0, 70.0, 0.5));
@@ -1440,21 +1453,7 @@ mod tests {
     fn pairs_are_split_and_single_athletes_are_not() {
         use image::Rgb;
         let grass = GrassModel::new(100.0, 12.0, 0.3, 0.2, 0.9);
-        let mut img = RgbImage::from_pixel(1000, 300, Rgb([40, 120, 40]));
-        let det = |x: f64, y: f64, w: f64, h: f64, score: f64| AthleteDetection {
-            image_box: ImageBox::new(x, y, w, h),
-            score,
-            pitch: None,
-            appearance: None,
-            expected_height_px: None,
-        };
-        let mut dets = Vec::new();
-        let kits = [[240, 240, 240], [20, 20, 90], [250, 220, 20], [200, 30, 30]];
-        for (i, h) in [60u32, 70, 80, 70, 60].iter().enumerate() {
-            let x = 20 + 100 * i as u32;
-            super::hog::tests::figure(&mut img, x, 30, *h, Rgb(kits[i % 4]));
-            dets.push(det(x as f64, 30.0, (4 * (h / 10)) as f64, *h as f64, 0.95));
-        }
+        let (mut img, mut dets) = anchored_frame(1000, &[60, 70, 80, 70, 60]);
         // A pair: two 80 px figures (32 px wide) 24 px apart, boxed as one 56 px wide.
         super::hog::tests::figure(&mut img, 560, 150, 80, Rgb([240, 240, 240]));
         super::hog::tests::figure(&mut img, 584, 150, 80, Rgb([200, 30, 30]));

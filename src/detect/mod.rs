@@ -179,9 +179,10 @@ pub struct DetectParams {
     /// anchors' median is tried as two athletes, one at each end, each of the anchors' median
     /// shape; default Some(1.4); `None` turns it off. (The 224 real `dfl/boxes` frames:
     /// F1 0.865 -> 0.868, 19 more athletes found and 3 fewer false boxes, held-out matches
-    /// 0.854 -> 0.857; synthetic corner scene 0.577 -> 0.587; synthetic broadcast and
-    /// SNMOT-060 unchanged. 1.6 or -2 find fewer, three or more athletes per box or ends slid
-    /// inwards nothing more.)
+    /// 0.854 -> 0.858; synthetic corner scene 0.577 -> 0.587; synthetic broadcast 0.9149 ->
+    /// 0.9150, SNMOT-060 0.841 -> 0.840. 1.6 or -2 find fewer, three or more athletes per box
+    /// or ends slid inwards nothing more.) Needs the HOG check (`hog_min_z`), whose template
+    /// it uses.
     pub hog_pair_aspect: Option<f64>,
     /// ... and is split when both ends are within this many spreads of the anchors' median
     /// similarity (see `hog_min_z`) and each is more person-like than the whole box; default
@@ -541,6 +542,8 @@ impl ClipDetector {
         let (hog_rejected, shape) = self.hog_check(img, pa, &mut out);
         if let Some((template, aspect)) = shape {
             self.split_pairs(img, pa, camera, &template, aspect, &is_grass, &mut out);
+            // A half can repeat an athlete already boxed on his own.
+            nms(&mut out, p.nms_iou);
         }
         if let Some(t) = trace {
             t.work_scale = wi.scale;
@@ -682,13 +685,26 @@ impl ClipDetector {
             if least < p.hog_pair_min_z || least <= zw {
                 return true;
             }
-            for e in ends {
+            let pitch: Vec<Option<PitchPoint>> = ends
+                .iter()
+                .map(|e| {
+                    camera
+                        .and_then(|c| c.pixel_to_ground(e.x_px + 0.5 * e.w_px, e.y_px + e.h_px))
+                        .map(|(x, y)| PitchPoint::new(x, y))
+                })
+                .collect();
+            // Both halves on the pitch or its surround, as every detection (see `finish`).
+            let m = p.pitch_margin_m;
+            if pitch.iter().flatten().any(|q| {
+                q.x_m.abs() > crate::pitch::HALF_LENGTH_M + m
+                    || q.y_m.abs() > crate::pitch::HALF_WIDTH_M + m
+            }) {
+                return true;
+            }
+            for (e, pitch) in ends.into_iter().zip(pitch) {
                 let (x0, y0) = (e.x_px.max(0.0) as u32, e.y_px.max(0.0) as u32);
                 let x1 = ((e.x_px + e.w_px).ceil() as u32).min(w);
                 let y1 = ((e.y_px + e.h_px).ceil() as u32).min(h);
-                let pitch = camera
-                    .and_then(|c| c.pixel_to_ground(e.x_px + 0.5 * e.w_px, e.y_px + e.h_px))
-                    .map(|(x, y)| PitchPoint::new(x, y));
                 added.push(AthleteDetection {
                     image_box: e,
                     score: d.score,

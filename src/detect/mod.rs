@@ -694,11 +694,11 @@ impl ClipDetector {
                 })
                 .collect();
             // Both halves on the pitch or its surround, as every detection (see `finish`).
-            let m = p.pitch_margin_m;
-            if pitch.iter().flatten().any(|q| {
-                q.x_m.abs() > crate::pitch::HALF_LENGTH_M + m
-                    || q.y_m.abs() > crate::pitch::HALF_WIDTH_M + m
-            }) {
+            if pitch
+                .iter()
+                .flatten()
+                .any(|q| off_pitch(q, p.pitch_margin_m))
+            {
                 return true;
             }
             for (e, pitch) in ends.into_iter().zip(pitch) {
@@ -933,10 +933,7 @@ impl ClipDetector {
             .map(|(x, y)| PitchPoint::new(x, y));
         // On the pitch or its surround (assistants, staff at the touchline), not the stands.
         if let Some(q) = pitch {
-            let m = p.pitch_margin_m;
-            if q.x_m.abs() > crate::pitch::HALF_LENGTH_M + m
-                || q.y_m.abs() > crate::pitch::HALF_WIDTH_M + m
-            {
+            if off_pitch(&q, p.pitch_margin_m) {
                 return Err(Rejection::OffPitch);
             }
         }
@@ -992,6 +989,13 @@ impl ClipDetector {
         );
         (model.lookup_table(), ms)
     }
+}
+
+/// Whether a pitch point lies beyond the touch or goal lines by more than `margin_m` (feet in
+/// the stands rather than on the pitch or its surround).
+fn off_pitch(q: &PitchPoint, margin_m: f64) -> bool {
+    q.x_m.abs() > crate::pitch::HALF_LENGTH_M + margin_m
+        || q.y_m.abs() > crate::pitch::HALF_WIDTH_M + margin_m
 }
 
 /// Median brightness (max channel) of the grass pixels of a working image (sampled).

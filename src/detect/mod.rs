@@ -193,6 +193,26 @@ pub struct DetectParams {
     pub min_height_px: f64,
     /// Two detections overlapping by more than this IoU: the weaker is dropped; default 0.6.
     pub nms_iou: f64,
+    /// Athletes side by side in one blob, told apart at input resolution by their heads
+    /// ([`head_cuts`]): a part at least this share of the expected height wide (display
+    /// units) is searched for heads; default Some(0.3); `None` turns it off (F1 on the real
+    /// `dfl/boxes` frames 0.868 without, 0.876 with; SNMOT-060 0.840, 0.845; synthetic corner
+    /// scene 0.587, 0.697).
+    pub head_cut_min_width_ratio: Option<f64>,
+    /// ... a head is a peak of the part's top contour at least this share of the expected
+    /// height wide; default 0.07 (a raised hand is narrower) ...
+    pub head_cut_width_ratio: f64,
+    /// ... rising at least this share of the expected height above the contour's lowest
+    /// point between it and the next head; default 0.08 (a head stands about 0.12 above the
+    /// shoulders; 0.06 found a few more pairs on the synthetic corner scene and split
+    /// SNMOT-060's tracks more, 0.1 found fewer) ...
+    pub head_cut_dip_ratio: f64,
+    /// ... at least this share of the expected height from the next head (display units);
+    /// default 0.2 (two people shoulder to shoulder) ...
+    pub head_cut_gap_ratio: f64,
+    /// ... and at least this share of the expected height above the part's bottom row;
+    /// default 0.5.
+    pub head_cut_rise_ratio: f64,
 }
 
 impl Default for DetectParams {
@@ -250,6 +270,11 @@ impl Default for DetectParams {
             hog_pair_min_z: -4.0,
             min_height_px: 10.0,
             nms_iou: 0.6,
+            head_cut_min_width_ratio: Some(0.3),
+            head_cut_width_ratio: 0.07,
+            head_cut_dip_ratio: 0.08,
+            head_cut_gap_ratio: 0.2,
+            head_cut_rise_ratio: 0.5,
         }
     }
 }
@@ -529,13 +554,61 @@ impl ClipDetector {
                 || v < p.weak_dark_ratio * m
                 || v > m / p.weak_dark_ratio
         };
+        // Athletes side by side that the working image could not part: cut between their
+        // heads at input resolution, each side finished on its own columns.
+        let cuts_of = |part: &Part| {
+            let cx = 0.5 * ((part.x0 + part.x1) * sc) as f64;
+            prior
+                .height_px(cx, (part.y1 * sc) as f64)
+                .map(|e| (e, head_cuts(img, &labels, sc, part, e, pa, &is_grass, p)))
+        };
+        let mut jobs: Vec<(Part, Vec<usize>)> = parts
+            .iter()
+            .map(|q| (*q, cuts_of(q).map(|c| c.1).unwrap_or_default()))
+            .collect();
+        // A wide part without valleys is a crowd when heads cut it into pieces no wider than
+        // one person (a board's top edge has no heads).
+        dropped.retain(|(q, r)| {
+            if *r != Rejection::NoValley {
+                return true;
+            }
+            let Some((e, cuts)) = cuts_of(q) else {
+                return true;
+            };
+            let mut edges = vec![q.x0 * sc];
+            edges.extend(&cuts);
+            edges.push((q.x1 * sc).min(width as usize));
+            let narrow = edges
+                .windows(2)
+                .all(|s| ((s[1] - s[0]) as f64) * pa <= p.split_force_ratio * e);
+            if cuts.is_empty() || !narrow {
+                return true;
+            }
+            jobs.push((*q, cuts));
+            false
+        });
         let mut out = Vec::new();
-        for part in &parts {
-            match self.finish(
-                img, &labels, &fm, wi.scale, part, &prior, camera, pa, &is_grass, &weak,
-            ) {
-                Ok(d) => out.push(d),
-                Err(r) => dropped.push((*part, r)),
+        for (part, cuts) in &jobs {
+            let mut bounds = vec![0];
+            bounds.extend(cuts);
+            bounds.push(width as usize);
+            for cols in bounds.windows(2) {
+                match self.finish(
+                    img,
+                    &labels,
+                    &fm,
+                    wi.scale,
+                    part,
+                    (cols[0], cols[1]),
+                    &prior,
+                    camera,
+                    pa,
+                    &is_grass,
+                    &weak,
+                ) {
+                    Ok(d) => out.push(d),
+                    Err(r) => dropped.push((*part, r)),
+                }
             }
         }
         nms(&mut out, p.nms_iou);
@@ -718,8 +791,9 @@ impl ClipDetector {
         dets.extend(added);
     }
 
-    /// Refines a part to a tight box on the full image, scores it, and adds pitch position and
-    /// appearance; the reason when it is rejected.
+    /// Refines a part to a tight box on the full image within the input columns
+    /// `[cols.0, cols.1)`, scores it, and adds pitch position and appearance; the reason when
+    /// it is rejected.
     #[allow(clippy::too_many_arguments)]
     fn finish(
         &self,
@@ -728,6 +802,7 @@ impl ClipDetector {
         fm: &crate::field::mask::FieldMask,
         scale: usize,
         part: &Part,
+        cols: (usize, usize),
         prior: &HeightPrior,
         camera: Option<&Camera>,
         pa: f64,
@@ -738,9 +813,12 @@ impl ClipDetector {
         let (w, h) = (img.width() as usize, img.height() as usize);
         let (lw, lh) = (labels.width, labels.height);
         // Full-resolution window: the part's cells, one cell wider on every side.
-        let wx0 = part.x0.saturating_sub(1) * scale;
+        let wx0 = (part.x0.saturating_sub(1) * scale).max(cols.0);
         let wy0 = part.y0.saturating_sub(1) * scale;
-        let wx1 = ((part.x1 + 1).min(lw) * scale).min(w);
+        let wx1 = ((part.x1 + 1).min(lw) * scale).min(w).min(cols.1);
+        if wx0 >= wx1 {
+            return Err(Rejection::NoPixels);
+        }
         let wy1 = ((part.y1 + 1).min(lh) * scale).min(h);
         let raw = img.as_raw();
         let (mut bx0, mut by0, mut bx1, mut by1, mut n) = (usize::MAX, usize::MAX, 0, 0, 0usize);
@@ -806,7 +884,7 @@ impl ClipDetector {
             let reach = ((p.grow_leg_reach * e / pa) as usize).min(w);
             let row_has = |y: usize, reach: usize| {
                 let need = ((bx1 - bx0) / 6).max(1);
-                (bx0.saturating_sub(reach)..(bx1 + reach).min(w))
+                (bx0.saturating_sub(reach).max(cols.0)..(bx1 + reach).min(w).min(cols.1))
                     .filter(|&x| {
                         let i = 3 * (y * w + x);
                         let (cx, cy) = ((x / scale).min(lw - 1), (y / scale).min(lh - 1));
@@ -858,10 +936,10 @@ impl ClipDetector {
                     .count()
                     >= need
             };
-            while bx1 - bx0 < max_w && bx1 < w && col_has(bx1) {
+            while bx1 - bx0 < max_w && bx1 < w.min(cols.1) && col_has(bx1) {
                 bx1 += 1;
             }
-            while bx1 - bx0 < max_w && bx0 > 0 && col_has(bx0 - 1) {
+            while bx1 - bx0 < max_w && bx0 > cols.0 && col_has(bx0 - 1) {
                 bx0 -= 1;
             }
         }
@@ -1124,6 +1202,131 @@ fn join_pieces(
     let mut out: Vec<Part> = parts.into_iter().flatten().collect();
     out.sort_by_key(|p| (p.x0, p.y0));
     out
+}
+
+/// Input columns at which to cut `part` (expected height `e` input pixels at its feet)
+/// between athletes standing side by side: the peaks of its top contour (the first strong
+/// pixel of each input column, opened to peaks at least `head_cut_width_ratio` of `e` wide)
+/// that stand `head_cut_rise_ratio` of `e` above the part's bottom are heads; two neighbouring
+/// heads `head_cut_gap_ratio` of `e` apart with the contour dipping `head_cut_dip_ratio` of
+/// `e` below both between them are two people, cut at the column with the fewest strong
+/// pixels in the middle half between the heads. A single athlete has one head: shoulders and
+/// arms do not stand above it, and a raised hand is narrower than a head. Sorted, possibly
+/// empty.
+#[allow(clippy::too_many_arguments)]
+fn head_cuts(
+    img: &RgbImage,
+    labels: &blobs::Labels,
+    scale: usize,
+    part: &Part,
+    e: f64,
+    pa: f64,
+    is_grass: &dyn Fn(usize, usize, [u8; 3]) -> bool,
+    p: &DetectParams,
+) -> Vec<usize> {
+    let Some(min_width) = p.head_cut_min_width_ratio else {
+        return Vec::new();
+    };
+    let (w, h) = (img.width() as usize, img.height() as usize);
+    let x0 = part.x0 * scale;
+    let x1 = (part.x1 * scale).min(w);
+    let y0 = part.y0 * scale;
+    let y1 = (part.y1 * scale).min(h);
+    if x1 <= x0 || y1 <= y0 || ((x1 - x0) as f64) * pa < min_width * e {
+        return Vec::new();
+    }
+    let n = x1 - x0;
+    let lw = labels.width;
+    let raw = img.as_raw();
+    let mut top = vec![usize::MAX; n];
+    let mut count = vec![0u32; n];
+    let mut bottom = 0;
+    for y in y0..y1 {
+        let cy = y / scale;
+        for x in x0..x1 {
+            if labels.label[cy * lw + x / scale] != part.label {
+                continue;
+            }
+            let i = 3 * (y * w + x);
+            if is_grass(x, y, [raw[i], raw[i + 1], raw[i + 2]]) {
+                continue;
+            }
+            top[x - x0] = top[x - x0].min(y);
+            count[x - x0] += 1;
+            bottom = bottom.max(y + 1);
+        }
+    }
+    // Height of the contour above the bottom row, opened (erosion then dilation over k
+    // columns): peaks narrower than a head are flattened.
+    let rise: Vec<f64> = top
+        .iter()
+        .map(|&t| {
+            if t == usize::MAX {
+                0.0
+            } else {
+                (bottom - t) as f64
+            }
+        })
+        .collect();
+    let k = ((p.head_cut_width_ratio * e / pa).round() as usize).max(2);
+    if n < 2 * k {
+        return Vec::new();
+    }
+    let eroded: Vec<f64> = (0..=n - k)
+        .map(|i| rise[i..i + k].iter().copied().fold(f64::INFINITY, f64::min))
+        .collect();
+    let opened: Vec<f64> = (0..n)
+        .map(|i| {
+            eroded[i.saturating_sub(k - 1)..=i.min(n - k)]
+                .iter()
+                .copied()
+                .fold(0.0, f64::max)
+        })
+        .collect();
+    // Plateau maxima, at their middle column.
+    let mut peaks = Vec::new();
+    let mut i = 0;
+    while i < n {
+        let mut j = i;
+        while j + 1 < n && opened[j + 1] == opened[i] {
+            j += 1;
+        }
+        let left_lower = i == 0 || opened[i - 1] < opened[i];
+        let right_lower = j + 1 == n || opened[j + 1] < opened[i];
+        if left_lower && right_lower && opened[i] >= p.head_cut_rise_ratio * e {
+            peaks.push((i + j) / 2);
+        }
+        i = j + 1;
+    }
+    // Neighbouring peaks not separated by a deep enough dip, or too close: the lower goes.
+    let dip_min = p.head_cut_dip_ratio * e;
+    let gap_min = p.head_cut_gap_ratio * e / pa;
+    loop {
+        let weak = peaks.windows(2).position(|q| {
+            let (a, b) = (q[0], q[1]);
+            let dip = opened[a..=b].iter().copied().fold(f64::INFINITY, f64::min);
+            ((b - a) as f64) < gap_min || opened[a].min(opened[b]) - dip < dip_min
+        });
+        let Some(k) = weak else { break };
+        let lower = if opened[peaks[k]] < opened[peaks[k + 1]] {
+            k
+        } else {
+            k + 1
+        };
+        peaks.remove(lower);
+    }
+    peaks
+        .windows(2)
+        .map(|q| {
+            let (a, b) = (q[0], q[1]);
+            let (lo, hi) = (a + (b - a) / 4, b - (b - a) / 4);
+            let mid = (a + b) / 2;
+            let c = (lo..=hi)
+                .min_by_key(|&c| (count[c], c.abs_diff(mid)))
+                .unwrap_or(mid);
+            x0 + c
+        })
+        .collect()
 }
 
 /// A full-profile cut leaves at least this share of the expected height (about half a
@@ -1593,6 +1796,58 @@ mod tests {
             0,
         );
         out
+    }
+
+    /// `head_cuts` on figures drawn as rectangles at input resolution (scale 1): red on green.
+    fn cuts_of(w: usize, h: usize, rects: &[(usize, usize, usize, usize)], e: f64) -> Vec<usize> {
+        let labels = mask(w, h, rects);
+        let mut img = RgbImage::from_pixel(w as u32, h as u32, image::Rgb([40, 140, 40]));
+        for (i, &l) in labels.label.iter().enumerate() {
+            if l != 0 {
+                img.put_pixel((i % w) as u32, (i / w) as u32, image::Rgb([200, 30, 30]));
+            }
+        }
+        let is_grass = |_: usize, _: usize, px: [u8; 3]| px[1] > px[0];
+        head_cuts(
+            &img,
+            &labels,
+            1,
+            &whole(&labels),
+            e,
+            1.0,
+            &is_grass,
+            &DetectParams::default(),
+        )
+    }
+
+    /// A person 60 px tall: an 8 px head over an 18 px wide body, `x` its left edge.
+    fn person(x: usize) -> [(usize, usize, usize, usize); 2] {
+        [(x + 5, 12, x + 13, 20), (x, 20, x + 18, 72)]
+    }
+
+    #[test]
+    fn heads_cut_people_side_by_side_and_not_one_person() {
+        // Two people shoulder to shoulder: one cut between the heads, in the middle.
+        let two: Vec<_> = person(10).into_iter().chain(person(28)).collect();
+        let cuts = cuts_of(80, 80, &two, 60.0);
+        assert!(cuts.len() == 1 && cuts[0].abs_diff(28) <= 1, "{cuts:?}");
+        // Four in a row: three cuts, one between each pair of heads.
+        let four: Vec<_> = (0..4).flat_map(|i| person(4 + 18 * i)).collect();
+        let cuts = cuts_of(90, 80, &four, 60.0);
+        assert_eq!(cuts.len(), 3, "{cuts:?}");
+        for (c, want) in cuts.iter().zip([22, 40, 58]) {
+            assert!(c.abs_diff(want) <= 4, "{cuts:?}");
+        }
+        // One person with a hand raised above the head (3 px, narrower than a head), or
+        // with both arms held out at the shoulders: no cut.
+        let mut raised = person(20).to_vec();
+        raised.push((36, 0, 39, 20));
+        assert!(cuts_of(80, 80, &raised, 60.0).is_empty());
+        let mut arms = person(20).to_vec();
+        arms.push((4, 22, 54, 26));
+        assert!(cuts_of(80, 80, &arms, 60.0).is_empty());
+        // A board: a flat top edge, no heads.
+        assert!(cuts_of(120, 80, &[(5, 20, 110, 60)], 60.0).is_empty());
     }
 
     /// A slanted solid band (a carpet advert seen from the side) is a board; two people side

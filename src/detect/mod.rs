@@ -821,30 +821,13 @@ impl ClipDetector {
         }
         let wy1 = ((part.y1 + 1).min(lh) * scale).min(h);
         let raw = img.as_raw();
-        let (mut bx0, mut by0, mut bx1, mut by1, mut n) = (usize::MAX, usize::MAX, 0, 0, 0usize);
         // Per window column: topmost strong pixel and count (cast shadows are trimmed below).
-        let mut col_top = vec![usize::MAX; wx1.saturating_sub(wx0)];
-        let mut col_n = vec![0usize; wx1.saturating_sub(wx0)];
-        for y in wy0..wy1 {
-            let cy = (y / scale).clamp(part.y0, part.y1 - 1);
-            for x in wx0..wx1 {
-                let cx = (x / scale).clamp(part.x0, part.x1 - 1);
-                if labels.label[cy * lw + cx] != part.label {
-                    continue;
-                }
-                let i = 3 * (y * w + x);
-                if is_grass(x, y, [raw[i], raw[i + 1], raw[i + 2]]) {
-                    continue;
-                }
-                bx0 = bx0.min(x);
-                bx1 = bx1.max(x + 1);
-                by0 = by0.min(y);
-                by1 = by1.max(y + 1);
-                n += 1;
-                col_top[x - wx0] = col_top[x - wx0].min(y);
-                col_n[x - wx0] += 1;
-            }
-        }
+        let StrongColumns {
+            top: col_top,
+            count: col_n,
+            bbox: (mut bx0, mut by0, mut bx1, mut by1),
+            mut n,
+        } = strong_columns(img, labels, scale, part, (wx0, wx1), (wy0, wy1), is_grass);
         if n == 0 {
             return Err(Rejection::NoPixels);
         }
@@ -1204,6 +1187,64 @@ fn join_pieces(
     out
 }
 
+/// The strong pixels of a part on the full image: those of the input window `[xs.0, xs.1)` x
+/// `[ys.0, ys.1)` whose working cell (clamped into the part's cells) carries the part's label
+/// and that are not grass.
+struct StrongColumns {
+    /// Per window column: the topmost strong row (`usize::MAX` where none) ...
+    top: Vec<usize>,
+    /// ... and the number of strong pixels.
+    count: Vec<usize>,
+    /// Their bounding box, input pixels `(x0, y0, x1, y1)` (meaningless when `n` is 0) ...
+    bbox: (usize, usize, usize, usize),
+    /// ... and their number.
+    n: usize,
+}
+
+fn strong_columns(
+    img: &RgbImage,
+    labels: &blobs::Labels,
+    scale: usize,
+    part: &Part,
+    xs: (usize, usize),
+    ys: (usize, usize),
+    is_grass: &dyn Fn(usize, usize, [u8; 3]) -> bool,
+) -> StrongColumns {
+    let w = img.width() as usize;
+    let lw = labels.width;
+    let raw = img.as_raw();
+    let width = xs.1.saturating_sub(xs.0);
+    let (mut bx0, mut by0, mut bx1, mut by1, mut n) = (usize::MAX, usize::MAX, 0, 0, 0usize);
+    let mut top = vec![usize::MAX; width];
+    let mut count = vec![0usize; width];
+    for y in ys.0..ys.1 {
+        let cy = (y / scale).clamp(part.y0, part.y1 - 1);
+        for x in xs.0..xs.1 {
+            let cx = (x / scale).clamp(part.x0, part.x1 - 1);
+            if labels.label[cy * lw + cx] != part.label {
+                continue;
+            }
+            let i = 3 * (y * w + x);
+            if is_grass(x, y, [raw[i], raw[i + 1], raw[i + 2]]) {
+                continue;
+            }
+            bx0 = bx0.min(x);
+            bx1 = bx1.max(x + 1);
+            by0 = by0.min(y);
+            by1 = by1.max(y + 1);
+            n += 1;
+            top[x - xs.0] = top[x - xs.0].min(y);
+            count[x - xs.0] += 1;
+        }
+    }
+    StrongColumns {
+        top,
+        count,
+        bbox: (bx0, by0, bx1, by1),
+        n,
+    }
+}
+
 /// Input columns at which to cut `part` (expected height `e` input pixels at its feet)
 /// between athletes standing side by side: the peaks of its top contour (the first strong
 /// pixel of each input column, opened to peaks at least `head_cut_width_ratio` of `e` wide)
@@ -1236,26 +1277,12 @@ fn head_cuts(
         return Vec::new();
     }
     let n = x1 - x0;
-    let lw = labels.width;
-    let raw = img.as_raw();
-    let mut top = vec![usize::MAX; n];
-    let mut count = vec![0u32; n];
-    let mut bottom = 0;
-    for y in y0..y1 {
-        let cy = y / scale;
-        for x in x0..x1 {
-            if labels.label[cy * lw + x / scale] != part.label {
-                continue;
-            }
-            let i = 3 * (y * w + x);
-            if is_grass(x, y, [raw[i], raw[i + 1], raw[i + 2]]) {
-                continue;
-            }
-            top[x - x0] = top[x - x0].min(y);
-            count[x - x0] += 1;
-            bottom = bottom.max(y + 1);
-        }
-    }
+    let StrongColumns {
+        top,
+        count,
+        bbox: (_, _, _, bottom),
+        ..
+    } = strong_columns(img, labels, scale, part, (x0, x1), (y0, y1), is_grass);
     // Height of the contour above the bottom row, opened (erosion then dilation over k
     // columns): peaks narrower than a head are flattened.
     let rise: Vec<f64> = top

@@ -14,6 +14,7 @@
 //! boards and goal frames are far from it and dropped.
 
 mod blobs;
+pub mod edge;
 pub mod hog;
 pub mod prior;
 pub mod shape;
@@ -213,6 +214,9 @@ pub struct DetectParams {
     /// ... and at least this share of the expected height above the part's bottom row;
     /// default 0.5.
     pub head_cut_rise_ratio: f64,
+    /// People in front of the boards, standing on the far edge of the grass with their bodies
+    /// above the field mask (see [`edge::EdgeParams`]); `None` turns the search off.
+    pub edge: Option<edge::EdgeParams>,
 }
 
 impl Default for DetectParams {
@@ -275,6 +279,7 @@ impl Default for DetectParams {
             head_cut_dip_ratio: 0.08,
             head_cut_gap_ratio: 0.2,
             head_cut_rise_ratio: 0.5,
+            edge: Some(edge::EdgeParams::default()),
         }
     }
 }
@@ -613,6 +618,11 @@ impl ClipDetector {
         }
         nms(&mut out, p.nms_iou);
         let (hog_rejected, shape) = self.hog_check(img, pa, &mut out);
+        if let (Some(ep), Some((template, _))) = (&p.edge, &shape) {
+            self.edge_detections(
+                img, &fm, sc, &prior, camera, pa, &is_grass, ep, template, &mut out,
+            );
+        }
         if let Some((template, aspect)) = shape {
             self.split_pairs(img, pa, camera, &template, aspect, &is_grass, &mut out);
             // A half can repeat an athlete already boxed on his own.
@@ -638,6 +648,90 @@ impl ClipDetector {
                 .collect();
         }
         out
+    }
+
+    /// People in front of the boards ([`edge`]) that no detection covers already.
+    #[allow(clippy::too_many_arguments)]
+    fn edge_detections(
+        &self,
+        img: &RgbImage,
+        fm: &crate::field::mask::FieldMask,
+        scale: usize,
+        prior: &HeightPrior,
+        camera: Option<&Camera>,
+        pa: f64,
+        is_grass: &dyn Fn(usize, usize, [u8; 3]) -> bool,
+        ep: &edge::EdgeParams,
+        template: &hog::HogTemplate,
+        out: &mut Vec<AthleteDetection>,
+    ) {
+        let p = &self.params;
+        let expect = |u: f64, v: f64| prior.height_px(u, v);
+        let on_field: Vec<Vec<f32>> = out
+            .iter()
+            .filter(|d| d.score >= 0.5)
+            .filter_map(|d| d.appearance.clone())
+            .collect();
+        let found = edge::edge_people(img, &fm.top, &fm.bottom, scale, &expect, pa, is_grass, ep);
+        for c in found {
+            let b = ImageBox::new(
+                c.x0 as f64,
+                c.y0 as f64,
+                (c.x1 - c.x0) as f64,
+                (c.y1 - c.y0) as f64,
+            );
+            if out
+                .iter()
+                .any(|d| d.image_box.intersection_px2(&b) > 0.3 * b.area_px2())
+            {
+                continue;
+            }
+            let foot = b.bottom_middle();
+            let pitch = camera
+                .and_then(|cam| cam.pixel_to_ground(foot.x_px, foot.y_px))
+                .map(|(x, y)| PitchPoint::new(x, y));
+            if pitch.is_some_and(|q| off_pitch(&q, p.pitch_margin_m)) {
+                continue;
+            }
+            let z = hog::descriptor(img, &b, pa, &p.hog).map(|d| template.z(&d));
+            let kit = shape::torso_histogram(
+                img,
+                (c.strip.0 as u32, c.y0 as u32, c.strip.1 as u32, c.y1 as u32),
+                is_grass,
+            );
+            let kit_d = kit.as_ref().and_then(|k| {
+                on_field
+                    .iter()
+                    .filter_map(|a| crate::track::associate::appearance_distance(k, a))
+                    .min_by(f64::total_cmp)
+            });
+            if kit_d.is_none_or(|d| d > ep.kit_max_distance) {
+                continue;
+            }
+            if z.is_none_or(|z| z < ep.hog_min_z) {
+                continue;
+            }
+            let r = b.h_px / c.expected_px;
+            let l = r.ln();
+            let s_height = (-(l * l) / (2.0 * 0.3 * 0.3)).exp();
+            let s_fill = ((c.fill - 0.3) / 0.3).clamp(0.0, 1.0);
+            let score = s_height * s_fill;
+            if score < p.min_score {
+                continue;
+            }
+            let appearance = shape::torso_histogram(
+                img,
+                (c.x0 as u32, c.y0 as u32, c.x1 as u32, c.y1 as u32),
+                is_grass,
+            );
+            out.push(AthleteDetection {
+                image_box: b,
+                score,
+                pitch,
+                appearance,
+                expected_height_px: Some(c.expected_px),
+            });
+        }
     }
 
     /// The HOG shape check ([`hog`]): with at least `hog_min_anchors` detections scoring

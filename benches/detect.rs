@@ -1,7 +1,7 @@
 //! Speed of athlete detection on one rendered 1920x1080 broadcast frame, with the frame's
 //! ground-truth camera (the size prior and the marking band) and without one (the prior then
-//! comes from the blobs), and with the camera but the HOG shape check off (its cost is the
-//! difference). Decoding is outside the timed loop.
+//! comes from the blobs), and with the camera but the HOG shape check off, or the search for
+//! people in front of the boards off (their costs are the differences). Decoding is outside the timed loop.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 
@@ -35,12 +35,22 @@ fn bench_detect(c: &mut Criterion) {
             ..DetectParams::default()
         },
     );
+    let no_edge = ClipDetector::new(
+        GrassModel::fit(&[&img], &GrassParams::default()).expect("grass"),
+        DetectParams {
+            edge: None,
+            ..DetectParams::default()
+        },
+    );
     let mut g = c.benchmark_group("detect_1920x1080");
     g.sample_size(20);
     g.bench_function("with_camera", |b| b.iter(|| det.detect(&img, Some(&cam))));
     g.bench_function("without_camera", |b| b.iter(|| det.detect(&img, None)));
     g.bench_function("with_camera_no_hog", |b| {
         b.iter(|| no_hog.detect(&img, Some(&cam)))
+    });
+    g.bench_function("with_camera_no_edge", |b| {
+        b.iter(|| no_edge.detect(&img, Some(&cam)))
     });
     g.finish();
 }

@@ -10,7 +10,11 @@
 //! and logos on a board differ from their sides over their own height only, a board seam
 //! differs on one side only, the crowd above the boards does not reach down to the grass.
 //! Adjacent columns with a run near the expected height, no wider together than a person,
-//! make a box from the top of their runs to the lowest non-grass row under them.
+//! make a box from his head (the last row going up where the body columns differ from the
+//! board in more cells than as many columns on each side of them do) to his feet (the lowest
+//! non-grass row under the edge). Fixed, not settings: runs and heads are searched up to 1.3
+//! expected heights above the edge, feet down to 0.35 below it, and columns where a person
+//! would be under 6 working pixels tall are skipped.
 
 use image::RgbImage;
 
@@ -26,8 +30,8 @@ pub struct EdgeParams {
     /// The cells compared are this share of the expected height to each side (display
     /// units); default 0.45 (a body with its arms is about 0.35 wide).
     pub side_ratio: f64,
-    /// A column belongs to a person when its run of differing cells is at least this share
-    /// of the expected height; default 0.45 (the feet stand below the edge: 0.6 missed most
+    /// A column belongs to a person when its run (from the edge up to the highest differing
+    /// cell reached across the gaps below) is at least this share of the expected height; default 0.45 (the feet stand below the edge: 0.6 missed most
     /// of the assistant referee's frames on SNMOT-060) ...
     pub min_run_ratio: f64,
     /// ... starting at most this share of the expected height above the edge (the board
@@ -240,10 +244,10 @@ pub(crate) fn edge_people(
                 }
             }
         }
-        // Feet: the lowest row under the edge, within a third of the height, that still has a
-        // non-grass cell in the columns.
+        // Feet: the lowest row under the edge, within 0.35 of the height, that still has a
+        // non-grass cell in the columns (the grass test on cell means).
         let mut y1 = t;
-        let reach = (t + (0.35 * e).ceil() as usize).min(wh);
+        let reach = t.saturating_add((0.35 * e).ceil() as usize).min(wh);
         let mut yy = t;
         while yy < reach {
             let grass_at = |x: usize| {
@@ -371,6 +375,10 @@ mod tests {
     }
 
     fn find(img: &RgbImage) -> Vec<EdgePerson> {
+        find_with(img, &EdgeParams::default())
+    }
+
+    fn find_with(img: &RgbImage, p: &EdgeParams) -> Vec<EdgePerson> {
         let ww = img.width() as usize / SC;
         let top = vec![EDGE_ROW / SC as u32; ww];
         let bottom = vec![(img.height() as usize / SC) as u32; ww];
@@ -382,16 +390,7 @@ mod tests {
                 < 40
         };
         let expect = |_: f64, _: f64| Some(PERSON_PX);
-        edge_people(
-            img,
-            &top,
-            &bottom,
-            SC,
-            &expect,
-            1.0,
-            &is_grass,
-            &EdgeParams::default(),
-        )
+        edge_people(img, &top, &bottom, SC, &expect, 1.0, &is_grass, p)
     }
 
     #[test]
@@ -423,10 +422,11 @@ mod tests {
     #[test]
     fn posts_printed_figures_and_board_feet_are_not_people() {
         let mut img = scene();
-        // A goal post: white, 4 px wide, from above the board to below the edge.
+        // A post: dark, 4 px wide, from the crowd to below the edge (everything but its
+        // width is a person's).
         for y in 30..EDGE_ROW + 12 {
             for x in 60..64 {
-                img.put_pixel(x, y, Rgb([250, 250, 250]));
+                img.put_pixel(x, y, Rgb([40, 40, 40]));
             }
         }
         // A figure printed on the board: no feet on the grass.
@@ -448,5 +448,13 @@ mod tests {
             }
         }
         assert!(find(&img).is_empty(), "{:?}", find(&img));
+        // The post is left out for its width alone (so are the strokes of the lettering
+        // over the dark strip).
+        let any_width = EdgeParams {
+            min_width_ratio: 0.0,
+            ..EdgeParams::default()
+        };
+        let found = find_with(&img, &any_width);
+        assert!(found.iter().any(|f| f.strip == (60, 64)), "{found:?}");
     }
 }

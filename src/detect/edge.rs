@@ -138,6 +138,21 @@ pub(crate) fn edge_people(
     let diff = |a: [u32; 3], b: [u32; 3]| {
         a[0].abs_diff(b[0]) + a[1].abs_diff(b[1]) + a[2].abs_diff(b[2]) > s.colour_diff
     };
+    // Cell (x, y) differs from both cells `d` columns to its left and right.
+    let differs = |x: usize, y: usize, d: usize| {
+        x >= d && x + d < ww && {
+            let c = cell(x, y);
+            diff(c, cell(x - d, y)) && diff(c, cell(x + d, y))
+        }
+    };
+    // For an expected height `e` (working px): the side distance of the colour test, the
+    // gaps allowed inside a run and before it starts, and how far above the edge to search.
+    let steps = |e: f64| {
+        let d = ((s.side_ratio * e / pa).round() as usize).max(2);
+        let gap_max = ((s.gap_ratio * e).round() as usize).max(1);
+        let start_max = ((s.start_ratio * e).round() as usize).max(gap_max);
+        (d, gap_max, start_max, (1.3 * e).ceil() as usize)
+    };
     // Per column: expected height (working px) and the top row of its run.
     let mut run_top = vec![u32::MAX; ww];
     let mut exp_w = vec![0f64; ww];
@@ -154,19 +169,16 @@ pub(crate) fn edge_people(
             continue;
         }
         exp_w[x] = e;
-        let d = ((s.side_ratio * e / pa).round() as usize).max(2);
+        let (d, gap_max, start_max, up) = steps(e);
         if x < d || x + d >= ww {
             continue;
         }
-        let gap_max = ((s.gap_ratio * e).round() as usize).max(1);
-        let start_max = ((s.start_ratio * e).round() as usize).max(gap_max);
-        let lowest = t.saturating_sub((1.3 * e).ceil() as usize);
+        let lowest = t.saturating_sub(up);
         let (mut gap, mut last) = (0usize, None);
         let mut y = t;
         while y > lowest {
             y -= 1;
-            let c = cell(x, y);
-            if diff(c, cell(x - d, y)) && diff(c, cell(x + d, y)) {
+            if differs(x, y, d) {
                 last = Some(y);
                 gap = 0;
             } else {
@@ -212,26 +224,21 @@ pub(crate) fn edge_people(
         // The head: going up from the edge, the last row where the body columns differ from
         // the board in more of them than in as many columns beside them on each side (the crowd and
         // the lettering above a person differ everywhere, he alone is narrow).
-        let d = ((s.side_ratio * e / pa).round() as usize).max(2);
+        let (d, gap_max, start_max, up) = steps(e);
         let k = b - a;
-        let differs = |x: usize, y: usize| {
-            x >= d && x + d < ww && {
-                let c = cell(x, y);
-                diff(c, cell(x - d, y)) && diff(c, cell(x + d, y))
-            }
-        };
         let t = (a..b).map(|x| top[x]).max().unwrap_or(0) as usize;
-        let lowest = t.saturating_sub((1.3 * e).ceil() as usize);
-        let gap_max = ((s.gap_ratio * e).round() as usize).max(1);
-        let start_max = ((s.start_ratio * e).round() as usize).max(gap_max);
+        let lowest = t.saturating_sub(up);
         let (mut y0, mut gap) = (t, 0usize);
+        // Differing body cells per row scanned, from the edge up (for the fill below).
+        let mut inside_rows = Vec::new();
         let mut y = t;
         while y > lowest {
             y -= 1;
-            let inside = (a..b).filter(|&x| differs(x, y)).count();
+            let inside = (a..b).filter(|&x| differs(x, y, d)).count();
+            inside_rows.push(inside);
             let outside = (a.saturating_sub(k)..a)
                 .chain(b..(b + k).min(ww))
-                .filter(|&x| differs(x, y))
+                .filter(|&x| differs(x, y, d))
                 .count();
             if inside > 0 && outside < inside {
                 y0 = y;
@@ -263,7 +270,6 @@ pub(crate) fn edge_people(
             }
             // Feet stand apart: the ground on one side of them at least is grass (a board's foot, its shadow
             // or a worn strip along the boards runs on sideways).
-            let d = ((s.side_ratio * e / pa).round() as usize).max(2);
             let left = a >= d && grass_at(a - d);
             let right = b - 1 + d < ww && grass_at(b - 1 + d);
             if !left && !right {
@@ -285,9 +291,7 @@ pub(crate) fn edge_people(
         if r < s.height_range.0 || r > s.height_range.1 {
             continue;
         }
-        let cells = (y0..t)
-            .map(|y| (a..b).filter(|&x| differs(x, y)).count())
-            .sum::<usize>();
+        let cells = inside_rows[..t - y0].iter().sum::<usize>();
         let fill = cells as f64 / ((b - a) * (t - y0).max(1)) as f64;
         // Widen a torso to a person's width.
         let min_w = s.min_box_width_ratio * hgt / pa;

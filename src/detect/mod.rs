@@ -693,7 +693,6 @@ impl ClipDetector {
             if pitch.is_some_and(|q| off_pitch(&q, p.pitch_margin_m)) {
                 continue;
             }
-            let z = hog::descriptor(img, &b, pa, &p.hog).map(|d| template.z(&d));
             let kit = shape::torso_histogram(
                 img,
                 (c.strip.0 as u32, c.y0 as u32, c.strip.1 as u32, c.y1 as u32),
@@ -708,12 +707,12 @@ impl ClipDetector {
             if kit_d.is_none_or(|d| d > ep.kit_max_distance) {
                 continue;
             }
+            // The gradient histograms last: the dearest test.
+            let z = hog::descriptor(img, &b, pa, &p.hog).map(|d| template.z(&d));
             if z.is_none_or(|z| z < ep.hog_min_z) {
                 continue;
             }
-            let r = b.h_px / c.expected_px;
-            let l = r.ln();
-            let s_height = (-(l * l) / (2.0 * 0.3 * 0.3)).exp();
+            let s_height = height_score(b.h_px / c.expected_px);
             let s_fill = ((c.fill - 0.3) / 0.3).clamp(0.0, 1.0);
             let score = s_height * s_fill;
             if score < p.min_score {
@@ -1030,9 +1029,7 @@ impl ClipDetector {
                 if r < min_ratio || r > p.max_height_ratio {
                     return Err(Rejection::Height);
                 }
-                let l = r.ln();
-                // Within about 25% of the expected height scores near 1.
-                (-(l * l) / (2.0 * 0.3 * 0.3)).exp().max(0.05)
+                height_score(r).max(0.05)
             }
             None => {
                 if bh < p.min_height_px {
@@ -1148,6 +1145,13 @@ impl ClipDetector {
 
 /// Whether a pitch point lies beyond the touch or goal lines by more than `margin_m` (feet in
 /// the stands rather than on the pitch or its surround).
+/// Score of a box `r` times the expected height tall: a Gaussian in log r; within about 25%
+/// of the expected height scores near 1.
+fn height_score(r: f64) -> f64 {
+    let l = r.ln();
+    (-(l * l) / (2.0 * 0.3 * 0.3)).exp()
+}
+
 fn off_pitch(q: &PitchPoint, margin_m: f64) -> bool {
     q.x_m.abs() > crate::pitch::HALF_LENGTH_M + margin_m
         || q.y_m.abs() > crate::pitch::HALF_WIDTH_M + margin_m

@@ -14,6 +14,7 @@
 //! boards and goal frames are far from it and dropped.
 
 mod blobs;
+pub mod crowd;
 pub mod edge;
 pub mod hog;
 pub mod prior;
@@ -217,6 +218,9 @@ pub struct DetectParams {
     /// People in front of the boards, standing on the far edge of the grass with their bodies
     /// above the field mask (see [`edge::EdgeParams`]); `None` turns the search off.
     pub edge: Option<edge::EdgeParams>,
+    /// Blobs of several people explained as people standing on the ground (see
+    /// [`crowd::CrowdParams`]); `None` leaves them to the column and row splits.
+    pub crowd: Option<crowd::CrowdParams>,
 }
 
 impl Default for DetectParams {
@@ -280,6 +284,7 @@ impl Default for DetectParams {
             head_cut_gap_ratio: 0.2,
             head_cut_rise_ratio: 0.5,
             edge: Some(edge::EdgeParams::default()),
+            crowd: Some(crowd::CrowdParams::default()),
         }
     }
 }
@@ -528,6 +533,7 @@ impl ClipDetector {
             fine.as_ref(),
         );
         let labels = blobs::components(&fg, wi.width, wi.height, p.min_blob_pixels);
+        let has_camera = camera_prior.is_some();
         let prior = match camera_prior {
             Some(pr) => pr,
             None => blob_prior(&labels, s, pa),
@@ -538,8 +544,53 @@ impl ClipDetector {
         let joined = join_pieces(&mut labels, &expect, p.join_gap_ratio, pa);
         let mut parts = Vec::new();
         let mut dropped = Vec::new();
+        // Crowds are explained as people standing on the ground ([`crowd`]), when `split`
+        // keeps some of the blob: boards, banners and adverts it drops whole stay dropped.
+        let mut crowd_parts = Vec::new();
+        // ... and only when the frame's blobs stand as high as the camera expects (a wrong
+        // camera's heights would cut each athlete into several people): the median blob over
+        // its expected height within `crowd.height_agreement`.
+        let heights_agree = p.crowd.as_ref().is_some_and(|cp| {
+            let mut r: Vec<f64> = joined
+                .iter()
+                .filter_map(|g| {
+                    let e = expect(0.5 * (g.x0 + g.x1) as f64, g.y1 as f64)?;
+                    let r = (g.y1 - g.y0) as f64 / e;
+                    let single = (g.x1 - g.x0) as f64 * pa <= 0.6 * e;
+                    (single && (0.4..=3.0).contains(&r)).then_some(r)
+                })
+                .collect();
+            let (lo, hi) = cp.height_agreement;
+            r.len() >= 3 && (lo..=hi).contains(&prior::quantile(&mut r, 0.5))
+        });
         for g in &joined {
+            let (n_parts, n_dropped) = (parts.len(), dropped.len());
             split(&labels, *g, &expect, p, pa, &mut parts, &mut dropped, 0);
+            // Only with a camera: the explanation stands on the expected height at each foot.
+            let Some(cp) = p.crowd.as_ref().filter(|_| has_camera && heights_agree) else {
+                continue;
+            };
+            let kept = parts.len() > n_parts;
+            let b = (g.x0, g.y0, g.x1, g.y1);
+            if !kept || !crowd::is_crowd(&labels, g.label, b, &expect, pa, cp) {
+                continue;
+            }
+            let people = crowd::explain(&labels, g.label, b, &expect, pa, cp);
+            if people.is_empty() {
+                continue;
+            }
+            parts.truncate(n_parts);
+            dropped.truncate(n_dropped);
+            crowd_parts.extend(people.iter().filter_map(|r| {
+                let (x0, y0, x1, y1, _) = labels.tight(g.label, r.x0, r.x1, r.y0, r.y1)?;
+                Some(Part {
+                    label: g.label,
+                    x0,
+                    y0,
+                    x1,
+                    y1,
+                })
+            }));
         }
         // Background at full resolution: grass colour and not darker than the local grass.
         let sc = wi.scale;
@@ -593,6 +644,15 @@ impl ClipDetector {
             false
         });
         let mut out = Vec::new();
+        for part in &crowd_parts {
+            let cols = (part.x0 * sc, (part.x1 * sc).min(width as usize));
+            match self.finish(
+                img, &labels, &fm, sc, part, cols, &prior, camera, pa, &is_grass, &weak, true,
+            ) {
+                Ok(d) => out.push(d),
+                Err(r) => dropped.push((*part, r)),
+            }
+        }
         for (part, cuts) in &jobs {
             let mut bounds = vec![0];
             bounds.extend(cuts);
@@ -610,6 +670,7 @@ impl ClipDetector {
                     pa,
                     &is_grass,
                     &weak,
+                    false,
                 ) {
                     Ok(d) => out.push(d),
                     Err(r) => dropped.push((*part, r)),
@@ -901,6 +962,7 @@ impl ClipDetector {
         pa: f64,
         is_grass: &dyn Fn(usize, usize, [u8; 3]) -> bool,
         weak: &dyn Fn(usize, usize, [u8; 3]) -> bool,
+        in_crowd: bool,
     ) -> Result<AthleteDetection, Rejection> {
         let p = &self.params;
         let (w, h) = (img.width() as usize, img.height() as usize);
@@ -1012,10 +1074,18 @@ impl ClipDetector {
                     .count()
                     >= need
             };
-            while bx1 - bx0 < max_w && bx1 < w.min(cols.1) && col_has(bx1) {
+            // A crowd rectangle is a person's core width: his limbs may reach past it.
+            let reach = if in_crowd {
+                (p.crowd.as_ref().map_or(0.0, |c| c.limb_reach_ratio) * (by1 - by0) as f64 / pa)
+                    as usize
+            } else {
+                0
+            };
+            let (g0, g1) = (cols.0.saturating_sub(reach), (cols.1 + reach).min(w));
+            while bx1 - bx0 < max_w && bx1 < g1 && col_has(bx1) {
                 bx1 += 1;
             }
-            while bx1 - bx0 < max_w && bx0 > cols.0 && col_has(bx0 - 1) {
+            while bx1 - bx0 < max_w && bx0 > g0 && col_has(bx0 - 1) {
                 bx0 -= 1;
             }
         }
@@ -1076,7 +1146,8 @@ impl ClipDetector {
                 grass_n += is_grass(x, y, [raw[i], raw[i + 1], raw[i + 2]]) as usize;
             }
         }
-        if all_n > 0 && (grass_n as f64) < p.min_ground_grass * all_n as f64 && by1 < h {
+        if !in_crowd && all_n > 0 && (grass_n as f64) < p.min_ground_grass * all_n as f64 && by1 < h
+        {
             return Err(Rejection::Ground);
         }
         let image_box = ImageBox::new(bx0 as f64, by0 as f64, bw, bh);

@@ -3,7 +3,8 @@
 //! labelled athletes no detection matches at IoU 0.5 are drawn yellow, unmatched detections
 //! magenta. Optionally crops to a region.
 //!
-//!     cargo run --release --example gt_overlay -- SEQ_DIR PRED_DIR FRAME OUT.png [x0 y0 x1 y1 [ZOOM]]
+//!     cargo run --release --example gt_overlay -- SEQ_DIR PRED_DIR FRAME OUT.png \
+//!         [x0 y0 x1 y1 [ZOOM]]
 //!     cargo run --release --example gt_overlay -- IMAGE YOLO_LABELS DETECTIONS OUT.png [...]
 
 use std::path::{Path, PathBuf};

@@ -5,10 +5,11 @@
 //! ([`blobs`]); 8-connected components; pieces of one person stacked in a column joined;
 //! blobs wider than one person split at the valleys of their column profile, blobs taller than
 //! one person split into a near and a far person, blobs of several people (with a camera)
-//! explained as people standing on the ground instead ([`crowd`]); each part refined to a tight box on the full
-//! image; parts scored by how well their height agrees with the expected person height at their
-//! feet ([`prior`]), their fill, and HOG-style shape evidence ([`shape`]), and the ones that are
-//! too small (the ball, line pieces), too flat (logos, worn patches) or too big rejected.
+//! explained as people standing on the ground instead ([`crowd`]); each part refined to a
+//! tight box on the full image; parts scored by how well their height agrees with the expected
+//! person height at their feet ([`prior`]), their fill, and HOG-style shape evidence
+//! ([`shape`]), and the ones that are too small (the ball, line pieces), too flat (logos, worn
+//! patches) or too big rejected.
 //! Without a camera the expected height is regressed from the blobs themselves. Last, the
 //! shape check ([`hog`]): Dalal-Triggs gradient histograms of every detection against the
 //! template of the frame's own confident athletes; pieces of line, letters of a watermark,

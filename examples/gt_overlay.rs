@@ -11,31 +11,9 @@ use std::path::{Path, PathBuf};
 
 use gsr::dataset::{read_detection_file, read_labels};
 use gsr::geom::ImageBox;
+use gsr::render::overlay::draw_box;
 use gsr::state::Role;
 use image::Rgb;
-
-fn outline(o: &mut image::RgbImage, b: &ImageBox, c: Rgb<u8>) {
-    let (w, h) = (o.width() as i64, o.height() as i64);
-    let (x0, y0) = (b.x_px.round() as i64, b.y_px.round() as i64);
-    let (x1, y1) = (
-        (b.x_px + b.w_px).round() as i64,
-        (b.y_px + b.h_px).round() as i64,
-    );
-    for x in x0..=x1 {
-        for y in [y0, y1] {
-            if (0..w).contains(&x) && (0..h).contains(&y) {
-                o.put_pixel(x as u32, y as u32, c);
-            }
-        }
-    }
-    for y in y0..=y1 {
-        for x in [x0, x1] {
-            if (0..w).contains(&x) && (0..h).contains(&y) {
-                o.put_pixel(x as u32, y as u32, c);
-            }
-        }
-    }
-}
 
 fn main() {
     let a: Vec<String> = std::env::args().collect();
@@ -86,7 +64,7 @@ fn draw(mut img: image::RgbImage, gt: &[ImageBox], dets: &[ImageBox], rest: &[St
         } else {
             Rgb([255, 255, 0])
         };
-        outline(&mut img, b, c);
+        draw_box(&mut img, b, 1.0, c);
     }
     for b in dets {
         let c = if hit(b, gt) {
@@ -94,7 +72,7 @@ fn draw(mut img: image::RgbImage, gt: &[ImageBox], dets: &[ImageBox], rest: &[St
         } else {
             Rgb([255, 0, 255])
         };
-        outline(&mut img, b, c);
+        draw_box(&mut img, b, 1.0, c);
     }
     if rest.len() >= 5 {
         let v: Vec<u32> = rest[1..5]

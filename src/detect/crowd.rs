@@ -134,25 +134,6 @@ impl Integral {
     }
 }
 
-/// Foreground pixels of blob `label` inside [x0, x1) x [y0, y1).
-pub(crate) fn pixels(
-    labels: &Labels,
-    label: u32,
-    x0: usize,
-    y0: usize,
-    x1: usize,
-    y1: usize,
-) -> usize {
-    (y0..y1)
-        .map(|y| {
-            labels.label[y * labels.width + x0..y * labels.width + x1]
-                .iter()
-                .filter(|&&l| l == label)
-                .count()
-        })
-        .sum()
-}
-
 /// Whether blob `label` in its box [x0, x1) x [y0, y1) is a crowd: at least `min_people`
 /// people's worth of foreground, one person sized at the box's bottom centre.
 pub(crate) fn is_crowd(
@@ -167,7 +148,8 @@ pub(crate) fn is_crowd(
         return false;
     };
     let one = p.person_fill * p.width_ratio * e * e / pa;
-    one > 0.0 && pixels(labels, label, x0, y0, x1, y1) as f64 >= p.min_people * one
+    let pixels = labels.tight(label, x0, x1, y0, y1).map_or(0, |t| t.4);
+    one > 0.0 && pixels as f64 >= p.min_people * one
 }
 
 /// The people of blob `label` in its box [x0, x1) x [y0, y1) (working pixels), nearest
@@ -205,18 +187,6 @@ pub(crate) fn explain(
         .collect();
     let all = Integral::new(&fg, w, h);
     let mut open = fg.clone();
-    // The core of a taken rectangle is explained.
-    let mark = |open: &mut Vec<bool>, r: &Person| {
-        let cu = 0.5 * (r.x0 + r.x1) as f64;
-        let core = 0.5 * p.core_ratio * (r.y1 - r.y0) as f64 / pa;
-        let (c0, c1) = (
-            ((cu - core).round().max(0.0) as usize).min(w),
-            ((cu + core).round().max(0.0) as usize).min(w),
-        );
-        for y in r.y0.min(h)..r.y1.min(h) {
-            open[y * w + c0..y * w + c1.max(c0)].fill(false);
-        }
-    };
     // Per foot row (the rectangle's exclusive bottom, window rows 1..=h): height, half-width.
     let sizes: Vec<Option<(usize, usize)>> = (0..=h)
         .map(|v| {
@@ -226,10 +196,9 @@ pub(crate) fn explain(
             (hh >= 4 && half >= 1).then_some((hh, half))
         })
         .collect();
-    let mut people = Vec::new();
-    // Window coordinates of the people found.
+    // The people found, window coordinates.
     let mut taken: Vec<Person> = Vec::new();
-    while people.len() < p.max_people {
+    while taken.len() < p.max_people {
         let new = Integral::new(&open, w, h);
         let mut best: Option<(f64, Person)> = None;
         // Feet inside the blob's box, below its top row.
@@ -305,16 +274,24 @@ pub(crate) fn explain(
         };
         // Only the body's core is explained: a neighbour overlapping the rectangle's sides
         // keeps his pixels.
-        mark(&mut open, &r);
+        let cu = 0.5 * (r.x0 + r.x1) as f64;
+        let core = 0.5 * p.core_ratio * (r.y1 - r.y0) as f64 / pa;
+        let c0 = ((cu - core).round().max(0.0) as usize).min(w);
+        let c1 = ((cu + core).round().max(0.0) as usize).clamp(c0, w);
+        for y in r.y0..r.y1 {
+            open[y * w + c0..y * w + c1].fill(false);
+        }
         taken.push(r);
-        people.push(Person {
+    }
+    taken
+        .iter()
+        .map(|r| Person {
             x0: r.x0 + wx0,
             y0: r.y0 + wy0,
             x1: r.x1 + wx0,
             y1: r.y1 + wy0,
-        });
-    }
-    people
+        })
+        .collect()
 }
 
 #[cfg(test)]

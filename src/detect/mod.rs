@@ -549,27 +549,28 @@ impl ClipDetector {
         // Crowds are explained as people standing on the ground ([`crowd`]), when `split`
         // keeps some of the blob: boards, banners and adverts it drops whole stay dropped.
         let mut crowd_parts = Vec::new();
-        // ... and only when the frame's blobs stand as high as the camera expects (a wrong
+        // ... only with a camera (the explanation stands on the expected height at each foot),
+        // and only when the frame's blobs stand as high as the camera expects (a wrong
         // camera's heights would cut each athlete into several people): the median blob over
         // its expected height within `crowd.height_agreement`.
-        let heights_agree = p.crowd.as_ref().is_some_and(|cp| {
-            let mut r: Vec<f64> = joined
-                .iter()
-                .filter_map(|g| {
-                    let e = expect(0.5 * (g.x0 + g.x1) as f64, g.y1 as f64)?;
-                    let r = (g.y1 - g.y0) as f64 / e;
-                    let single = (g.x1 - g.x0) as f64 * pa <= 0.6 * e;
-                    (single && (0.4..=3.0).contains(&r)).then_some(r)
-                })
-                .collect();
-            let (lo, hi) = cp.height_agreement;
-            r.len() >= 3 && (lo..=hi).contains(&prior::quantile(&mut r, 0.5))
-        });
+        let crowd_on = has_camera
+            && p.crowd.as_ref().is_some_and(|cp| {
+                let mut r: Vec<f64> = joined
+                    .iter()
+                    .filter_map(|g| {
+                        let e = expect(0.5 * (g.x0 + g.x1) as f64, g.y1 as f64)?;
+                        let r = (g.y1 - g.y0) as f64 / e;
+                        let single = (g.x1 - g.x0) as f64 * pa <= 0.6 * e;
+                        (single && (0.4..=3.0).contains(&r)).then_some(r)
+                    })
+                    .collect();
+                let (lo, hi) = cp.height_agreement;
+                r.len() >= 3 && (lo..=hi).contains(&prior::quantile(&mut r, 0.5))
+            });
         for g in &joined {
             let (n_parts, n_dropped) = (parts.len(), dropped.len());
             split(&labels, *g, &expect, p, pa, &mut parts, &mut dropped, 0);
-            // Only with a camera: the explanation stands on the expected height at each foot.
-            let Some(cp) = p.crowd.as_ref().filter(|_| has_camera && heights_agree) else {
+            let Some(cp) = p.crowd.as_ref().filter(|_| crowd_on) else {
                 continue;
             };
             let kept = parts.len() > n_parts;

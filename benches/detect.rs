@@ -1,7 +1,8 @@
 //! Speed of athlete detection on one rendered 1920x1080 broadcast frame, with the frame's
 //! ground-truth camera (the size prior and the marking band) and without one (the prior then
 //! comes from the blobs), and with the camera but the HOG shape check off, or the search for
-//! people in front of the boards off (their costs are the differences). Decoding is outside the timed loop.
+//! people in front of the boards off (their costs are the differences), and two frames at once
+//! on two threads (the clip throughput). Decoding is outside the timed loop.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 
@@ -13,7 +14,7 @@ use gsr::synth::clip::{synth_clip, SynthParams};
 fn bench_detect(c: &mut Criterion) {
     let dir = tempfile::tempdir().expect("temp dir");
     let p = SynthParams {
-        frames: 1,
+        frames: 2,
         seed: 5,
         ..SynthParams::default()
     };
@@ -22,8 +23,12 @@ fn bench_detect(c: &mut Criterion) {
     let img = image::open(seq.join("img1/000001.jpg"))
         .expect("frame")
         .to_rgb8();
+    let img2 = image::open(seq.join("img1/000002.jpg"))
+        .expect("frame")
+        .to_rgb8();
     let labels = read_labels(&seq.join(LABELS_FILE)).expect("labels");
     let cam = labels.cameras[0].parameters.clone();
+    let cam2 = labels.cameras[1].parameters.clone();
     let det = ClipDetector::new(
         GrassModel::fit(&[&img], &GrassParams::default()).expect("grass"),
         DetectParams::default(),
@@ -51,6 +56,16 @@ fn bench_detect(c: &mut Criterion) {
     });
     g.bench_function("with_camera_no_edge", |b| {
         b.iter(|| no_edge.detect(&img, Some(&cam)))
+    });
+    // Throughput: two frames at once on the two cores, as `gsr detect` and `gsr run` spread
+    // the frames of a clip over threads (the time per frame is half of this).
+    g.bench_function("two_frames_two_threads", |b| {
+        b.iter(|| {
+            rayon::join(
+                || det.detect(&img, Some(&cam)),
+                || det.detect(&img2, Some(&cam2)),
+            )
+        })
     });
     g.finish();
 }

@@ -153,6 +153,19 @@ impl Background {
         self.median[self.index(x, y)]
     }
 
+    /// The block column of working column x.
+    #[inline]
+    pub fn column(&self, x: usize) -> usize {
+        (x / self.block).min(self.cols - 1)
+    }
+
+    /// [`Background::dark_below`] of the blocks of working row y, by block column.
+    #[inline]
+    pub fn dark_row(&self, y: usize) -> &[u8] {
+        let r = (y / self.block).min(self.rows - 1);
+        &self.dark_below[r * self.cols..(r + 1) * self.cols]
+    }
+
     fn index(&self, x: usize, y: usize) -> usize {
         let (c, r) = (
             (x / self.block).min(self.cols - 1),
@@ -184,30 +197,53 @@ pub(crate) struct FineTest<'a> {
 }
 
 impl FineTest<'_> {
-    /// Whether one of the input pixels under working pixel (x, y) is not grass.
-    #[inline]
-    fn any_fine(&self, x: usize, y: usize, dark_below: u8) -> bool {
-        let ww = self.img.width() as usize / self.scale;
-        if self.applies.as_ref().is_some_and(|a| a[y * ww + x] == 0) {
+    /// Whether an input pixel fails the grass test: not grass, or darker than `dark_below`;
+    /// a whitish pixel near a marking (`near_line`) passes.
+    #[inline(always)]
+    fn fails(&self, px: &[u8], near_line: bool, dark_below: u8) -> bool {
+        let px = [px[0], px[1], px[2]];
+        let mx = px[0].max(px[1]).max(px[2]);
+        if mx < dark_below {
+            // Darker than the local grass: only the marking exception can pass it.
+            return !near_line || !self.is_white(px, mx);
+        }
+        if self.lut[crate::field::mask::lut_index(px)] {
             return false;
         }
-        let raw = self.img.as_raw();
-        let iw = self.img.width() as usize;
+        !(near_line && self.is_white(px, mx))
+    }
+
+    #[inline(always)]
+    fn is_white(&self, px: [u8; 3], mx: u8) -> bool {
+        let mn = px[0].min(px[1]).min(px[2]);
+        mx >= self.white_min && (mx - mn) as f32 <= self.white_sat_max * mx as f32
+    }
+
+    /// Whether one of the input pixels under working pixel (x, y) (index `i` in the working
+    /// image) is not grass.
+    #[inline]
+    fn any_fine(&self, x: usize, y: usize, i: usize, dark_below: u8) -> bool {
+        if self.applies.as_ref().is_some_and(|a| a[i] == 0) {
+            return false;
+        }
         let s = self.scale;
-        let near_line = self.band.is_some_and(|b| b[y * ww + x] != 0);
+        let iw = self.img.width() as usize;
+        let raw = self.img.as_raw();
+        let near_line = self.band.is_some_and(|b| b[i] != 0);
+        if s == 2 {
+            // The common 1080p case: the 2 x 2 input pixels read straight.
+            let a = &raw[3 * (2 * y * iw + 2 * x)..][..6];
+            let b = &raw[3 * ((2 * y + 1) * iw + 2 * x)..][..6];
+            return self.fails(&a[..3], near_line, dark_below)
+                || self.fails(&a[3..], near_line, dark_below)
+                || self.fails(&b[..3], near_line, dark_below)
+                || self.fails(&b[3..], near_line, dark_below);
+        }
         (0..s).any(|dy| {
             let row = 3 * ((y * s + dy) * iw + x * s);
-            raw[row..row + 3 * s].chunks_exact(3).any(|px| {
-                let px = [px[0], px[1], px[2]];
-                let (mn, mx) = (px[0].min(px[1]).min(px[2]), px[0].max(px[1]).max(px[2]));
-                if near_line
-                    && mx >= self.white_min
-                    && (mx - mn) as f32 <= self.white_sat_max * mx as f32
-                {
-                    return false;
-                }
-                !self.lut[crate::field::mask::lut_index(px)] || mx < dark_below
-            })
+            raw[row..row + 3 * s]
+                .chunks_exact(3)
+                .any(|px| self.fails(px, near_line, dark_below))
         })
     }
 }
@@ -223,107 +259,123 @@ pub(crate) fn foreground(
 ) -> Vec<u8> {
     let (w, h) = (wi.width, wi.height);
     let mut fg = vec![0u8; w * h];
-    for x in 0..w {
-        let top = fm.top[x].saturating_sub(top_margin_px) as usize;
-        let bottom = (fm.bottom[x] as usize).min(h);
-        for y in top..bottom {
+    let tops: Vec<usize> = fm.top[..w]
+        .iter()
+        .map(|t| t.saturating_sub(top_margin_px) as usize)
+        .collect();
+    let bottoms: Vec<usize> = fm.bottom[..w]
+        .iter()
+        .map(|b| (*b as usize).min(h))
+        .collect();
+    let block_of: Vec<usize> = (0..w).map(|x| bg.column(x)).collect();
+    // Row by row (the input rows the fine test reads stay in cache).
+    for y in 0..h {
+        let dark_row = bg.dark_row(y);
+        for x in 0..w {
+            if y < tops[x] || y >= bottoms[x] {
+                continue;
+            }
             let i = y * w + x;
-            fg[i] = (wi.grass[i] == 0 || wi.max_c[i] < bg.dark_below(x, y)) as u8;
-            if fg[i] == 0 {
+            let dark = dark_row[block_of[x]];
+            let mut on = wi.grass[i] == 0 || wi.max_c[i] < dark;
+            if !on {
                 if let Some(f) = fine {
-                    fg[i] = f.any_fine(x, y, bg.dark_below(x, y)) as u8;
+                    on = f.any_fine(x, y, i, dark);
                 }
             }
+            fg[i] = on as u8;
         }
     }
-    let (hrun, vrun) = runs(&fg, w, h);
     let sat = lines.white_sat_max.clamp(0.0, 1.0);
     let is_white = |i: usize| {
         let (mn, mx) = (wi.min_c[i], wi.max_c[i]);
         mx >= lines.white_min && (mx - mn) as f32 <= sat * mx as f32
     };
+    // Only whitish foreground can be a marking: the runs are needed there alone.
+    let white: Vec<u8> = (0..w * h)
+        .map(|i| (fg[i] != 0 && is_white(i)) as u8)
+        .collect();
+    let (hrun, vrun) = runs_at(&fg, &white, w, h);
     // Runs of whitish foreground alone, for the band test: the blurred halo of a line is
     // foreground but not whitish, and must not make the line look as wide as a kit.
-    let white_runs = lines.band.map(|_| {
-        let white: Vec<u8> = (0..w * h)
-            .map(|i| (fg[i] != 0 && is_white(i)) as u8)
-            .collect();
-        runs(&white, w, h)
-    });
-    for y in 0..h {
-        for x in 0..w {
-            let i = y * w + x;
-            if fg[i] == 0 {
-                continue;
-            }
-            if !is_white(i) {
-                continue;
-            }
-            let t = lines.max_width_px;
-            let thin = (hrun[i] as f32 * lines.pixel_aspect) <= t || (vrun[i] as f32) <= t;
-            let marking = thin
-                || match (lines.band, &white_runs) {
-                    (Some(b), Some((wh, wv))) => {
-                        let run = (wh[i] as f32 * lines.pixel_aspect).min(wv[i] as f32);
-                        b[i] != 0 && run <= b[i] as f32
-                    }
-                    _ => false,
-                };
-            if marking {
-                fg[i] = 2; // marking: removed below (kept apart so runs above stay valid)
-            }
+    let white_runs = lines.band.map(|_| runs_at(&white, &white, w, h));
+    let t = lines.max_width_px;
+    for (i, _) in white.iter().enumerate().filter(|(_, v)| **v != 0) {
+        let thin = (hrun[i] as f32 * lines.pixel_aspect) <= t || (vrun[i] as f32) <= t;
+        let marking = thin
+            || match (lines.band, &white_runs) {
+                (Some(b), Some((wh, wv))) => {
+                    let run = (wh[i] as f32 * lines.pixel_aspect).min(wv[i] as f32);
+                    b[i] != 0 && run <= b[i] as f32
+                }
+                _ => false,
+            };
+        if marking {
+            fg[i] = 0;
         }
     }
-    fg.iter_mut().for_each(|v| *v = (*v == 1) as u8);
     fg
 }
 
-/// Run lengths of nonzero pixels through each pixel of a `w` x `h` mask: horizontal and
-/// vertical (0 on zero pixels).
-fn runs(mask: &[u8], w: usize, h: usize) -> (Vec<u16>, Vec<u16>) {
+/// Run lengths of nonzero pixels of a `w` x `h` mask through the pixels where `sel` is
+/// nonzero (a subset of the mask's): horizontal and vertical (0 elsewhere). The vertical run
+/// is the count of mask pixels from the run's top down to the pixel plus the count from the
+/// pixel down to the run's end, less one, both counted row by row with one counter a column.
+fn runs_at(mask: &[u8], sel: &[u8], w: usize, h: usize) -> (Vec<u16>, Vec<u16>) {
     let mut hrun = vec![0u16; w * h];
     for y in 0..h {
         let row = &mask[y * w..][..w];
+        let srow = &sel[y * w..][..w];
         let out = &mut hrun[y * w..][..w];
+        // From each selected pixel not yet given a run, out to the ends of its mask run.
         let mut x = 0;
         while x < w {
-            if row[x] == 0 {
+            if x + 8 <= w && srow[x..x + 8].iter().all(|v| *v == 0) {
+                x += 8;
+                continue;
+            }
+            if srow[x] == 0 {
                 x += 1;
                 continue;
             }
-            let start = x;
-            while x < w && row[x] != 0 {
-                x += 1;
+            let mut start = x;
+            while start > 0 && row[start - 1] != 0 {
+                start -= 1;
             }
-            let len = (x - start).min(u16::MAX as usize) as u16;
-            out[start..x].iter_mut().for_each(|v| *v = len);
-        }
-    }
-    let mut up = vec![0u16; w * h];
-    for y in 0..h {
-        for x in 0..w {
-            let i = y * w + x;
-            if mask[i] != 0 {
-                up[i] = if y > 0 {
-                    up[i - w].saturating_add(1)
-                } else {
-                    1
-                };
+            let mut end = x + 1;
+            while end < w && row[end] != 0 {
+                end += 1;
             }
+            let len = (end - start).min(u16::MAX as usize) as u16;
+            for (o, s) in out[x..end].iter_mut().zip(&srow[x..end]) {
+                if *s != 0 {
+                    *o = len;
+                }
+            }
+            x = end;
         }
     }
     let mut vrun = vec![0u16; w * h];
+    let mut count = vec![0u16; w];
+    for y in 0..h {
+        let row = &mask[y * w..][..w];
+        let srow = &sel[y * w..][..w];
+        let out = &mut vrun[y * w..][..w];
+        // Branch-free, so that it vectorises.
+        for (((c, m), s), o) in count.iter_mut().zip(row).zip(srow).zip(out.iter_mut()) {
+            *c = c.saturating_add(1) & ((*m != 0) as u16).wrapping_neg();
+            *o = *c & ((*s != 0) as u16).wrapping_neg();
+        }
+    }
+    count.iter_mut().for_each(|c| *c = 0);
     for y in (0..h).rev() {
-        for x in 0..w {
-            let i = y * w + x;
-            if mask[i] != 0 {
-                // Run length = the up count at the run's last pixel.
-                vrun[i] = if y + 1 < h && mask[i + w] != 0 {
-                    vrun[i + w]
-                } else {
-                    up[i]
-                };
-            }
+        let row = &mask[y * w..][..w];
+        let srow = &sel[y * w..][..w];
+        let out = &mut vrun[y * w..][..w];
+        for (((c, m), s), o) in count.iter_mut().zip(row).zip(srow).zip(out.iter_mut()) {
+            *c = c.saturating_add(1) & ((*m != 0) as u16).wrapping_neg();
+            // sel is inside the mask, so the count is at least 1 where it adds.
+            *o = o.wrapping_add(c.wrapping_sub(1) & ((*s != 0) as u16).wrapping_neg());
         }
     }
     (hrun, vrun)
@@ -501,6 +553,61 @@ impl Labels {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use proptest::prelude::*;
+
+    /// The run through pixel (x, y) of a mask, counted by walking out from it.
+    fn walked_runs(mask: &[u8], w: usize, x: usize, y: usize) -> (u16, u16) {
+        let h = mask.len() / w;
+        let on = |x: usize, y: usize| mask[y * w + x] != 0;
+        let (mut l, mut r) = (x, x);
+        while l > 0 && on(l - 1, y) {
+            l -= 1;
+        }
+        while r + 1 < w && on(r + 1, y) {
+            r += 1;
+        }
+        let (mut t, mut b) = (y, y);
+        while t > 0 && on(x, t - 1) {
+            t -= 1;
+        }
+        while b + 1 < h && on(x, b + 1) {
+            b += 1;
+        }
+        ((r - l + 1) as u16, (b - t + 1) as u16)
+    }
+
+    proptest! {
+        /// The runs at the selected pixels are the runs walked out from each of them, and 0
+        /// elsewhere, on random masks with a random selection inside them.
+        #[test]
+        fn runs_at_equal_walked_runs(
+            w in 1usize..40,
+            h in 1usize..30,
+            seed in any::<u64>(),
+            density in 0.2f64..0.95,
+        ) {
+            let mut state = seed | 1;
+            let mut next = || {
+                state ^= state << 13;
+                state ^= state >> 7;
+                state ^= state << 17;
+                (state >> 11) as f64 / (1u64 << 53) as f64
+            };
+            let mask: Vec<u8> = (0..w * h).map(|_| (next() < density) as u8).collect();
+            let sel: Vec<u8> = mask.iter().map(|m| (*m != 0 && next() < 0.5) as u8).collect();
+            let (hr, vr) = runs_at(&mask, &sel, w, h);
+            for y in 0..h {
+                for x in 0..w {
+                    let i = y * w + x;
+                    if sel[i] != 0 {
+                        prop_assert_eq!((hr[i], vr[i]), walked_runs(&mask, w, x, y));
+                    } else {
+                        prop_assert_eq!((hr[i], vr[i]), (0, 0));
+                    }
+                }
+            }
+        }
+    }
 
     /// A dark athlete 2 input pixels wide, straddling two working pixels of a 2x downscale
     /// (odd image width), averages into the grass; the input-resolution test makes him

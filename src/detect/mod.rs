@@ -31,6 +31,33 @@ use crate::geom::{Camera, ImageBox, PitchPoint};
 pub use prior::HeightPrior;
 pub use shape::APPEARANCE_BINS;
 
+/// The margin of labelled boxes: people drawing a box round an athlete leave some room above
+/// his head and beside his body, the detector's boxes sit on his pixels. Measured as the
+/// median gap, over athletes matched at IoU 0.5, between the labels and the boxes of
+/// `gsr detect` without a margin (commit 1471ed4), in shares of the label's height: DFL
+/// `dfl/boxes` top 0.044 (0.037-0.059 on each of the 8 matches), left 0.012, right 0.007,
+/// bottom 0.019 inside the label; SNMOT-060 top 0.014, left 0.024, right 0.000, bottom 0.000.
+/// The synthetic renderer labels its athletes with the same margin.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LabelMargin {
+    /// Added above the box, a share of its height; default 0.03 (on the tuning matches and
+    /// SNMOT-060, with the sides' 0.01: dfl/boxes F1 0.875 -> 0.882, held-out matches 0.869 ->
+    /// 0.875, SNMOT-060 detection F1 0.858 -> 0.868 and HOTA 64.4 -> 65.1; 0.02 or 0.04 alone
+    /// gain less).
+    pub top_ratio: f64,
+    /// Added on each side, a share of the height (display units); default 0.01.
+    pub side_ratio: f64,
+}
+
+impl Default for LabelMargin {
+    fn default() -> Self {
+        LabelMargin {
+            top_ratio: 0.03,
+            side_ratio: 0.01,
+        }
+    }
+}
+
 /// Detector settings, tuned on synthetic broadcast clips and on the real DFL frames of the
 /// tuning matches (see the README).
 #[derive(Debug, Clone, PartialEq)]
@@ -193,6 +220,9 @@ pub struct DetectParams {
     /// -4 (without the second condition a single athlete striding is split too: more false
     /// boxes than athletes found).
     pub hog_pair_min_z: f64,
+    /// The margin people leave round an athlete when they label his box, added to every box
+    /// found (which sits on his pixels); see [`LabelMargin`].
+    pub label_margin: LabelMargin,
     /// Without a prior, parts lower than this are rejected, input pixels; default 10.
     pub min_height_px: f64,
     /// Two detections overlapping by more than this IoU: the weaker is dropped; default 0.6.
@@ -278,6 +308,7 @@ impl Default for DetectParams {
             hog_min_z: Some(-10.0),
             hog_pair_aspect: Some(1.4),
             hog_pair_min_z: -4.0,
+            label_margin: LabelMargin::default(),
             min_height_px: 10.0,
             nms_iou: 0.6,
             head_cut_min_width_ratio: Some(0.3),
@@ -691,6 +722,16 @@ impl ClipDetector {
             self.split_pairs(img, pa, camera, &template, aspect, &is_grass, &mut out);
             // A half can repeat an athlete already boxed on his own.
             nms(&mut out, p.nms_iou);
+        }
+        // Boxes as people label them: a margin round the pixels found, inside the image.
+        let m = p.label_margin;
+        for d in out.iter_mut() {
+            let b = d.image_box;
+            let side = m.side_ratio * b.h_px / pa;
+            let x0 = (b.x_px - side).max(0.0);
+            let y0 = (b.y_px - m.top_ratio * b.h_px).max(0.0);
+            let x1 = (b.x_px + b.w_px + side).min(width as f64).max(x0);
+            d.image_box = ImageBox::new(x0, y0, x1 - x0, b.y_px + b.h_px - y0);
         }
         if let Some(t) = trace {
             t.work_scale = wi.scale;

@@ -87,10 +87,22 @@ pub struct ClipSummary {
 /// A box in pixels as floats: (x0, y0, x1, y1).
 type FloatBox = (f64, f64, f64, f64);
 
+/// The labelled box of an athlete reaches this share of his body box's height above his head
+/// ...: people drawing boxes leave a margin around the pixels. Measured as the gap between the
+/// labels and the detector's boxes (which sit on the body's pixels, as on rendered frames) on
+/// real labels: DFL `dfl/boxes` top 0.037-0.059 of the height on each of the 8 matches, SNMOT-060
+/// 0.014 (median over matched athletes; see `DetectParams::label_margin`).
+const LABEL_TOP_MARGIN_RATIO: f64 = 0.03;
+/// ... and this share of it beside his body on each side (the same measurement: DFL 0.003-0.018
+/// a side, SNMOT-060 0.012). The feet keep the bottom of the body box: pitch positions are
+/// measured there.
+const LABEL_SIDE_MARGIN_RATIO: f64 = 0.01;
+
 /// A person seen in one frame.
 struct Seen {
     agent: usize,
-    /// Body box clipped to the image: (x0, y0, x1, y1).
+    /// Labelled box (the body box with the labellers' margin) clipped to the image:
+    /// (x0, y0, x1, y1).
     bbox: FloatBox,
     number_readable: bool,
 }
@@ -239,6 +251,14 @@ fn render_frame(
             b.2.min(w as f64),
             b.3.min(h as f64),
         );
+        // The label, drawn as people draw it (see LABEL_TOP_MARGIN_RATIO).
+        let hb = b.3 - b.1;
+        let label = (
+            (b.0 - LABEL_SIDE_MARGIN_RATIO * hb).max(0.0),
+            (b.1 - LABEL_TOP_MARGIN_RATIO * hb).max(0.0),
+            (b.2 + LABEL_SIDE_MARGIN_RATIO * hb).min(w as f64),
+            b.3.min(h as f64),
+        );
         let clipped_area = ((clipped.2 - clipped.0).max(0.0)) * ((clipped.3 - clipped.1).max(0.0));
         let occluded: f64 = boxes
             .iter()
@@ -250,7 +270,7 @@ fn render_frame(
             let fully_inside = clipped_area >= area - 0.5;
             seen.push(Seen {
                 agent: i,
-                bbox: clipped,
+                bbox: label,
                 number_readable: fig.back_number_px >= 9.0
                     && fig.back_facing >= 0.5
                     && occluded < 0.25

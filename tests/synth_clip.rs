@@ -1,6 +1,7 @@
 //! Rendered clips against their own ground truth: pitch boxes project back onto the image
-//! boxes, annotated line points lie on rendered line pixels, the ground truth as predictions
-//! scores 100, and the same arguments give the same bytes. One small clip per preset is
+//! boxes, annotated line points lie on rendered line pixels, the labels leave the labellers'
+//! margin above the head, the ground truth as predictions scores 100, and the same arguments
+//! give the same bytes. One small clip per preset is
 //! rendered once for the whole test binary.
 
 use std::path::{Path, PathBuf};
@@ -241,4 +242,79 @@ fn same_arguments_give_the_same_bytes() {
     let c = tempfile::tempdir().unwrap();
     synth_clip(c.path(), &other, &|_| {}).unwrap();
     assert!(file_bytes(&c.path().join("valid/SNGS-001")) != fa);
+}
+
+/// The labels carry the labellers' margin, as real labels do: over the athletes standing
+/// alone well inside the frame, the first row of a label with figure pixels (not grass) lies
+/// a median 0.015-0.05 of the label's height below its top, and its bottom row still has them
+/// (the feet keep the body box's bottom).
+#[test]
+fn labels_leave_a_margin_above_the_head_and_keep_the_feet() {
+    use gsr::state::Role;
+    let mut gaps = Vec::new();
+    let mut feet = 0usize;
+    for c in clips() {
+        for info in &c.labels.images {
+            let img = image::open(c.root.join("valid/SNGS-007/img1").join(&info.file_name))
+                .unwrap()
+                .to_rgb8();
+            let grass = gsr::field::GrassModel::fit(&[&img], &Default::default()).unwrap();
+            let boxes: Vec<_> = c
+                .labels
+                .persons
+                .iter()
+                .filter(|p| p.image_id == info.image_id && p.attributes.role != Role::Ball)
+                .filter_map(|p| p.bbox_image)
+                .collect();
+            for (i, b) in boxes.iter().enumerate() {
+                let alone = boxes.iter().enumerate().all(|(j, o)| {
+                    j == i
+                        || o.x >= b.x + b.w + 4.0
+                        || o.x + o.w + 4.0 <= b.x
+                        || o.y >= b.y + b.h + 4.0
+                        || o.y + o.h + 4.0 <= b.y
+                });
+                let inside = b.x > 2.0
+                    && b.y > 2.0
+                    && b.x + b.w < img.width() as f64 - 2.0
+                    && b.y + b.h < img.height() as f64 - 2.0;
+                if !alone || !inside || b.h < 40.0 {
+                    continue;
+                }
+                let (x0, x1) = (b.x.ceil() as u32, (b.x + b.w).floor() as u32);
+                let (y0, y1) = (b.y.ceil() as u32, (b.y + b.h).floor() as u32);
+                let figure_row = |y: u32| (x0..x1).any(|x| !grass.is_grass(img.get_pixel(x, y).0));
+                // Only athletes on the grass (not in front of the boards).
+                // (most of the ring round the label; pitch lines and shadows cross it).
+                let ring: Vec<bool> = (y0..y1)
+                    .flat_map(|y| [(x0.saturating_sub(2), y), (x1 + 1, y)])
+                    .chain((x0..x1).map(|x| (x, y0.saturating_sub(2))))
+                    .map(|(x, y)| grass.is_grass(img.get_pixel(x, y).0))
+                    .collect();
+                if ring.iter().filter(|g| **g).count() * 10 < ring.len() * 9 {
+                    continue;
+                }
+                if let Some(first) = (y0..y1).find(|&y| figure_row(y)) {
+                    gaps.push((first - y0) as f64 / b.h);
+                }
+                feet += usize::from(figure_row(y1 - 1) || figure_row(y1.saturating_sub(2)));
+            }
+        }
+    }
+    assert!(
+        gaps.len() >= 20,
+        "only {} athletes alone on grass",
+        gaps.len()
+    );
+    gaps.sort_by(f64::total_cmp);
+    let median = gaps[gaps.len() / 2];
+    assert!(
+        (0.015..=0.05).contains(&median),
+        "median gap above the head {median}"
+    );
+    assert!(
+        feet * 10 >= gaps.len() * 9,
+        "feet at the bottom in {feet} of {}",
+        gaps.len()
+    );
 }

@@ -1995,6 +1995,52 @@ mod tests {
         }
     }
 
+    /// The label margin: a figure's box reaches 0.03 of its height above its head and 0.01 of
+    /// it beside it, its feet stay; without the margin the box sits on the figure's pixels.
+    #[test]
+    fn boxes_carry_the_label_margin_and_keep_the_feet() {
+        let grass = GrassModel::new(100.0, 12.0, 0.3, 0.2, 0.9);
+        let mut img = RgbImage::from_pixel(961, 541, image::Rgb([60, 140, 50]));
+        // 100 px tall, 24 wide: rows 200..300, columns 488..512.
+        for y in 200..300 {
+            for x in 488..512 {
+                img.put_pixel(x, y, image::Rgb([20, 20, 90]));
+            }
+        }
+        let boxes = |m: LabelMargin| {
+            let det = ClipDetector::new(
+                grass.clone(),
+                DetectParams {
+                    label_margin: m,
+                    ..DetectParams::default()
+                },
+            );
+            let found = det.detect(&img, None);
+            assert_eq!(found.len(), 1, "{found:?}");
+            found[0].image_box
+        };
+        let tight = boxes(LabelMargin {
+            top_ratio: 0.0,
+            side_ratio: 0.0,
+        });
+        assert!((tight.y_px - 200.0).abs() <= 2.0, "{tight:?}");
+        assert!((tight.x_px - 488.0).abs() <= 2.0, "{tight:?}");
+        let m = LabelMargin::default();
+        let b = boxes(m);
+        let h = tight.h_px;
+        assert!(
+            (b.y_px - (tight.y_px - m.top_ratio * h)).abs() < 1e-6,
+            "{b:?} {tight:?}"
+        );
+        assert!(
+            (b.x_px - (tight.x_px - m.side_ratio * h)).abs() < 1e-6,
+            "{b:?} {tight:?}"
+        );
+        assert!((b.w_px - (tight.w_px + 2.0 * m.side_ratio * h)).abs() < 1e-6);
+        assert!((b.y_px + b.h_px - (tight.y_px + tight.h_px)).abs() < 1e-6);
+        assert!(b.y_px < 200.0 - 1.0 && b.x_px < 488.0);
+    }
+
     /// A foreground mask of `w` x `h` with the given filled rectangles [x0, x1) x [y0, y1).
     fn mask(w: usize, h: usize, rects: &[(usize, usize, usize, usize)]) -> blobs::Labels {
         let mut fg = vec![0u8; w * h];

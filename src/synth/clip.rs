@@ -88,14 +88,14 @@ pub struct ClipSummary {
 type FloatBox = (f64, f64, f64, f64);
 
 /// The labelled box of an athlete reaches this share of his body box's height above his head
-/// ...: people drawing boxes leave a margin around the pixels. Measured as the gap between the
-/// labels and the detector's boxes (which sit on the body's pixels, as on rendered frames) on
-/// real labels: DFL `dfl/boxes` top 0.037-0.059 of the height on each of the 8 matches, SNMOT-060
-/// 0.014 (median over matched athletes; see `DetectParams::label_margin`).
+/// ...: people drawing boxes leave a margin around the pixels. Measured as the gap between
+/// real labels and the detector's boxes (which sit on the body's pixels, as on rendered
+/// frames), medians over matched athletes: DFL `dfl/boxes` 0.044 above (0.037-0.059 on each of
+/// the 8 matches), SNMOT-060 0.014 (see `DetectParams::label_margin`).
 const LABEL_TOP_MARGIN_RATIO: f64 = 0.03;
-/// ... and this share of it beside his body on each side (the same measurement: DFL 0.003-0.018
-/// a side, SNMOT-060 0.012). The feet keep the bottom of the body box: pitch positions are
-/// measured there.
+/// ... and this share of it beside his body on each side (the same measurement: DFL 0.012
+/// left, 0.007 right; SNMOT-060 0.024 left, 0.000 right). The feet keep the bottom of the body
+/// box: pitch positions are measured there.
 const LABEL_SIDE_MARGIN_RATIO: f64 = 0.01;
 
 /// A person seen in one frame.

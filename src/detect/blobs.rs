@@ -321,6 +321,7 @@ pub(crate) fn foreground(
 /// nonzero (a subset of the mask's): horizontal and vertical (0 elsewhere). The vertical run
 /// is the count of mask pixels from the run's top down to the pixel plus the count from the
 /// pixel down to the run's end, less one, both counted row by row with one counter a column.
+/// Runs longer than `u16::MAX` read `u16::MAX`.
 fn runs_at(mask: &[u8], sel: &[u8], w: usize, h: usize) -> (Vec<u16>, Vec<u16>) {
     let mut hrun = vec![0u16; w * h];
     for y in 0..h {
@@ -375,7 +376,7 @@ fn runs_at(mask: &[u8], sel: &[u8], w: usize, h: usize) -> (Vec<u16>, Vec<u16>) 
         for (((c, m), s), o) in count.iter_mut().zip(row).zip(srow).zip(out.iter_mut()) {
             *c = c.saturating_add(1) & ((*m != 0) as u16).wrapping_neg();
             // sel is inside the mask, so the count is at least 1 where it adds.
-            *o = o.wrapping_add(c.wrapping_sub(1) & ((*s != 0) as u16).wrapping_neg());
+            *o = o.saturating_add(c.wrapping_sub(1) & ((*s != 0) as u16).wrapping_neg());
         }
     }
     (hrun, vrun)

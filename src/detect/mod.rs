@@ -31,6 +31,48 @@ use crate::geom::{Camera, ImageBox, PitchPoint};
 pub use prior::HeightPrior;
 pub use shape::APPEARANCE_BINS;
 
+/// Growth of a box above the field's far edge. The grass test sees an athlete only where
+/// grass is behind him: a goalkeeper on his line, a player at the near post, has his legs
+/// against the grass behind the goal line and his body against the net and the boards, and
+/// his box ends at the field's edge. A box whose top reaches the edge and that is shorter
+/// than the person the camera expects at its feet grows up, row by row, through rows where
+/// enough of its columns differ in colour from the background on both sides of the box at
+/// the same row (boards, banners and nets run on sideways; a body does not), up to the
+/// detector's `grow_height_ratio` of the expected height. Needs the expected height (a
+/// camera or the blob regression).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AboveFieldParams {
+    /// The box top is at the edge when it lies at most this many working rows below the
+    /// field's top at the box's middle column; default 2.
+    pub edge_tol_rows: u32,
+    /// Only boxes shorter than this share of the expected height grow; default 0.9.
+    pub max_height_ratio: f64,
+    /// Two pixels differ when the sum of their absolute RGB differences exceeds this;
+    /// default 60 (as the search in front of the boards, [`edge::EdgeParams::colour_diff`]).
+    pub colour_diff: u32,
+    /// The background compared sits this share of the expected height beside the box's
+    /// edge on each side (display units); default 0.15.
+    pub side_ratio: f64,
+    /// A row belongs to the athlete when at least this share of the box's columns differ
+    /// from both sides; default 0.3 ...
+    pub min_column_share: f64,
+    /// ... with gaps of up to this share of the expected height; default 0.05.
+    pub gap_ratio: f64,
+}
+
+impl Default for AboveFieldParams {
+    fn default() -> Self {
+        AboveFieldParams {
+            edge_tol_rows: 2,
+            max_height_ratio: 0.9,
+            colour_diff: 60,
+            side_ratio: 0.15,
+            min_column_share: 0.3,
+            gap_ratio: 0.05,
+        }
+    }
+}
+
 /// The margin of labelled boxes: people drawing a box round an athlete leave some room above
 /// his head and beside his body, the detector's boxes sit on his pixels. Measured as the
 /// median gap, over athletes matched at IoU 0.5, between the labels and the boxes of
@@ -250,6 +292,10 @@ pub struct DetectParams {
     /// People in front of the boards, standing on the far edge of the grass with their bodies
     /// above the field mask (see [`edge::EdgeParams`]); `None` turns the search off.
     pub edge: Option<edge::EdgeParams>,
+    /// Athletes whose feet are on the grass well in front of its far edge and whose upper
+    /// body stands above it (a goalkeeper on his line in front of the net and the boards):
+    /// their boxes grow up past the edge (see [`AboveFieldParams`]); `None` stops boxes there.
+    pub above_field: Option<AboveFieldParams>,
     /// Blobs of several people explained as people standing on the ground (see
     /// [`crowd::CrowdParams`]); `None` leaves them to the column and row splits.
     pub crowd: Option<crowd::CrowdParams>,
@@ -317,6 +363,7 @@ impl Default for DetectParams {
             head_cut_gap_ratio: 0.2,
             head_cut_rise_ratio: 0.5,
             edge: Some(edge::EdgeParams::default()),
+            above_field: Some(AboveFieldParams::default()),
             crowd: Some(crowd::CrowdParams::default()),
         }
     }
@@ -644,6 +691,19 @@ impl ClipDetector {
                 || v < p.weak_dark_ratio * m
                 || v > m / p.weak_dark_ratio
         };
+        // Shade on the grass: a pixel darker than the local grass with the grass hue and
+        // saturation (the weak test takes it for a kit when much darker). A cast shadow beside
+        // the feet is such shade; boots and socks are not, nor the grass-green shorts and
+        // socks of a kit under floodlights, which are not darker than the grass around them.
+        let hue_tol = self.grass.hue_tol_deg + p.grass_extra_hue_deg;
+        let shade = |x: usize, y: usize, px: [u8; 3]| {
+            let (hue, sat, _) = crate::field::rgb_to_hsv(px);
+            let dh = (hue - self.grass.hue_deg).rem_euclid(360.0);
+            let v = px[0].max(px[1]).max(px[2]) as f32;
+            v < bg.median(x / sc, y / sc) as f32
+                && dh.min(360.0 - dh) <= hue_tol
+                && sat >= p.weak_sat_share * grass_sat
+        };
         // Athletes side by side that the working image could not part: cut between their
         // heads at input resolution, each side finished on its own columns.
         let cuts_of = |part: &Part| {
@@ -681,7 +741,8 @@ impl ClipDetector {
         for part in &crowd_parts {
             let cols = (part.x0 * sc, (part.x1 * sc).min(width as usize));
             match self.finish(
-                img, &labels, &fm, sc, part, cols, &prior, camera, pa, &is_grass, &weak, true,
+                img, &labels, &fm, sc, part, cols, &prior, camera, pa, &is_grass, &weak, &shade,
+                true,
             ) {
                 Ok(d) => out.push(d),
                 Err(r) => dropped.push((*part, r)),
@@ -704,6 +765,7 @@ impl ClipDetector {
                     pa,
                     &is_grass,
                     &weak,
+                    &shade,
                     false,
                 ) {
                     Ok(d) => out.push(d),
@@ -1006,6 +1068,7 @@ impl ClipDetector {
         pa: f64,
         is_grass: &dyn Fn(usize, usize, [u8; 3]) -> bool,
         weak: &dyn Fn(usize, usize, [u8; 3]) -> bool,
+        shade: &dyn Fn(usize, usize, [u8; 3]) -> bool,
         in_crowd: bool,
     ) -> Result<AthleteDetection, Rejection> {
         let p = &self.params;
@@ -1103,17 +1166,65 @@ impl ClipDetector {
                     }
                 }
             }
+            if let Some(af) = p.above_field.as_ref() {
+                let mid = ((bx0 + bx1) / 2 / scale).min(lw - 1);
+                let edge = fm.top[mid] as usize * scale;
+                let short = ((by1 - by0) as f64) < af.max_height_ratio * e;
+                if by1 - by0 < limit && short && by0 <= edge + af.edge_tol_rows as usize * scale {
+                    let d = ((af.side_ratio * e / pa).ceil() as usize).max(1);
+                    if bx0 >= d && bx1 + d <= w {
+                        let px = |x: usize, y: usize| {
+                            let i = 3 * (y * w + x);
+                            [raw[i], raw[i + 1], raw[i + 2]]
+                        };
+                        let diff = |a: [u8; 3], b: [u8; 3]| {
+                            a.iter()
+                                .zip(&b)
+                                .map(|(u, v)| u.abs_diff(*v) as u32)
+                                .sum::<u32>()
+                                > af.colour_diff
+                        };
+                        let need =
+                            ((af.min_column_share * (bx1 - bx0) as f64).ceil() as usize).max(1);
+                        let max_gap = (af.gap_ratio * e).ceil() as usize;
+                        let mut gap = 0;
+                        let mut y = by0;
+                        while y > 0 && by1 - (y - 1) <= limit && gap <= max_gap {
+                            y -= 1;
+                            let (l, r) = (px(bx0 - d, y), px(bx1 - 1 + d, y));
+                            let on = (bx0..bx1)
+                                .filter(|&x| {
+                                    let c = px(x, y);
+                                    diff(c, l) && diff(c, r)
+                                })
+                                .count();
+                            if on >= need {
+                                by0 = y;
+                                n += on;
+                                gap = 0;
+                            } else {
+                                gap += 1;
+                            }
+                        }
+                    }
+                }
+            }
         }
         // Sideways (arms, pale limbs, legs in a grass-like colour) through weak evidence, up
         // to `grow_width_ratio` of the height.
         {
             let max_w = ((p.grow_width_ratio * (by1 - by0) as f64 / pa) as usize).max(1);
+            // In the bottom band a cast shadow beside the feet is weak evidence too (trimmed
+            // from the strong columns above for the same reason): there shade is not.
+            let shadow_top =
+                by1.saturating_sub(((p.shadow_band_ratio * (by1 - by0) as f64) as usize).max(1));
             let col_has = |x: usize| {
                 let need = ((p.grow_col_need * (by1 - by0) as f64) as usize).max(1);
                 (by0..by1)
                     .filter(|&y| {
                         let i = 3 * (y * w + x);
-                        weak(x, y, [raw[i], raw[i + 1], raw[i + 2]])
+                        let px = [raw[i], raw[i + 1], raw[i + 2]];
+                        weak(x, y, px) && (y < shadow_top || !shade(x, y, px))
                     })
                     .count()
                     >= need
@@ -2039,6 +2150,127 @@ mod tests {
         assert!((b.w_px - (tight.w_px + 2.0 * m.side_ratio * h)).abs() < 1e-6);
         assert!((b.y_px + b.h_px - (tight.y_px + tight.h_px)).abs() < 1e-6);
         assert!(b.y_px < 200.0 - 1.0 && b.x_px < 488.0);
+    }
+
+    /// A cast shadow beside the feet (the grass darkened, its hue kept) is left out of the
+    /// box; a dark object there (boots, black socks) is taken in as before. With no bottom
+    /// band (`shadow_band_ratio` 0) the shadow widens the box.
+    #[test]
+    fn boxes_leave_out_a_cast_shadow_beside_the_feet() {
+        let grass = GrassModel::new(100.0, 12.0, 0.3, 0.2, 0.9);
+        let frame = |patch: [u8; 3]| {
+            let mut img = RgbImage::from_pixel(961, 541, image::Rgb([60, 140, 50]));
+            // The figure: rows 200..300, columns 488..512; the patch right of it, 30 px wide,
+            // over the bottom 11 rows.
+            for y in 200..300 {
+                for x in 488..512 {
+                    img.put_pixel(x, y, image::Rgb([20, 20, 90]));
+                }
+            }
+            for y in 289..300 {
+                for x in 512..542 {
+                    img.put_pixel(x, y, image::Rgb(patch));
+                }
+            }
+            img
+        };
+        let right_edge = |img: &RgbImage, p: DetectParams| {
+            let det = ClipDetector::new(grass.clone(), p);
+            let found = det.detect(img, None);
+            assert_eq!(found.len(), 1, "{found:?}");
+            let b = found[0].image_box;
+            b.x_px + b.w_px
+        };
+        let tight = DetectParams {
+            label_margin: LabelMargin {
+                top_ratio: 0.0,
+                side_ratio: 0.0,
+            },
+            ..DetectParams::default()
+        };
+        let shadow = frame([36, 84, 30]);
+        let r = right_edge(&shadow, tight.clone());
+        assert!(r <= 514.0, "the shadow is in the box: right edge {r}");
+        let r = right_edge(
+            &shadow,
+            DetectParams {
+                shadow_band_ratio: 0.0,
+                ..tight.clone()
+            },
+        );
+        assert!(
+            r >= 530.0,
+            "without the band the shadow widens the box: {r}"
+        );
+        let boots = frame([15, 15, 15]);
+        let r = right_edge(&boots, tight);
+        assert!(r >= 530.0, "a dark object beside the feet is left out: {r}");
+    }
+
+    /// A goalkeeper on his line: legs against the grass, body against the boards above the
+    /// field's far edge. His box reaches his head with the growth above the field; without it
+    /// the box stops at the edge (here too short to be kept at all).
+    #[test]
+    fn boxes_grow_above_the_far_edge_of_the_field() {
+        let grass = GrassModel::new(100.0, 12.0, 0.3, 0.2, 0.9);
+        let cam = Camera::with_angles(0.0, 80.0, 0.0, 2800.0, [480.0, 270.0], [0.0, 50.0, -14.0]);
+        let p = DetectParams::default();
+        let prior = HeightPrior::from_camera(&cam, 961, 541, p.person_height_m);
+        let (fx, fy) = (480.0, 400.0);
+        let e = prior.height_px(fx, fy).expect("expected height");
+        assert!((60.0..200.0).contains(&e), "expected height {e}");
+        let edge = (fy - 0.6 * e).round() as u32;
+        let mut img = RgbImage::from_pixel(961, 541, image::Rgb([60, 140, 50]));
+        for y in 0..edge {
+            for x in 0..961 {
+                // Boards: a dark band with a pale stripe, running on sideways.
+                let c = if (edge - y) % 40 < 12 {
+                    [200, 200, 210]
+                } else {
+                    [25, 25, 35]
+                };
+                img.put_pixel(x, y, image::Rgb(c));
+            }
+        }
+        let half = (0.13 * e).round() as u32;
+        let top = (fy - e).round() as u32;
+        for y in top..fy as u32 {
+            for x in fx as u32 - half..fx as u32 + half {
+                img.put_pixel(x, y, image::Rgb([230, 60, 200]));
+            }
+        }
+        let tops = |af: Option<AboveFieldParams>| {
+            let det = ClipDetector::new(
+                grass.clone(),
+                DetectParams {
+                    above_field: af,
+                    label_margin: LabelMargin {
+                        top_ratio: 0.0,
+                        side_ratio: 0.0,
+                    },
+                    ..DetectParams::default()
+                },
+            );
+            let found = det.detect(&img, Some(&cam));
+            let near: Vec<_> = found
+                .iter()
+                .filter(|d| (d.image_box.bottom_middle().x_px - fx).abs() < 0.3 * e)
+                .collect();
+            assert!(near.len() <= 1, "{found:?}");
+            near.first().map(|d| d.image_box.y_px)
+        };
+        let grown = tops(Some(AboveFieldParams::default())).expect("the goalkeeper is found");
+        assert!(
+            grown <= top as f64 + 0.1 * e,
+            "box top {grown}, head at {top}, edge at {edge}"
+        );
+        // Without the growth the box ends at the edge, too short to score as a person.
+        if let Some(stopped) = tops(None) {
+            assert!(
+                stopped >= edge as f64 - 0.1 * e,
+                "box top {stopped} without the growth, edge at {edge}"
+            );
+        }
     }
 
     /// A foreground mask of `w` x `h` with the given filled rectangles [x0, x1) x [y0, y1).

@@ -10,21 +10,9 @@ use std::path::PathBuf;
 use gsr::dataset::{read_frame, read_labels};
 use gsr::detect::{ClipDetector, DetectParams};
 use gsr::field::{GrassModel, GrassParams};
-use gsr::geom::ImageBox;
+use gsr::render::overlay::draw_box;
 use gsr::state::Role;
 use image::{Rgb, RgbImage};
-
-fn rect(o: &mut RgbImage, b: &ImageBox, c: Rgb<u8>) {
-    let (x0, y0, x1, y1) = (b.x_px, b.y_px, b.x_px + b.w_px, b.y_px + b.h_px);
-    for (a, bb) in [
-        ([x0, y0], [x1, y0]),
-        ([x1, y0], [x1, y1]),
-        ([x1, y1], [x0, y1]),
-        ([x0, y1], [x0, y0]),
-    ] {
-        gsr::render::overlay::draw_line(o, a, bb, 1.0, c);
-    }
-}
 
 fn main() {
     let a: Vec<String> = std::env::args().collect();
@@ -78,16 +66,16 @@ fn main() {
     for p in &labels.persons {
         if p.image_id == info.image_id && p.attributes.role != Role::Ball {
             if let Some(b) = &p.bbox_image {
-                rect(&mut o, &b.to_box(), Rgb([0, 255, 0]));
+                draw_box(&mut o, &b.to_box(), 1.0, Rgb([0, 255, 0]));
             }
         }
     }
     for (b, why) in &t.dropped {
-        rect(&mut o, b, Rgb([255, 0, 255]));
+        draw_box(&mut o, b, 1.0, Rgb([255, 0, 255]));
         println!("dropped {:?} {:?}", b, why);
     }
     for d in &t.detections {
-        rect(&mut o, &d.image_box, Rgb([0, 128, 255]));
+        draw_box(&mut o, &d.image_box, 1.0, Rgb([0, 128, 255]));
     }
     let o = if a.len() >= 8 {
         let c: Vec<u32> = a[4..8].iter().map(|v| v.parse().expect("crop")).collect();

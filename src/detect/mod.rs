@@ -262,6 +262,14 @@ pub struct DetectParams {
     /// -4 (without the second condition a single athlete striding is split too: more false
     /// boxes than athletes found).
     pub hog_pair_min_z: f64,
+    /// ... or, when an end is not more person-like than the whole box, when the torso colour
+    /// histograms of the two ends are more than this Hellinger distance apart (two kits: an
+    /// attacker and his marker side by side, whose box looks like one person to the shape
+    /// test); default Some(0.4) (the synthetic corner scene 0.7738 -> 0.7829, `dfl/boxes`
+    /// unchanged at 0.884 with crowds 59.8% -> 61.4% found, SNMOT-060 0.870 -> 0.869 and its
+    /// tracking HOTA 65.1 unchanged, 8 -> 4 identity switches; 0.3 found more on the corner
+    /// scene, 0.7855, but cost SNMOT-060's tracking 1.3 HOTA); `None`: the shape test alone.
+    pub hog_pair_kit_distance: Option<f64>,
     /// The margin people leave round an athlete when they label his box, added to every box
     /// found (which sits on his pixels); see [`LabelMargin`].
     pub label_margin: LabelMargin,
@@ -354,6 +362,7 @@ impl Default for DetectParams {
             hog_min_z: Some(-10.0),
             hog_pair_aspect: Some(1.4),
             hog_pair_min_z: -4.0,
+            hog_pair_kit_distance: Some(0.4),
             label_margin: LabelMargin::default(),
             min_height_px: 10.0,
             nms_iou: 0.6,
@@ -972,9 +981,10 @@ impl ClipDetector {
     /// Two athletes side by side boxed as one: a detection `hog_pair_aspect` times as wide as
     /// the anchors' median `aspect` is replaced by two boxes of that aspect and its height,
     /// one at each end, when each end's gradient histograms are within `hog_pair_min_z`
-    /// spreads of the anchors' median similarity to the `template` and more person-like than
-    /// the whole box. A single athlete striding or reaching wide leaves one end without a
-    /// person's shape.
+    /// spreads of the anchors' median similarity to the `template` and either more
+    /// person-like than the whole box or of another kit colour than the other end
+    /// (`hog_pair_kit_distance`). A single athlete striding or reaching wide leaves one end
+    /// without a person's shape, and both ends in his kit.
     #[allow(clippy::too_many_arguments)]
     fn split_pairs(
         &self,
@@ -1015,7 +1025,14 @@ impl ClipDetector {
                 return true;
             };
             let least = zl.min(zr);
-            if least < p.hog_pair_min_z || least <= zw {
+            if least < p.hog_pair_min_z {
+                return true;
+            }
+            let kits_differ = || {
+                p.hog_pair_kit_distance
+                    .is_some_and(|limit| kits_differ(img, &ends[0], &ends[1], is_grass, limit))
+            };
+            if least <= zw && !kits_differ() {
                 return true;
             }
             let pitch: Vec<Option<PitchPoint>> = ends
@@ -1371,6 +1388,30 @@ impl ClipDetector {
 
 /// Whether a pitch point lies beyond the touch or goal lines by more than `margin_m` (feet in
 /// the stands rather than on the pitch or its surround).
+/// Whether the torso colour histograms ([`shape::torso_histogram`]) of boxes `a` and `b`
+/// are more than `limit` apart (Hellinger distance): two kits. False when either has none.
+fn kits_differ(
+    img: &RgbImage,
+    a: &ImageBox,
+    b: &ImageBox,
+    is_grass: &dyn Fn(usize, usize, [u8; 3]) -> bool,
+    limit: f64,
+) -> bool {
+    let (w, h) = (img.width(), img.height());
+    let hist = |e: &ImageBox| {
+        let (x0, y0) = (e.x_px.max(0.0) as u32, e.y_px.max(0.0) as u32);
+        let x1 = ((e.x_px + e.w_px).ceil() as u32).min(w);
+        let y1 = ((e.y_px + e.h_px).ceil() as u32).min(h);
+        shape::torso_histogram(img, (x0, y0, x1, y1), is_grass)
+    };
+    match (hist(a), hist(b)) {
+        (Some(a), Some(b)) => {
+            crate::track::associate::appearance_distance(&a, &b).is_some_and(|d| d > limit)
+        }
+        _ => false,
+    }
+}
+
 /// Score of a box `r` times the expected height tall: a Gaussian in log r; within about 25%
 /// of the expected height scores near 1.
 fn height_score(r: f64) -> f64 {
@@ -2150,6 +2191,25 @@ mod tests {
         assert!((b.w_px - (tight.w_px + 2.0 * m.side_ratio * h)).abs() < 1e-6);
         assert!((b.y_px + b.h_px - (tight.y_px + tight.h_px)).abs() < 1e-6);
         assert!(b.y_px < 200.0 - 1.0 && b.x_px < 488.0);
+    }
+
+    /// The pair split's kit test: the two ends of a box over an attacker and his marker
+    /// differ in kit colour, over two team mates they do not; grass alone has no kit.
+    #[test]
+    fn the_ends_of_a_pair_differ_in_kit_only_across_teams() {
+        use image::Rgb;
+        let mut img = RgbImage::from_pixel(400, 200, Rgb([40, 120, 40]));
+        super::hog::tests::figure(&mut img, 100, 50, 80, Rgb([240, 240, 240]));
+        super::hog::tests::figure(&mut img, 140, 50, 80, Rgb([200, 30, 30]));
+        super::hog::tests::figure(&mut img, 180, 50, 80, Rgb([200, 30, 30]));
+        let is_grass = |_: usize, _: usize, px: [u8; 3]| px == [40, 120, 40];
+        let at = |x: f64| ImageBox::new(x, 50.0, 32.0, 80.0);
+        let limit = DetectParams::default()
+            .hog_pair_kit_distance
+            .expect("on by default");
+        assert!(kits_differ(&img, &at(100.0), &at(140.0), &is_grass, limit));
+        assert!(!kits_differ(&img, &at(140.0), &at(180.0), &is_grass, limit));
+        assert!(!kits_differ(&img, &at(140.0), &at(300.0), &is_grass, limit));
     }
 
     /// A cast shadow beside the feet (the grass darkened, its hue kept) is left out of the

@@ -1028,11 +1028,11 @@ impl ClipDetector {
             if least < p.hog_pair_min_z {
                 return true;
             }
-            let kits_differ = || {
+            let two_kits = || {
                 p.hog_pair_kit_distance
                     .is_some_and(|limit| kits_differ(img, &ends[0], &ends[1], is_grass, limit))
             };
-            if least <= zw && !kits_differ() {
+            if least <= zw && !two_kits() {
                 return true;
             }
             let pitch: Vec<Option<PitchPoint>> = ends
@@ -1386,8 +1386,6 @@ impl ClipDetector {
     }
 }
 
-/// Whether a pitch point lies beyond the touch or goal lines by more than `margin_m` (feet in
-/// the stands rather than on the pitch or its surround).
 /// Whether the torso colour histograms ([`shape::torso_histogram`]) of boxes `a` and `b`
 /// are more than `limit` apart (Hellinger distance): two kits. False when either has none.
 fn kits_differ(
@@ -1419,6 +1417,8 @@ fn height_score(r: f64) -> f64 {
     (-(l * l) / (2.0 * 0.3 * 0.3)).exp()
 }
 
+/// Whether a pitch point lies beyond the touch or goal lines by more than `margin_m` (feet in
+/// the stands rather than on the pitch or its surround).
 fn off_pitch(q: &PitchPoint, margin_m: f64) -> bool {
     q.x_m.abs() > crate::pitch::HALF_LENGTH_M + margin_m
         || q.y_m.abs() > crate::pitch::HALF_WIDTH_M + margin_m

@@ -1028,11 +1028,12 @@ impl ClipDetector {
             if least < p.hog_pair_min_z {
                 return true;
             }
-            let two_kits = || {
-                p.hog_pair_kit_distance
-                    .is_some_and(|limit| kits_differ(img, &ends[0], &ends[1], is_grass, limit))
-            };
-            if least <= zw && !two_kits() {
+            // The ends' kit colours: for the kit test and as the halves' appearance.
+            let kits = ends.each_ref().map(|e| box_histogram(img, e, is_grass));
+            let two_kits = p
+                .hog_pair_kit_distance
+                .is_some_and(|limit| kits_differ(kits[0].as_deref(), kits[1].as_deref(), limit));
+            if least <= zw && !two_kits {
                 return true;
             }
             let pitch: Vec<Option<PitchPoint>> = ends
@@ -1051,15 +1052,12 @@ impl ClipDetector {
             {
                 return true;
             }
-            for (e, pitch) in ends.into_iter().zip(pitch) {
-                let (x0, y0) = (e.x_px.max(0.0) as u32, e.y_px.max(0.0) as u32);
-                let x1 = ((e.x_px + e.w_px).ceil() as u32).min(w);
-                let y1 = ((e.y_px + e.h_px).ceil() as u32).min(h);
+            for ((e, pitch), appearance) in ends.into_iter().zip(pitch).zip(kits) {
                 added.push(AthleteDetection {
                     image_box: e,
                     score: d.score,
                     pitch,
-                    appearance: shape::torso_histogram(img, (x0, y0, x1, y1), is_grass),
+                    appearance,
                     expected_height_px: d.expected_height_px,
                 });
             }
@@ -1386,25 +1384,24 @@ impl ClipDetector {
     }
 }
 
-/// Whether the torso colour histograms ([`shape::torso_histogram`]) of boxes `a` and `b`
-/// are more than `limit` apart (Hellinger distance): two kits. False when either has none.
-fn kits_differ(
+/// The torso colour histogram ([`shape::torso_histogram`]) of box `e`, clipped to the image.
+fn box_histogram(
     img: &RgbImage,
-    a: &ImageBox,
-    b: &ImageBox,
+    e: &ImageBox,
     is_grass: &dyn Fn(usize, usize, [u8; 3]) -> bool,
-    limit: f64,
-) -> bool {
-    let (w, h) = (img.width(), img.height());
-    let hist = |e: &ImageBox| {
-        let (x0, y0) = (e.x_px.max(0.0) as u32, e.y_px.max(0.0) as u32);
-        let x1 = ((e.x_px + e.w_px).ceil() as u32).min(w);
-        let y1 = ((e.y_px + e.h_px).ceil() as u32).min(h);
-        shape::torso_histogram(img, (x0, y0, x1, y1), is_grass)
-    };
-    match (hist(a), hist(b)) {
+) -> Option<Vec<f32>> {
+    let (x0, y0) = (e.x_px.max(0.0) as u32, e.y_px.max(0.0) as u32);
+    let x1 = ((e.x_px + e.w_px).ceil() as u32).min(img.width());
+    let y1 = ((e.y_px + e.h_px).ceil() as u32).min(img.height());
+    shape::torso_histogram(img, (x0, y0, x1, y1), is_grass)
+}
+
+/// Whether two torso colour histograms are more than `limit` apart (Hellinger distance): two
+/// kits. False when either is missing.
+fn kits_differ(a: Option<&[f32]>, b: Option<&[f32]>, limit: f64) -> bool {
+    match (a, b) {
         (Some(a), Some(b)) => {
-            crate::track::associate::appearance_distance(&a, &b).is_some_and(|d| d > limit)
+            crate::track::associate::appearance_distance(a, b).is_some_and(|d| d > limit)
         }
         _ => false,
     }
@@ -2203,13 +2200,14 @@ mod tests {
         super::hog::tests::figure(&mut img, 140, 50, 80, Rgb([200, 30, 30]));
         super::hog::tests::figure(&mut img, 180, 50, 80, Rgb([200, 30, 30]));
         let is_grass = |_: usize, _: usize, px: [u8; 3]| px == [40, 120, 40];
-        let at = |x: f64| ImageBox::new(x, 50.0, 32.0, 80.0);
+        let kit = |x: f64| box_histogram(&img, &ImageBox::new(x, 50.0, 32.0, 80.0), &is_grass);
         let limit = DetectParams::default()
             .hog_pair_kit_distance
             .expect("on by default");
-        assert!(kits_differ(&img, &at(100.0), &at(140.0), &is_grass, limit));
-        assert!(!kits_differ(&img, &at(140.0), &at(180.0), &is_grass, limit));
-        assert!(!kits_differ(&img, &at(140.0), &at(300.0), &is_grass, limit));
+        let differ = |a: f64, b: f64| kits_differ(kit(a).as_deref(), kit(b).as_deref(), limit);
+        assert!(differ(100.0, 140.0));
+        assert!(!differ(140.0, 180.0));
+        assert!(!differ(140.0, 300.0));
     }
 
     /// A cast shadow beside the feet (the grass darkened, its hue kept) is left out of the

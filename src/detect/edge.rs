@@ -86,6 +86,11 @@ impl Default for EdgeParams {
     }
 }
 
+/// Whether two colours differ: the sum of their absolute RGB differences exceeds `limit`.
+pub(crate) fn colours_differ(a: [u32; 3], b: [u32; 3], limit: u32) -> bool {
+    a[0].abs_diff(b[0]) + a[1].abs_diff(b[1]) + a[2].abs_diff(b[2]) > limit
+}
+
 /// A person found above the grass edge: box in input pixels and the share of its cells whose
 /// colour differs from the board on both sides.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -135,9 +140,7 @@ pub(crate) fn edge_people(
         let n = (sc * sc) as u32;
         [c[0] / n, c[1] / n, c[2] / n]
     };
-    let diff = |a: [u32; 3], b: [u32; 3]| {
-        a[0].abs_diff(b[0]) + a[1].abs_diff(b[1]) + a[2].abs_diff(b[2]) > s.colour_diff
-    };
+    let diff = |a: [u32; 3], b: [u32; 3]| colours_differ(a, b, s.colour_diff);
     // Cell (x, y) differs from both cells `d` columns to its left and right.
     let differs = |x: usize, y: usize, d: usize| {
         x >= d && x + d < ww && {

@@ -1190,15 +1190,9 @@ impl ClipDetector {
                     if bx0 >= d && bx1 + d <= w {
                         let px = |x: usize, y: usize| {
                             let i = 3 * (y * w + x);
-                            [raw[i], raw[i + 1], raw[i + 2]]
+                            [raw[i] as u32, raw[i + 1] as u32, raw[i + 2] as u32]
                         };
-                        let diff = |a: [u8; 3], b: [u8; 3]| {
-                            a.iter()
-                                .zip(&b)
-                                .map(|(u, v)| u.abs_diff(*v) as u32)
-                                .sum::<u32>()
-                                > af.colour_diff
-                        };
+                        let diff = |a, b| edge::colours_differ(a, b, af.colour_diff);
                         let need =
                             ((af.min_column_share * (bx1 - bx0) as f64).ceil() as usize).max(1);
                         let max_gap = (af.gap_ratio * e).ceil() as usize;

@@ -15,10 +15,11 @@ use std::cmp::Ordering;
 use std::collections::{BinaryHeap, HashSet};
 
 use nalgebra::Vector3;
+use rayon::prelude::*;
 
 use super::hypotheses::{circle_hypotheses, line_hypotheses, Hypothesis, HypothesisParams};
 use super::lm::{huber_cost, minimise, LmParams};
-use super::model::{elements, Element};
+use super::model::{elements, Element, SearchElement};
 use super::view::{CameraParams, View};
 use crate::pitch::{PitchClass, HALF_LENGTH_M, HALF_WIDTH_M};
 
@@ -319,6 +320,8 @@ pub struct Fit {
 /// Precomputed model: elements and coarse samples for visibility.
 pub struct Model {
     elems: [Element; 26],
+    /// The elements in the form the search's sparse score queries.
+    search: [SearchElement; 26],
     samples: Vec<Vec<Vector3<f64>>>,
     /// Corners of the axis-aligned bounding box of each class's samples (a convex set that
     /// holds them all), for a quick test that a class is out of view.
@@ -365,6 +368,7 @@ impl Model {
             .collect();
         Model {
             elems: elements(),
+            search: elements().map(|e| SearchElement::of(&e)),
             samples,
             corners,
         }
@@ -670,56 +674,23 @@ impl<'a> Problem<'a> {
             };
             let mut sums = [0.0f64; 26];
             let denom = cap2 * pts.len().max(1) as f64;
-            for p in pts {
-                let g = view.pixel_to_ground(*p);
-                // Local Jacobian ground -> image: the sparse (search) score uses the linearised
-                // distance for every class; the full score computes it exactly for the three
-                // classes nearest by that measure (the others are far enough for it to do).
-                let jac = g.and_then(|g| {
-                    let m0 = view.project_ground(g)?;
-                    let mx = view.project_ground([g[0] + 0.5, g[1]])?;
-                    let my = view.project_ground([g[0], g[1] + 0.5])?;
-                    Some([
-                        [(mx[0] - m0[0]) * 2.0, (my[0] - m0[0]) * 2.0],
-                        [(mx[1] - m0[1]) * 2.0, (my[1] - m0[1]) * 2.0],
-                    ])
-                });
-                if sparse {
-                    // The search's score: the linearised distance of every class, summed and
-                    // bounded in one pass.
-                    let mut least = denom;
-                    for &k in cand {
-                        let d2 = match (&self.model.elems[k], g) {
-                            (Element::Raised { .. }, _) => match raised[k] {
-                                Some((a, b)) => {
-                                    let c = super::model::closest_on_segment(a, b, *p);
-                                    (p[0] - c[0]).powi(2) + (p[1] - c[1]).powi(2)
-                                }
-                                None => cap2,
-                            },
-                            (e, Some(g)) => match (e.closest_ground(g), jac) {
-                                (Some(m), Some(j)) => {
-                                    let (dx, dy) = (m[0] - g[0], m[1] - g[1]);
-                                    let (u, v) =
-                                        (j[0][0] * dx + j[0][1] * dy, j[1][0] * dx + j[1][1] * dy);
-                                    u * u + v * v
-                                }
-                                _ => cap2,
-                            },
-                            (_, None) => cap2,
-                        };
-                        // Comparisons rather than f64::min (NaN-aware and slower here): the
-                        // same values, a NaN distance counts as the cap either way.
-                        sums[k] += if d2 < cap2 { d2 } else { cap2 };
-                        if sums[k] < least {
-                            least = sums[k];
-                        }
-                    }
-                    if bound.is_finite() && floor + least / denom > bound {
-                        return None;
-                    }
-                    continue;
-                }
+            if sparse
+                && !sparse_sums(
+                    self.model, view, pts, cand, &raised, cap2, floor, bound, &mut sums,
+                )
+            {
+                return None;
+            }
+            // The full score, point by point (none left for a sparse one).
+            let full_pts: &[[f64; 2]] = if sparse { &[] } else { pts };
+            for p in full_pts {
+                // The ground point and the local Jacobian ground -> image: the full score
+                // ranks the classes by the linearised distance and computes it exactly for
+                // the three nearest (the others are far enough for it to do).
+                let (g, jac) = match view.ground_and_jacobian(*p) {
+                    Some((g, jac)) => (Some(g), jac),
+                    None => (None, None),
+                };
                 let mut d2s = [cap2; 26];
                 let mut nearest: [(f64, usize, [f64; 2]); 3] = [(f64::INFINITY, 0, [0.0; 2]); 3];
                 for &k in cand {
@@ -852,6 +823,83 @@ impl<'a> Problem<'a> {
         }
         Some((total, assign))
     }
+}
+
+/// Points of a sparse score handled together: their ground points and Jacobians are
+/// computed first, then each class's sum runs over them in a register.
+const SPARSE_BLOCK: usize = 8;
+
+/// The search's score of one observation: the linearised squared distance (capped at `cap2`)
+/// of each point to each candidate class, summed into `sums` in point order. `false` when
+/// the lower bound `floor` + (cheapest class's sum) / (cap2 x points) exceeds `bound` (every
+/// sum only grows, so checking at the end of each block of points gives up exactly the scores
+/// a check at every point gives up). `raised` holds the projected ends of the raised classes.
+#[allow(clippy::too_many_arguments)]
+fn sparse_sums(
+    model: &Model,
+    view: &View,
+    pts: &[[f64; 2]],
+    cand: &[usize],
+    raised: &[Option<([f64; 2], [f64; 2])>],
+    cap2: f64,
+    floor: f64,
+    bound: f64,
+    sums: &mut [f64; 26],
+) -> bool {
+    let denom = cap2 * pts.len().max(1) as f64;
+    // Comparisons rather than f64::min (NaN-aware and slower here): the same values, a NaN
+    // distance counts as the cap either way.
+    let capped = |d2: f64| if d2 < cap2 { d2 } else { cap2 };
+    for block in pts.chunks(SPARSE_BLOCK) {
+        // Ground point and Jacobian of each point; `None` where either is missing (every
+        // ground class then costs the cap).
+        let mut geo = [None; SPARSE_BLOCK];
+        for (slot, p) in geo.iter_mut().zip(block) {
+            *slot = match view.ground_and_jacobian(*p) {
+                Some((g, Some(j))) => Some((g, j)),
+                _ => None,
+            };
+        }
+        let geo = &geo[..block.len()];
+        for &k in cand {
+            let mut acc = sums[k];
+            match (&model.search[k], raised[k]) {
+                (SearchElement::Raised, Some((a, b))) => {
+                    for p in block {
+                        let c = super::model::closest_on_segment(a, b, *p);
+                        acc += capped((p[0] - c[0]).powi(2) + (p[1] - c[1]).powi(2));
+                    }
+                }
+                (SearchElement::Raised, None) => {
+                    for _ in block {
+                        acc += cap2;
+                    }
+                }
+                (e, _) => {
+                    for q in geo {
+                        acc += match q.and_then(|(g, j)| Some((e.offset(g)?, j))) {
+                            Some(([dx, dy], j)) => {
+                                let (u, v) =
+                                    (j[0][0] * dx + j[0][1] * dy, j[1][0] * dx + j[1][1] * dy);
+                                capped(u * u + v * v)
+                            }
+                            None => cap2,
+                        };
+                    }
+                }
+            }
+            sums[k] = acc;
+        }
+        if bound.is_finite() {
+            let least = cand
+                .iter()
+                .fold(denom, |m, &k| if sums[k] < m { sums[k] } else { m });
+            if floor + least / denom > bound {
+                return false;
+            }
+        }
+    }
+    true
 }
 
 /// Where the coarse grid of the search starts (degrees): lowest tilt, leftmost pan.
@@ -1317,47 +1365,88 @@ pub fn fit_camera_supported(
     // With several prior positions, cameras of the same angles and focal length share a
     // beam key, so the bound holds for one position only.
     let grid_bound = p.positions_m.len() == 1;
-    let mut best_scores: BinaryHeap<OrdF64> = BinaryHeap::new();
-    let mut per_fov: Vec<Vec<Hyp>> = vec![Vec::new(); p.positions_m.len() * nf];
-    for (ip, pos) in p.positions_m.iter().enumerate() {
-        for i in (0..nf).rev() {
-            let list = &mut per_fov[ip * nf + i];
-            let fov = (lo + (hi - lo) * i as f64 / (nf - 1) as f64).exp();
-            let f = w / 2.0 / (fov.to_radians() / 2.0).tan();
-            let step = (fov * p.angle_step_fov).max(0.05);
+    // The grid's fields of view in their order, widest first, each with its pan step.
+    let fovs: Vec<(usize, usize, f64, f64)> = (0..p.positions_m.len())
+        .flat_map(|ip| {
+            (0..nf).rev().map(move |i| {
+                let fov = (lo + (hi - lo) * i as f64 / (nf - 1) as f64).exp();
+                (
+                    ip,
+                    i,
+                    w / 2.0 / (fov.to_radians() / 2.0).tan(),
+                    (fov * p.angle_step_fov).max(0.05),
+                )
+            })
+        })
+        .collect();
+    // The tilt rows are dealt round robin to one lane per thread. Each lane keeps its own
+    // heap of the best `keep` scores, a bound as valid as one shared (a camera beaten by
+    // `keep` cameras of its lane is beaten by `keep` of the grid), so the cameras that go on
+    // do not depend on the number of lanes.
+    let lanes = rayon::current_num_threads().max(1);
+    let scan = |lane: usize| -> Vec<Vec<Vec<Hyp>>> {
+        let mut best_scores: BinaryHeap<OrdF64> = BinaryHeap::new();
+        let mut out = Vec::with_capacity(fovs.len());
+        for &(ip, _, f, step) in &fovs {
+            let mut rows: Vec<Vec<Hyp>> = Vec::new();
             let mut tilt = GRID_TILT0_DEG;
+            let mut row = 0usize;
             while tilt < 89.5 {
-                let mut pan = GRID_PAN0_DEG;
-                while pan <= 90.0 {
-                    let c = CameraParams {
-                        pan_deg: pan,
-                        tilt_deg: tilt,
-                        roll_deg: 0.0,
-                        focal_px: f,
-                        position_m: *pos,
-                        k1: 0.0,
-                        principal_point: pp,
-                    };
-                    let view = View::new(c);
-                    if aim_ok(&view) {
-                        let bound = if grid_bound && best_scores.len() >= keep {
-                            best_scores.peek().map_or(f64::INFINITY, |b| b.0)
-                        } else {
-                            f64::INFINITY
+                if row % lanes == lane {
+                    let mut list = Vec::new();
+                    let mut pan = GRID_PAN0_DEG;
+                    while pan <= 90.0 {
+                        let c = CameraParams {
+                            pan_deg: pan,
+                            tilt_deg: tilt,
+                            roll_deg: 0.0,
+                            focal_px: f,
+                            position_m: p.positions_m[ip],
+                            k1: 0.0,
+                            principal_point: pp,
                         };
-                        if let Some((s, _)) = spr.score_bounded(&view, true, caps[0], bound) {
-                            list.push((s, c, step, fov_ratio));
-                            if !s.is_nan() {
-                                best_scores.push(OrdF64(s));
-                                if best_scores.len() > keep {
-                                    best_scores.pop();
+                        let view = View::new(c);
+                        if aim_ok(&view) {
+                            let bound = if grid_bound && best_scores.len() >= keep {
+                                best_scores.peek().map_or(f64::INFINITY, |b| b.0)
+                            } else {
+                                f64::INFINITY
+                            };
+                            if let Some((s, _)) = spr.score_bounded(&view, true, caps[0], bound) {
+                                list.push((s, c, step, fov_ratio));
+                                if !s.is_nan() {
+                                    best_scores.push(OrdF64(s));
+                                    if best_scores.len() > keep {
+                                        best_scores.pop();
+                                    }
                                 }
                             }
                         }
+                        pan += step;
                     }
-                    pan += step;
+                    rows.push(list);
                 }
                 tilt += step;
+                row += 1;
+            }
+            out.push(rows);
+        }
+        out
+    };
+    let scanned: Vec<Vec<Vec<Vec<Hyp>>>> = (0..lanes).into_par_iter().map(scan).collect();
+    // Back in the grid's order: per field of view, its rows in tilt order (row r is the
+    // (r / lanes)-th row of lane r % lanes).
+    let mut per_fov: Vec<Vec<Hyp>> = vec![Vec::new(); p.positions_m.len() * nf];
+    for (j, &(ip, i, _, _)) in fovs.iter().enumerate() {
+        let mut rows: Vec<std::slice::Iter<Vec<Hyp>>> =
+            scanned.iter().map(|lane| lane[j].iter()).collect();
+        let list = &mut per_fov[ip * nf + i];
+        'rows: loop {
+            for lane in rows.iter_mut() {
+                match lane.next() {
+                    Some(r) => list.extend_from_slice(r),
+                    None => break 'rows,
+                }
             }
         }
     }
@@ -1377,16 +1466,11 @@ pub fn fit_camera_supported(
             ))
         });
         hyps.truncate(p.beam[level - 1]);
-        let mut next = Vec::with_capacity(hyps.len() * 27);
         // Neighbouring parents share children (the half step between two grid cameras):
         // each child is scored once, keyed by its parent's grid (step and focal) and its
         // position on the half-step lattice.
         let mut made = HashSet::new();
-        // At the last level only the distinct starts taken below matter: once `quick_k`
-        // scored cameras are pairwise far apart (twice the distinctness distance), every
-        // start comes before the worst of them, so a camera that cannot beat it is given up.
-        let mut bound = f64::INFINITY;
-        let bounded = level == last_level && p.quick_k > 0;
+        let mut children: Vec<(CameraParams, f64, f64)> = Vec::with_capacity(hyps.len() * 27);
         for (_, c, step, ratio) in &hyps {
             let (h, r) = (step / 2.0, ratio.sqrt());
             for (ip, dp) in [-h, 0.0, h].into_iter().enumerate() {
@@ -1409,17 +1493,43 @@ pub fn fit_camera_supported(
                             focal_px: c.focal_px * df,
                             ..*c
                         };
-                        let view = View::new(n);
-                        if let Some((s, _)) = spr.score_bounded(&view, true, *cap, bound) {
-                            next.push((s, n, h, r));
-                            if bounded && next.len() % 256 == 0 {
-                                bound = bound.min(far_apart_bound(&next, p.quick_k));
-                            }
-                        }
+                        children.push((n, h, r));
                     }
                 }
             }
         }
+        // At the last level only the distinct starts taken below matter: once `quick_k`
+        // scored cameras are pairwise far apart (twice the distinctness distance), every
+        // start comes before the worst of them, so a camera that cannot beat it is given up.
+        // The children (best parents' first) are dealt round robin to one lane per thread,
+        // each with its own bound (as valid as a shared one: a lane's far-apart cameras are
+        // the level's), and joined back in their order.
+        let bounded = level == last_level && p.quick_k > 0;
+        let score_lane = |lane: usize| -> Vec<(usize, Hyp)> {
+            let mut bound = f64::INFINITY;
+            let mut out: Vec<(usize, Hyp)> = Vec::new();
+            let mut scored: Vec<Hyp> = Vec::new();
+            for (j, &(n, h, r)) in children.iter().enumerate().skip(lane).step_by(lanes) {
+                let view = View::new(n);
+                if let Some((s, _)) = spr.score_bounded(&view, true, *cap, bound) {
+                    out.push((j, (s, n, h, r)));
+                    if bounded {
+                        scored.push((s, n, h, r));
+                        if scored.len() % 256 == 0 {
+                            bound = bound.min(far_apart_bound(&scored, p.quick_k));
+                        }
+                    }
+                }
+            }
+            out
+        };
+        let mut next: Vec<(usize, Hyp)> = (0..lanes)
+            .into_par_iter()
+            .map(score_lane)
+            .flatten_iter()
+            .collect();
+        next.sort_unstable_by_key(|(j, _)| *j);
+        let next: Vec<Hyp> = next.into_iter().map(|(_, hyp)| hyp).collect();
         hyps = next;
     }
     hyps.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap_or(Ordering::Equal));
@@ -1437,7 +1547,7 @@ pub fn fit_camera_supported(
     // Viewpoint-free hypotheses from line quadruples, scored like the grid's.
     if p.line_starts > 0 {
         let mut line_hyps: Vec<(f64, CameraParams)> = settle_hypotheses(model, &obs, w, h, p)
-            .into_iter()
+            .into_par_iter()
             .map(|c| (spr.score(&View::new(c), true).0, c))
             .collect();
         line_hyps.sort_by(|a, b| a.0.total_cmp(&b.0));
@@ -1467,18 +1577,26 @@ pub fn fit_camera_supported(
     let sup_obs = support_observations(support, p);
     let sup_params = support_params(p);
     let sup = Support::new(model, &sup_obs, &sup_params, &spr, w, h, p).with_field(field);
+    // (Each start, restart and hypothesis is refined on its own: in parallel, the results in
+    // their order, so the choice is that of a sequential pass.)
     let mut quick: Vec<(f64, CameraParams)> = starts
-        .iter()
+        .par_iter()
         .map(|s| {
             let (c, _) = refine_problem(&spr, *s, free, s.position_m, 2, true, 10);
             (sup.cost(&c), c)
         })
         .collect();
     quick.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap_or(Ordering::Equal));
+    let refined: Vec<(f64, CameraParams, Vec<Option<usize>>)> = quick
+        [..quick.len().min(p.top_k.max(1))]
+        .par_iter()
+        .map(|(_, s)| {
+            let (c, a) = refine_problem(&pr, *s, free, s.position_m, 4, false, 40);
+            (sup.cost(&c), c, a)
+        })
+        .collect();
     let mut best: Option<(f64, CameraParams, Vec<Option<usize>>)> = None;
-    for (_, s) in quick.iter().take(p.top_k.max(1)) {
-        let (c, a) = refine_problem(&pr, *s, free, s.position_m, 4, false, 40);
-        let score = sup.cost(&c);
+    for (score, c, a) in refined {
         if best.as_ref().is_none_or(|b| score < b.0) {
             best = Some((score, c, a));
         }
@@ -1489,23 +1607,30 @@ pub fn fit_camera_supported(
     // perspective changes.
     if let Some(g) = View::new(c).pixel_to_ground(c.principal_point) {
         let base = c;
-        for &s in p
+        let factors: Vec<f64> = p
             .dolly_factors
             .iter()
-            .filter(|s| s.is_finite() && **s > 0.0 && **s != 1.0)
-        {
-            let pos = [
-                g[0] + s * (base.position_m[0] - g[0]),
-                g[1] + s * (base.position_m[1] - g[1]),
-                s * base.position_m[2],
-            ];
-            let start = CameraParams {
-                position_m: pos,
-                focal_px: base.focal_px * s,
-                ..base
-            };
-            let (c2, a2) = refine_problem(&pr, start, free, pos, 4, false, 40);
-            let score = sup.cost(&c2);
+            .copied()
+            .filter(|s| s.is_finite() && *s > 0.0 && *s != 1.0)
+            .collect();
+        let restarts: Vec<(f64, CameraParams, Vec<Option<usize>>)> = factors
+            .par_iter()
+            .map(|&s| {
+                let pos = [
+                    g[0] + s * (base.position_m[0] - g[0]),
+                    g[1] + s * (base.position_m[1] - g[1]),
+                    s * base.position_m[2],
+                ];
+                let start = CameraParams {
+                    position_m: pos,
+                    focal_px: base.focal_px * s,
+                    ..base
+                };
+                let (c2, a2) = refine_problem(&pr, start, free, pos, 4, false, 40);
+                (sup.cost(&c2), c2, a2)
+            })
+            .collect();
+        for (score, c2, a2) in restarts {
             if score < best_score {
                 (best_score, c, a) = (score, c2, a2);
             }
@@ -1553,7 +1678,7 @@ fn settle_hypotheses(
         position: true,
         k1: false,
     };
-    hyps.into_iter()
+    hyps.par_iter()
         .filter_map(|hy| {
             let labelled: Vec<Observation> = hy
                 .labels
@@ -1832,6 +1957,45 @@ mod tests {
         )
         .unwrap();
         assert!(foot_error(&t, &fit.params) < 0.3, "{:?}", fit.params);
+    }
+
+    #[test]
+    fn the_search_finds_the_same_camera_on_any_number_of_threads() {
+        // The grid, the beam and the refinements run in lanes, one per thread, each with its
+        // own bound: the camera, its score and its classes must not depend on how many.
+        let t = truth();
+        let obs = observe(&t, false);
+        let support: Vec<[f64; 2]> = obs.iter().flat_map(|o| o.points.clone()).collect();
+        let field = mask_of(&t);
+        let run = |threads: usize| {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .expect("thread pool");
+            pool.install(|| {
+                fit_camera_supported(
+                    &Model::new(),
+                    &obs,
+                    &support,
+                    &field,
+                    960,
+                    540,
+                    &FitParams::default(),
+                )
+                .expect("the frame calibrates")
+            })
+        };
+        let one = run(1);
+        for threads in [2, 3] {
+            let other = run(threads);
+            assert_eq!(other.params, one.params, "{threads} threads");
+            assert_eq!(other.classes, one.classes, "{threads} threads");
+            assert_eq!(
+                other.score.to_bits(),
+                one.score.to_bits(),
+                "{threads} threads"
+            );
+        }
     }
 
     proptest::proptest! {

@@ -122,6 +122,9 @@ pub fn radial_factor(k1: f64, r2: f64) -> f64 {
     }
 }
 
+/// A 2x2 Jacobian, rows image x and y, columns ground x and y (pixels per metre).
+pub type Jacobian2 = [[f64; 2]; 2];
+
 /// Precomputed projection for one parameter set.
 #[derive(Debug, Clone)]
 pub struct View {
@@ -233,6 +236,59 @@ impl View {
         Some([self.c.x + t * d.x, self.c.y + t * d.y])
     }
 
+    /// The ground point seen at pixel `p` and the local Jacobian of the ground-to-image map
+    /// there, as forward differences over 0.5 m along x and y, times 2 (pixels per metre;
+    /// `None` when a stepped point is behind the camera). Without lens distortion the
+    /// camera coordinates of the ground point come from the pixel's ray (no world-to-camera
+    /// product) and the stepped points from one rotation column each: the values of
+    /// [`View::project_ground`] differences up to rounding, at a third of the divisions.
+    #[inline]
+    pub fn ground_and_jacobian(&self, p: [f64; 2]) -> Option<([f64; 2], Option<Jacobian2>)> {
+        if self.params.k1 != 0.0 {
+            let g = self.pixel_to_ground(p)?;
+            let jac = (|| {
+                let m0 = self.project_ground(g)?;
+                let mx = self.project_ground([g[0] + 0.5, g[1]])?;
+                let my = self.project_ground([g[0], g[1] + 0.5])?;
+                Some([
+                    [(mx[0] - m0[0]) * 2.0, (my[0] - m0[0]) * 2.0],
+                    [(mx[1] - m0[1]) * 2.0, (my[1] - m0[1]) * 2.0],
+                ])
+            })();
+            return Some((g, jac));
+        }
+        let u = self.undistort_normalised(p);
+        let d = self.rt * Vector3::new(u[0], u[1], 1.0);
+        if d.z <= 1e-9 {
+            return None;
+        }
+        let t = -self.c.z / d.z;
+        if t <= 0.0 {
+            return None;
+        }
+        let g = [self.c.x + t * d.x, self.c.y + t * d.y];
+        // Camera coordinates of the ground point: t (u, 1) (the ray scaled to the ground).
+        let pc = Vector3::new(t * u[0], t * u[1], t);
+        let f = self.params.focal_px;
+        let pp = self.params.principal_point;
+        let at = |q: Vector3<f64>| -> Option<[f64; 2]> {
+            if q.z <= 1e-3 {
+                return None;
+            }
+            Some([f * q.x / q.z + pp[0], f * q.y / q.z + pp[1]])
+        };
+        let jac = (|| {
+            let m0 = at(pc)?;
+            let mx = at(pc + 0.5 * self.r.column(0))?;
+            let my = at(pc + 0.5 * self.r.column(1))?;
+            Some([
+                [(mx[0] - m0[0]) * 2.0, (my[0] - m0[0]) * 2.0],
+                [(mx[1] - m0[1]) * 2.0, (my[1] - m0[1]) * 2.0],
+            ])
+        })();
+        Some((g, jac))
+    }
+
     /// Homogeneous image of the point at infinity in world direction `d` (no distortion).
     pub fn vanishing_point(&self, d: &Vector3<f64>) -> [f64; 3] {
         let c = self.r * d;
@@ -292,5 +348,39 @@ mod tests {
         }
         // Straight up in the image (far above the horizon) hits no ground.
         assert!(v.pixel_to_ground([960.0, -5000.0]).is_none());
+    }
+
+    #[test]
+    fn the_ground_jacobian_is_the_projection_differences() {
+        for k1 in [0.0, -0.05] {
+            let v = View::new(CameraParams { k1, ..params() });
+            for px in [
+                [960.0, 540.0],
+                [100.0, 1000.0],
+                [1800.0, 300.0],
+                [960.0, -5000.0],
+            ] {
+                let Some(g) = v.pixel_to_ground(px) else {
+                    assert!(v.ground_and_jacobian(px).is_none());
+                    continue;
+                };
+                let (g2, jac) = v.ground_and_jacobian(px).unwrap();
+                assert!((g[0] - g2[0]).abs() < 1e-9 && (g[1] - g2[1]).abs() < 1e-9);
+                let m0 = v.project_ground(g).unwrap();
+                let mx = v.project_ground([g[0] + 0.5, g[1]]).unwrap();
+                let my = v.project_ground([g[0], g[1] + 0.5]).unwrap();
+                let j = jac.unwrap();
+                let want = [
+                    [(mx[0] - m0[0]) * 2.0, (my[0] - m0[0]) * 2.0],
+                    [(mx[1] - m0[1]) * 2.0, (my[1] - m0[1]) * 2.0],
+                ];
+                for (a, b) in j.iter().flatten().zip(want.iter().flatten()) {
+                    assert!(
+                        (a - b).abs() < 1e-6 * (1.0 + b.abs()),
+                        "{j:?} against {want:?}"
+                    );
+                }
+            }
+        }
     }
 }

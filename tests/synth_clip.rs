@@ -283,9 +283,10 @@ fn labels_leave_a_margin_above_the_head_and_keep_the_feet() {
                 }
                 let (x0, x1) = (b.x.ceil() as u32, (b.x + b.w).floor() as u32);
                 let (y0, y1) = (b.y.ceil() as u32, (b.y + b.h).floor() as u32);
+                // A row of the label holds some of the figure (a pixel off the grass).
                 let figure_row = |y: u32| (x0..x1).any(|x| !grass.is_grass(img.get_pixel(x, y).0));
-                // Only athletes on the grass (not in front of the boards).
-                // (most of the ring round the label; pitch lines and shadows cross it).
+                // Only athletes on the grass, not in front of the boards: most of the ring
+                // round the label is grass (pitch lines and shadows cross it).
                 let ring: Vec<bool> = (y0..y1)
                     .flat_map(|y| [(x0.saturating_sub(2), y), (x1 + 1, y)])
                     .chain((x0..x1).map(|x| (x, y0.saturating_sub(2))))

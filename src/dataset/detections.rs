@@ -20,6 +20,18 @@ use super::json::{parse_document, read_bytes, write_json};
 use super::DatasetError;
 use crate::geom::{ImageBox, PitchPoint};
 
+/// How people draw athlete boxes: the labelled box reaches this share of the body's height
+/// above the head ... Measured as the gap between real labels and the detector's boxes (which
+/// sit on the body's pixels, as on rendered frames), medians over matched athletes: DFL
+/// `dfl/boxes` 0.044 above (0.037-0.059 on each of the 8 matches), SNMOT-060 0.014. The
+/// renderer's labels leave it, the detector's boxes add it (`DetectParams::label_margin`).
+pub const LABEL_TOP_MARGIN_RATIO: f64 = 0.03;
+
+/// ... and this share of it beside the body on each side (the same measurement: DFL 0.012
+/// left, 0.007 right; SNMOT-060 0.024 left, 0.000 right). The feet keep the bottom of the body
+/// box: pitch positions are measured there.
+pub const LABEL_SIDE_MARGIN_RATIO: f64 = 0.01;
+
 /// A pitch position in metres.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct PitchXY {

@@ -20,7 +20,7 @@ mod root;
 
 pub use detections::{
     read_detection_file, read_yolo_labels, write_detection_file, DetectionFile, DetectionRecord,
-    PitchXY, YoloBox,
+    PitchXY, YoloBox, LABEL_SIDE_MARGIN_RATIO, LABEL_TOP_MARGIN_RATIO,
 };
 pub use error::DatasetError;
 pub use frames::{list_frames, read_frame, FRAME_EXTENSIONS};

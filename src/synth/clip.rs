@@ -21,6 +21,7 @@ use super::stadium::Stadium;
 use crate::dataset::{
     self, BboxImage, BboxPitch, DatasetError, ImageId, ImageInfo, JsonScalar, Labels,
     NormalizedPoint, PersonRecord, PitchAnnotation, RecordAttributes, SequenceInfo, Split,
+    LABEL_SIDE_MARGIN_RATIO, LABEL_TOP_MARGIN_RATIO,
 };
 use crate::geom::{Camera, CameraError};
 use crate::pitch::PitchClass;
@@ -86,17 +87,6 @@ pub struct ClipSummary {
 
 /// A box in pixels as floats: (x0, y0, x1, y1).
 type FloatBox = (f64, f64, f64, f64);
-
-/// The labelled box of an athlete reaches this share of his body box's height above his head
-/// ...: people drawing boxes leave a margin around the pixels. Measured as the gap between
-/// real labels and the detector's boxes (which sit on the body's pixels, as on rendered
-/// frames), medians over matched athletes: DFL `dfl/boxes` 0.044 above (0.037-0.059 on each of
-/// the 8 matches), SNMOT-060 0.014 (see `DetectParams::label_margin`).
-const LABEL_TOP_MARGIN_RATIO: f64 = 0.03;
-/// ... and this share of it beside his body on each side (the same measurement: DFL 0.012
-/// left, 0.007 right; SNMOT-060 0.024 left, 0.000 right). The feet keep the bottom of the body
-/// box: pitch positions are measured there.
-const LABEL_SIDE_MARGIN_RATIO: f64 = 0.01;
 
 /// A person seen in one frame.
 struct Seen {
@@ -251,7 +241,7 @@ fn render_frame(
             b.2.min(w as f64),
             b.3.min(h as f64),
         );
-        // The label, drawn as people draw it (see LABEL_TOP_MARGIN_RATIO).
+        // The label, drawn as people draw it (the margin of `dataset::LABEL_TOP_MARGIN_RATIO`).
         let hb = b.3 - b.1;
         let label = (
             (b.0 - LABEL_SIDE_MARGIN_RATIO * hb).max(0.0),

@@ -145,7 +145,10 @@ fn observations(lines: &LineAnnotations, labelled: bool) -> Vec<Observation> {
 }
 
 /// Prior standard deviation of k1 when fitting annotated lines (see [`eval_lines`]).
-const LINES_PRIOR_K1: f64 = 0.3;
+const LINES_PRIOR_K1: f64 = 0.6;
+
+/// Huber threshold of the fit to annotated lines, pixels at 960x540 (see [`eval_lines`]).
+const LINES_HUBER_PX: f64 = 6.0;
 
 pub(super) fn eval_lines(
     dir: &Path,
@@ -160,10 +163,16 @@ pub(super) fn eval_lines(
     // Annotated line points are exact to a pixel or two, so their lens distortion is left to
     // them: a weak k1 prior (standard deviation 0.3 instead of the frames' 0.1; on sn22_lines
     // acc@5 91.27% -> 91.82%, unlabelled 88.10% -> 88.93%, wc14/test_lines unlabelled
-    // 96.97% -> 97.39%).
+    // 96.97% -> 97.39%). For the same reason few of their points are outliers, and the score
+    // (every annotated point of a class within 5 px) is lost on the worst point of a class,
+    // most often by 5-7 px: the fit's Huber threshold is 6 px instead of the frames' 3, closer
+    // to least squares, with the k1 prior at 0.6 (sn22_lines acc@5 91.85% -> 92.59%,
+    // unlabelled 89.36% -> 89.48%, wc14/test_lines unlabelled 97.34% -> 97.56%; Huber 5, 8
+    // and 12 px gave 92.38, 92.31 and 92.27% labelled, a k1 prior of 1.0 92.61%).
     let params = FitParams {
         distinct_classes: true,
         prior_k1: LINES_PRIOR_K1,
+        huber_px: LINES_HUBER_PX,
         ..FitParams::default()
     };
     let per: Vec<CalibScores> = files

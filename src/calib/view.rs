@@ -224,6 +224,13 @@ impl View {
     /// rotation or the position can keep them).
     #[inline]
     pub fn ground_of_normalised(&self, u: [f64; 2]) -> Option<[f64; 2]> {
+        self.ray_to_ground(u).map(|(_, g)| g)
+    }
+
+    /// Where the ray of undistorted normalised coordinates `u` meets the ground: its scale t
+    /// (the point is t (u, 1) in camera coordinates) and the ground point.
+    #[inline]
+    fn ray_to_ground(&self, u: [f64; 2]) -> Option<(f64, [f64; 2])> {
         let d = self.rt * Vector3::new(u[0], u[1], 1.0);
         // Ground is z = 0; the camera is at c.z < 0 (above), so the ray must go down (+z).
         if d.z <= 1e-9 {
@@ -233,7 +240,7 @@ impl View {
         if t <= 0.0 {
             return None;
         }
-        Some([self.c.x + t * d.x, self.c.y + t * d.y])
+        Some((t, [self.c.x + t * d.x, self.c.y + t * d.y]))
     }
 
     /// The ground point seen at pixel `p` and the local Jacobian of the ground-to-image map
@@ -244,29 +251,26 @@ impl View {
     /// [`View::project_ground`] differences up to rounding, at a third of the divisions.
     #[inline]
     pub fn ground_and_jacobian(&self, p: [f64; 2]) -> Option<([f64; 2], Option<Jacobian2>)> {
+        // Twice the differences of the stepped points' pixels from the point's.
+        let jacobian = |m0: [f64; 2], mx: [f64; 2], my: [f64; 2]| -> Jacobian2 {
+            [
+                [(mx[0] - m0[0]) * 2.0, (my[0] - m0[0]) * 2.0],
+                [(mx[1] - m0[1]) * 2.0, (my[1] - m0[1]) * 2.0],
+            ]
+        };
         if self.params.k1 != 0.0 {
             let g = self.pixel_to_ground(p)?;
             let jac = (|| {
-                let m0 = self.project_ground(g)?;
-                let mx = self.project_ground([g[0] + 0.5, g[1]])?;
-                let my = self.project_ground([g[0], g[1] + 0.5])?;
-                Some([
-                    [(mx[0] - m0[0]) * 2.0, (my[0] - m0[0]) * 2.0],
-                    [(mx[1] - m0[1]) * 2.0, (my[1] - m0[1]) * 2.0],
-                ])
+                Some(jacobian(
+                    self.project_ground(g)?,
+                    self.project_ground([g[0] + 0.5, g[1]])?,
+                    self.project_ground([g[0], g[1] + 0.5])?,
+                ))
             })();
             return Some((g, jac));
         }
         let u = self.undistort_normalised(p);
-        let d = self.rt * Vector3::new(u[0], u[1], 1.0);
-        if d.z <= 1e-9 {
-            return None;
-        }
-        let t = -self.c.z / d.z;
-        if t <= 0.0 {
-            return None;
-        }
-        let g = [self.c.x + t * d.x, self.c.y + t * d.y];
+        let (t, g) = self.ray_to_ground(u)?;
         // Camera coordinates of the ground point: t (u, 1) (the ray scaled to the ground).
         let pc = Vector3::new(t * u[0], t * u[1], t);
         let f = self.params.focal_px;
@@ -278,13 +282,11 @@ impl View {
             Some([f * q.x / q.z + pp[0], f * q.y / q.z + pp[1]])
         };
         let jac = (|| {
-            let m0 = at(pc)?;
-            let mx = at(pc + 0.5 * self.r.column(0))?;
-            let my = at(pc + 0.5 * self.r.column(1))?;
-            Some([
-                [(mx[0] - m0[0]) * 2.0, (my[0] - m0[0]) * 2.0],
-                [(mx[1] - m0[1]) * 2.0, (my[1] - m0[1]) * 2.0],
-            ])
+            Some(jacobian(
+                at(pc)?,
+                at(pc + 0.5 * self.r.column(0))?,
+                at(pc + 0.5 * self.r.column(1))?,
+            ))
         })();
         Some((g, jac))
     }

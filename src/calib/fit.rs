@@ -1379,11 +1379,12 @@ pub fn fit_camera_supported(
             })
         })
         .collect();
-    // The tilt rows are dealt round robin to one lane per thread. Each lane keeps its own
-    // heap of the best `keep` scores, a bound as valid as one shared (a camera beaten by
-    // `keep` cameras of its lane is beaten by `keep` of the grid), so the cameras that go on
-    // do not depend on the number of lanes.
-    let lanes = rayon::current_num_threads().max(1);
+    // The tilt rows are dealt round robin to one lane per thread, at most 4 (each lane scores
+    // its first `keep` cameras unbounded, and the frames of a clip already run in parallel).
+    // Each lane keeps its own heap of the best `keep` scores, a bound as valid as one shared
+    // (a camera beaten by `keep` cameras of its lane is beaten by `keep` of the grid), so the
+    // cameras that go on do not depend on the number of lanes.
+    let lanes = rayon::current_num_threads().clamp(1, 4);
     let scan = |lane: usize| -> Vec<Vec<Vec<Hyp>>> {
         let mut best_scores: BinaryHeap<OrdF64> = BinaryHeap::new();
         let mut out = Vec::with_capacity(fovs.len());

@@ -153,7 +153,8 @@ impl SearchElement {
     }
 
     /// Offset from the pitch point `q` to the element's closest point (metres); `None` for a
-    /// raised element.
+    /// raised element (and for an `Arc` made from anything but [`Element::Arc`], which
+    /// [`SearchElement::of`] never makes).
     #[inline]
     pub fn offset(&self, q: [f64; 2]) -> Option<[f64; 2]> {
         match *self {

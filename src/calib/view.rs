@@ -244,11 +244,12 @@ impl View {
     }
 
     /// The ground point seen at pixel `p` and the local Jacobian of the ground-to-image map
-    /// there, as forward differences over 0.5 m along x and y, times 2 (pixels per metre;
-    /// `None` when a stepped point is behind the camera). Without lens distortion the
-    /// camera coordinates of the ground point come from the pixel's ray (no world-to-camera
-    /// product) and the stepped points from one rotation column each: the values of
-    /// [`View::project_ground`] differences up to rounding, at a third of the divisions.
+    /// there, as forward differences over 0.5 m along x and y, times 2 (pixels per metre).
+    /// `None` when the pixel sees no ground; the Jacobian `None` when the point or a stepped
+    /// point is at or behind the camera (depth <= 1e-3). Without lens distortion the camera
+    /// coordinates of the ground point come from the pixel's ray and the stepped points from
+    /// one rotation column each: the values of [`View::project_ground`] differences up to
+    /// rounding, without their three world-to-camera products.
     #[inline]
     pub fn ground_and_jacobian(&self, p: [f64; 2]) -> Option<([f64; 2], Option<Jacobian2>)> {
         // Twice the differences of the stepped points' pixels from the point's.
@@ -376,6 +377,10 @@ mod tests {
                     [(mx[0] - m0[0]) * 2.0, (my[0] - m0[0]) * 2.0],
                     [(mx[1] - m0[1]) * 2.0, (my[1] - m0[1]) * 2.0],
                 ];
+                if k1 != 0.0 {
+                    // With a lens the differences are those of project_ground themselves.
+                    assert_eq!(j, want);
+                }
                 for (a, b) in j.iter().flatten().zip(want.iter().flatten()) {
                     assert!(
                         (a - b).abs() < 1e-6 * (1.0 + b.abs()),

@@ -161,9 +161,9 @@ pub(super) fn eval_lines(
     }
     let model = Model::new();
     // Annotated line points are exact to a pixel or two, so their lens distortion is left to
-    // them: a weak k1 prior (standard deviation 0.3 instead of the frames' 0.1; on sn22_lines
-    // acc@5 91.27% -> 91.82%, unlabelled 88.10% -> 88.93%, wc14/test_lines unlabelled
-    // 96.97% -> 97.39%). For the same reason few of their points are outliers, and the score
+    // them: a weak k1 prior (first a standard deviation of 0.3 instead of the frames' 0.1: on
+    // sn22_lines acc@5 91.27% -> 91.82%, unlabelled 88.10% -> 88.93%, wc14/test_lines
+    // unlabelled 96.97% -> 97.39%; now 0.6, see below). For the same reason few of their points are outliers, and the score
     // (every annotated point of a class within 5 px) is lost on the worst point of a class,
     // most often by 5-7 px: the fit's Huber threshold is 6 px instead of the frames' 3, closer
     // to least squares, with the k1 prior at 0.6 (sn22_lines acc@5 91.85% -> 92.59%,

@@ -1506,28 +1506,26 @@ pub fn fit_camera_supported(
         // each with its own bound (as valid as a shared one: a lane's far-apart cameras are
         // the level's), and joined back in their order.
         let bounded = level == last_level && p.quick_k > 0;
-        let score_lane = |lane: usize| -> Vec<(usize, Hyp)> {
+        // A lane's scored children and their indices in `children`.
+        let score_lane = |lane: usize| -> (Vec<usize>, Vec<Hyp>) {
             let mut bound = f64::INFINITY;
-            let mut out: Vec<(usize, Hyp)> = Vec::new();
-            let mut scored: Vec<Hyp> = Vec::new();
+            let (mut index, mut scored): (Vec<usize>, Vec<Hyp>) = (Vec::new(), Vec::new());
             for (j, &(n, h, r)) in children.iter().enumerate().skip(lane).step_by(lanes) {
                 let view = View::new(n);
                 if let Some((s, _)) = spr.score_bounded(&view, true, *cap, bound) {
-                    out.push((j, (s, n, h, r)));
-                    if bounded {
-                        scored.push((s, n, h, r));
-                        if scored.len() % 256 == 0 {
-                            bound = bound.min(far_apart_bound(&scored, p.quick_k));
-                        }
+                    index.push(j);
+                    scored.push((s, n, h, r));
+                    if bounded && scored.len() % 256 == 0 {
+                        bound = bound.min(far_apart_bound(&scored, p.quick_k));
                     }
                 }
             }
-            out
+            (index, scored)
         };
         let mut next: Vec<(usize, Hyp)> = (0..lanes)
             .into_par_iter()
             .map(score_lane)
-            .flatten_iter()
+            .flat_map_iter(|(index, scored)| index.into_iter().zip(scored))
             .collect();
         next.sort_unstable_by_key(|(j, _)| *j);
         let next: Vec<Hyp> = next.into_iter().map(|(_, hyp)| hyp).collect();

@@ -84,9 +84,9 @@ impl Default for AboveFieldParams {
 pub struct LabelMargin {
     /// Added above the box, a share of its height; default 0.03
     /// ([`crate::dataset::LABEL_TOP_MARGIN_RATIO`], the margin people leave; on the tuning
-    /// matches and SNMOT-060, with the sides' 0.01: dfl/boxes F1 0.875 -> 0.882, held-out matches 0.869 ->
-    /// 0.875, SNMOT-060 detection F1 0.858 -> 0.868 and HOTA 64.4 -> 65.1; 0.02 or 0.04 alone
-    /// gain less).
+    /// matches and SNMOT-060, with the sides' 0.01: dfl/boxes F1 0.875 -> 0.882, held-out
+    /// matches 0.869 -> 0.875, SNMOT-060 detection F1 0.858 -> 0.868 and HOTA 64.4 -> 65.1;
+    /// 0.02 or 0.04 alone gain less).
     pub top_ratio: f64,
     /// Added on each side, a share of the height (display units); default 0.01
     /// ([`crate::dataset::LABEL_SIDE_MARGIN_RATIO`]).

@@ -157,6 +157,12 @@ pub struct FitParams {
     /// camera (tracking). Default 2 and 12.
     pub track_rounds: usize,
     pub track_iterations: usize,
+    /// The solver of a refinement from a nearby camera stops when a step lowers the cost by
+    /// less than this share. Default 1e-5: the solver's own 1e-7 spent a third of a tracked
+    /// real frame's time on steps that move the camera by far less than its noise
+    /// (`cargo bench --bench calib -- tracked`, SNMOT-060 frame 2: 6.8 -> 4.8 ms). The last
+    /// refinement of a camera the full search found, over the marking points, keeps 1e-7.
+    pub track_rel_tol: f64,
     /// The search uses at most this many observations, the longest. Default 14.
     pub search_groups: usize,
     /// Every observation is a different class (true of SoccerNet line annotations, not of
@@ -266,6 +272,7 @@ impl Default for FitParams {
             search_groups: 14,
             track_rounds: 2,
             track_iterations: 12,
+            track_rel_tol: 1e-5,
             orientation_weight: 0.5,
             orientation_cap_deg: 8.0,
             cap_px: 24.0,
@@ -759,7 +766,7 @@ impl<'a> Problem<'a> {
                     }
                 }
             }
-            pairs.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap_or(Ordering::Equal));
+            pairs.sort_by(|a, b| a.0.total_cmp(&b.0));
             for (v, i, k) in pairs {
                 if assign[i].is_none() && !used[k] {
                     assign[i] = Some(k);
@@ -991,6 +998,24 @@ pub struct FreeParams {
     pub k1: bool,
 }
 
+/// How far the solver of [`refine_problem`] goes: the iterations of its last round (the
+/// others at most 15, a sparse problem 10) and the relative cost decrease it stops at.
+#[derive(Debug, Clone, Copy)]
+struct SolveLimits {
+    last_iterations: usize,
+    rel_tol: f64,
+}
+
+impl SolveLimits {
+    /// The search's refinements: the solver's own stopping rule.
+    fn search(last_iterations: usize) -> Self {
+        SolveLimits {
+            last_iterations,
+            rel_tol: LmParams::default().rel_tol,
+        }
+    }
+}
+
 /// Refines `start` by assigning classes and solving, `rounds` times. Observations assigned no
 /// class are left out.
 fn refine_problem(
@@ -1000,8 +1025,9 @@ fn refine_problem(
     prior_position: [f64; 3],
     rounds: usize,
     sparse: bool,
-    last_iterations: usize,
+    limits: SolveLimits,
 ) -> (CameraParams, Vec<Option<usize>>) {
+    let last_iterations = limits.last_iterations;
     let mut cur = start;
     let mut assign = pr.assignment(&View::new(cur), sparse);
     let huber = pr.p.huber_px * pr.scale;
@@ -1042,7 +1068,7 @@ fn refine_problem(
             } else {
                 last_iterations.min(15)
             },
-            ..LmParams::default()
+            rel_tol: limits.rel_tol,
         };
         let sigma_pos = pr.p.prior_position_m;
         // The undistorted normalised coordinates of the points, kept while the lens (focal
@@ -1455,7 +1481,7 @@ pub fn fit_camera_supported(
     // Beam refinement: the best hypotheses' neighbours at half the step, with a tighter cap.
     let last_level = caps.len() - 1;
     for (level, cap) in caps.iter().enumerate().skip(1) {
-        hyps.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap_or(Ordering::Equal));
+        hyps.sort_by(|a, b| a.0.total_cmp(&b.0));
         // Keep the best distinct hypotheses (neighbours of neighbours repeat).
         let mut seen = HashSet::new();
         hyps.retain(|h| {
@@ -1531,7 +1557,7 @@ pub fn fit_camera_supported(
         let next: Vec<Hyp> = next.into_iter().map(|(_, hyp)| hyp).collect();
         hyps = next;
     }
-    hyps.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap_or(Ordering::Equal));
+    hyps.sort_by(|a, b| a.0.total_cmp(&b.0));
     let hyps: Vec<(f64, CameraParams)> = hyps.into_iter().map(|h| (h.0, h.1)).collect();
     // Distinct starts: skip hypotheses too close to a kept one.
     let mut starts: Vec<CameraParams> = Vec::new();
@@ -1581,16 +1607,32 @@ pub fn fit_camera_supported(
     let mut quick: Vec<(f64, CameraParams)> = starts
         .par_iter()
         .map(|s| {
-            let (c, _) = refine_problem(&spr, *s, free, s.position_m, 2, true, 10);
+            let (c, _) = refine_problem(
+                &spr,
+                *s,
+                free,
+                s.position_m,
+                2,
+                true,
+                SolveLimits::search(10),
+            );
             (sup.cost(&c), c)
         })
         .collect();
-    quick.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap_or(Ordering::Equal));
+    quick.sort_by(|a, b| a.0.total_cmp(&b.0));
     let refined: Vec<(f64, CameraParams, Vec<Option<usize>>)> = quick
         [..quick.len().min(p.top_k.max(1))]
         .par_iter()
         .map(|(_, s)| {
-            let (c, a) = refine_problem(&pr, *s, free, s.position_m, 4, false, 40);
+            let (c, a) = refine_problem(
+                &pr,
+                *s,
+                free,
+                s.position_m,
+                4,
+                false,
+                SolveLimits::search(40),
+            );
             (sup.cost(&c), c, a)
         })
         .collect();
@@ -1625,7 +1667,8 @@ pub fn fit_camera_supported(
                     focal_px: base.focal_px * s,
                     ..base
                 };
-                let (c2, a2) = refine_problem(&pr, start, free, pos, 4, false, 40);
+                let (c2, a2) =
+                    refine_problem(&pr, start, free, pos, 4, false, SolveLimits::search(40));
                 (sup.cost(&c2), c2, a2)
             })
             .collect();
@@ -1646,7 +1689,7 @@ pub fn fit_camera_supported(
             c.position_m,
             2,
             false,
-            40,
+            SolveLimits::search(40),
         );
         // A lens term beyond any broadcast lens bends the model onto wrong markings: keep
         // the camera without it.
@@ -1695,7 +1738,7 @@ fn settle_hypotheses(
                 hy.camera.position_m,
                 1,
                 false,
-                p.settle_iterations,
+                SolveLimits::search(p.settle_iterations),
             );
             c.is_finite().then_some(c)
         })
@@ -1735,7 +1778,15 @@ pub fn hypothesis_support(
     hyps.iter()
         .take(refined.max(1))
         .map(|(_, s)| {
-            let (c, _) = refine_problem(&spr, *s, free, s.position_m, 2, true, 10);
+            let (c, _) = refine_problem(
+                &spr,
+                *s,
+                free,
+                s.position_m,
+                2,
+                true,
+                SolveLimits::search(10),
+            );
             sup.cost(&c)
         })
         .fold(f64::INFINITY, f64::min)
@@ -1787,6 +1838,10 @@ pub fn refine_camera(
     }
     let w = width as f64;
     let pr = Problem::new(model, &obs, w, height as f64, p);
+    let limits = SolveLimits {
+        last_iterations: p.track_iterations,
+        rel_tol: p.track_rel_tol,
+    };
     let (mut c, mut a) = refine_problem(
         &pr,
         start,
@@ -1794,7 +1849,7 @@ pub fn refine_camera(
         start.position_m,
         p.track_rounds,
         false,
-        p.track_iterations,
+        limits,
     );
     if free.k1 && c.k1.abs() > p.max_abs_k1 {
         (c, a) = refine_problem(
@@ -1804,7 +1859,7 @@ pub fn refine_camera(
             start.position_m,
             p.track_rounds,
             false,
-            p.track_iterations,
+            limits,
         );
     }
     Some(finish(&pr, c, a))
@@ -2210,7 +2265,7 @@ mod tests {
                 .collect();
             let starts = |list: &[Hyp]| {
                 let mut sorted = list.to_vec();
-                sorted.sort_by(|a, b| a.0.partial_cmp(&b.0).unwrap_or(Ordering::Equal));
+                sorted.sort_by(|a, b| a.0.total_cmp(&b.0));
                 let mut kept: Vec<CameraParams> = Vec::new();
                 for (_, c, _, _) in &sorted {
                     if kept.len() >= k {
@@ -2241,6 +2296,47 @@ mod tests {
         let fit = fit_camera(&Model::new(), &obs, 960, 540, &FitParams::default()).unwrap();
         assert!(fit.rms_px < 0.2, "{fit:?}");
         assert!(foot_error(&t, &fit.params) < 0.05, "{fit:?}");
+    }
+
+    #[test]
+    fn a_tracked_refinement_stops_early_at_the_same_camera() {
+        // The next frame of a fast pan and zoom: the camera turned, tilted and zoomed; the
+        // marking points are off their lines by up to a pixel (a fixed pseudo-random pattern).
+        let t = truth();
+        let mut obs = observe(&t, false);
+        let mut k = 0u32;
+        for o in &mut obs {
+            for q in &mut o.points {
+                k = k.wrapping_mul(1_103_515_245).wrapping_add(12_345);
+                q[0] += ((k >> 16) % 200) as f64 / 100.0 - 1.0;
+                q[1] += ((k >> 8) % 200) as f64 / 100.0 - 1.0;
+            }
+        }
+        let prev = CameraParams {
+            pan_deg: t.pan_deg - 1.5,
+            tilt_deg: t.tilt_deg + 0.5,
+            focal_px: t.focal_px * 0.95,
+            ..t
+        };
+        let free = FreeParams {
+            position: true,
+            k1: true,
+        };
+        let refine = |rel_tol: f64| {
+            let p = FitParams {
+                track_rel_tol: rel_tol,
+                ..FitParams::default()
+            };
+            refine_camera(&Model::new(), &obs, 960, 540, prev, free, &p).unwrap()
+        };
+        let early = refine(FitParams::default().track_rel_tol);
+        let full = refine(LmParams::default().rel_tol);
+        assert!(foot_error(&t, &early.params) < 0.05, "{early:?}");
+        // The early stop costs less than a centimetre on the ground against running on.
+        assert!(
+            foot_error(&full.params, &early.params) < 0.01,
+            "{early:?} vs {full:?}"
+        );
     }
 
     #[test]

@@ -364,6 +364,12 @@ fn finish_frame(
     // Single marking points say nothing about unobserved classes.
     fp.unobserved_penalty = 0.0;
     fp.refine_cap_px = p.point_cap_px;
+    // A camera the search found from nothing is refined to the solver's own stopping rule
+    // (stopping early refused one more of the 224 `dfl/boxes` frames); a tracked one is near
+    // its optimum from the start.
+    if searched {
+        fp.track_rel_tol = super::lm::LmParams::default().rel_tol;
+    }
     let refined = if ev.points.len() >= 8 {
         refine_camera(
             model, &ev.points, ev.width, ev.height, fit.params, free, &fp,

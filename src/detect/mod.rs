@@ -1955,9 +1955,10 @@ fn nms(dets: &mut Vec<AthleteDetection>, iou: f64) {
         }
     }
     kept.sort_by(|a, b| {
-        (a.image_box.x_px, a.image_box.y_px)
-            .partial_cmp(&(b.image_box.x_px, b.image_box.y_px))
-            .unwrap_or(std::cmp::Ordering::Equal)
+        a.image_box
+            .x_px
+            .total_cmp(&b.image_box.x_px)
+            .then(a.image_box.y_px.total_cmp(&b.image_box.y_px))
     });
     *dets = kept;
 }

@@ -1016,6 +1016,20 @@ impl SolveLimits {
     }
 }
 
+/// [`refine_problem`] as the search runs it: the position prior at the start's own
+/// position and the solver's own stopping rule.
+fn search_refine(
+    pr: &Problem,
+    start: CameraParams,
+    free: FreeParams,
+    rounds: usize,
+    sparse: bool,
+    last_iterations: usize,
+) -> (CameraParams, Vec<Option<usize>>) {
+    let limits = SolveLimits::search(last_iterations);
+    refine_problem(pr, start, free, start.position_m, rounds, sparse, limits)
+}
+
 /// Refines `start` by assigning classes and solving, `rounds` times. Observations assigned no
 /// class are left out.
 fn refine_problem(
@@ -1607,15 +1621,7 @@ pub fn fit_camera_supported(
     let mut quick: Vec<(f64, CameraParams)> = starts
         .par_iter()
         .map(|s| {
-            let (c, _) = refine_problem(
-                &spr,
-                *s,
-                free,
-                s.position_m,
-                2,
-                true,
-                SolveLimits::search(10),
-            );
+            let (c, _) = search_refine(&spr, *s, free, 2, true, 10);
             (sup.cost(&c), c)
         })
         .collect();
@@ -1624,15 +1630,7 @@ pub fn fit_camera_supported(
         [..quick.len().min(p.top_k.max(1))]
         .par_iter()
         .map(|(_, s)| {
-            let (c, a) = refine_problem(
-                &pr,
-                *s,
-                free,
-                s.position_m,
-                4,
-                false,
-                SolveLimits::search(40),
-            );
+            let (c, a) = search_refine(&pr, *s, free, 4, false, 40);
             (sup.cost(&c), c, a)
         })
         .collect();
@@ -1667,8 +1665,7 @@ pub fn fit_camera_supported(
                     focal_px: base.focal_px * s,
                     ..base
                 };
-                let (c2, a2) =
-                    refine_problem(&pr, start, free, pos, 4, false, SolveLimits::search(40));
+                let (c2, a2) = search_refine(&pr, start, free, 4, false, 40);
                 (sup.cost(&c2), c2, a2)
             })
             .collect();
@@ -1679,18 +1676,11 @@ pub fn fit_camera_supported(
         }
     }
     if p.fit_k1 {
-        let (c2, a2) = refine_problem(
-            &pr,
-            c,
-            FreeParams {
-                position: true,
-                k1: true,
-            },
-            c.position_m,
-            2,
-            false,
-            SolveLimits::search(40),
-        );
+        let all = FreeParams {
+            position: true,
+            k1: true,
+        };
+        let (c2, a2) = search_refine(&pr, c, all, 2, false, 40);
         // A lens term beyond any broadcast lens bends the model onto wrong markings: keep
         // the camera without it.
         if c2.k1.abs() <= p.max_abs_k1 {
@@ -1731,15 +1721,7 @@ fn settle_hypotheses(
                 })
                 .collect();
             let lp = Problem::new(model, &labelled, w, h, p);
-            let (c, _) = refine_problem(
-                &lp,
-                hy.camera,
-                free,
-                hy.camera.position_m,
-                1,
-                false,
-                SolveLimits::search(p.settle_iterations),
-            );
+            let (c, _) = search_refine(&lp, hy.camera, free, 1, false, p.settle_iterations);
             c.is_finite().then_some(c)
         })
         .collect()
@@ -1778,15 +1760,7 @@ pub fn hypothesis_support(
     hyps.iter()
         .take(refined.max(1))
         .map(|(_, s)| {
-            let (c, _) = refine_problem(
-                &spr,
-                *s,
-                free,
-                s.position_m,
-                2,
-                true,
-                SolveLimits::search(10),
-            );
+            let (c, _) = search_refine(&spr, *s, free, 2, true, 10);
             sup.cost(&c)
         })
         .fold(f64::INFINITY, f64::min)

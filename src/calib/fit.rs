@@ -157,11 +157,12 @@ pub struct FitParams {
     /// camera (tracking). Default 2 and 12.
     pub track_rounds: usize,
     pub track_iterations: usize,
-    /// The solver of a refinement from a nearby camera stops when a step lowers the cost by
-    /// less than this share. Default 1e-5: the solver's own 1e-7 spent a third of a tracked
-    /// real frame's time on steps that move the camera by far less than its noise
-    /// (`cargo bench --bench calib -- tracked`, SNMOT-060 frame 2: 6.8 -> 4.8 ms). The last
-    /// refinement of a camera the full search found, over the marking points, keeps 1e-7.
+    /// The solver of a refinement from a nearby camera (tracking, and the per-clip refits
+    /// from a re-aimed camera) stops when a step lowers the cost by less than this share.
+    /// Default 1e-5: the solver's own 1e-7 spent a quarter to a third of a tracked real
+    /// frame's time on steps that move the camera by far less than its noise (`cargo bench
+    /// --bench calib -- tracked`, SNMOT-060 frame 2: 6.9 -> 4.8 ms). `calib::frame` sets it to
+    /// the solver's 1e-7 for the last refinement of a camera the full search found.
     pub track_rel_tol: f64,
     /// The search uses at most this many observations, the longest. Default 14.
     pub search_groups: usize,
@@ -2305,6 +2306,8 @@ mod tests {
         };
         let early = refine(FitParams::default().track_rel_tol);
         let full = refine(LmParams::default().rel_tol);
+        // The tolerance is used: the solver stopped before the end.
+        assert_ne!(early.params, full.params);
         assert!(foot_error(&t, &early.params) < 0.05, "{early:?}");
         // The early stop costs less than a centimetre on the ground against running on.
         assert!(

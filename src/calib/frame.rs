@@ -365,8 +365,8 @@ fn finish_frame(
     fp.unobserved_penalty = 0.0;
     fp.refine_cap_px = p.point_cap_px;
     // A camera the search found from nothing is refined to the solver's own stopping rule
-    // (stopping early refused one more of the 224 `dfl/boxes` frames); a tracked one is near
-    // its optimum from the start.
+    // (stopping early refused one more of the 224 `dfl/boxes` frames); a tracked or re-aimed
+    // one (the per-clip refits) is near its optimum from the start.
     if searched {
         fp.track_rel_tol = super::lm::LmParams::default().rel_tol;
     }

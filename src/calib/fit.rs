@@ -192,6 +192,12 @@ pub struct FitParams {
     pub prior_position_m: f64,
     pub prior_roll_deg: f64,
     pub prior_k1: f64,
+    /// Prior standard deviation of the principal point about the image centre, px at 960
+    /// wide, in the refinements that free the lens (k1); 0 keeps it at the centre. Default 0:
+    /// on frames the detected markings are too few and too noisy for it (with 10 px the DFL
+    /// keypoint frames' mean ground error went 0.81 -> 0.85 m); annotated lines use it (see
+    /// `gsr eval-calib --lines`).
+    pub prior_principal_px: f64,
     /// Fit k1 in the final refinement. Default true.
     pub fit_k1: bool,
     /// Largest |k1| a refinement may reach; a fit beyond it is redone with k1 fixed.
@@ -287,6 +293,7 @@ impl Default for FitParams {
             prior_position_m: 20.0,
             prior_roll_deg: 3.0,
             prior_k1: 0.1,
+            prior_principal_px: 0.0,
             fit_k1: true,
             refine_cap_px: 96.0,
             max_abs_k1: f64::INFINITY,
@@ -305,6 +312,35 @@ impl Default for FitParams {
             line_starts: 12,
             settle_iterations: 8,
             dolly_factors: vec![1.25, 1.5],
+        }
+    }
+}
+
+impl FitParams {
+    /// The settings for annotated line points (SoccerNet line annotations, `gsr eval-calib
+    /// --lines`), which are exact to a pixel or two: the classes kept distinct, and the lens
+    /// left to the points. The figures are acc@5 of `gsr eval-calib --lines` on
+    /// `sn22_lines` (labelled, then unlabelled) and `wc14/test_lines` (unlabelled, never
+    /// tuned on).
+    /// - k1 prior 0.6 instead of the frames' 0.1 (first 0.3: 91.27% -> 91.82%, 88.10% ->
+    ///   88.93%, 96.97% -> 97.39%; a prior of 1.0 gave 92.61% labelled).
+    /// - Huber threshold 6 px instead of 3, closer to least squares: few annotated points are
+    ///   outliers, and the score (every annotated point of a class within 5 px) is lost on the
+    ///   worst point of a class, most often by 5-7 px (with the k1 prior at 0.6: 91.85% ->
+    ///   92.59%, 89.36% -> 89.48%, 97.34% -> 97.56%; Huber 5, 8 and 12 px gave 92.38, 92.31
+    ///   and 92.27% labelled).
+    /// - Principal point free in the lens refinement, prior 30 px about the centre: broadcast
+    ///   frames are not all centred on the optical axis, and a camera with a fixed centre
+    ///   missed many classes by 5-7 px (labelled, with the mirror of `gsr eval-calib --lines`: 92.79% ->
+    ///   93.90%, 93.54% at 10 px, 93.95% at 60, 94.09% at 120; unlabelled 89.48% -> 90.45%,
+    ///   90.43% at 60; wc14 97.56% -> 97.80%, 97.84% at 60 and 120).
+    pub fn annotated_lines() -> Self {
+        FitParams {
+            distinct_classes: true,
+            prior_k1: 0.6,
+            huber_px: 6.0,
+            prior_principal_px: 30.0,
+            ..FitParams::default()
         }
     }
 }
@@ -966,8 +1002,8 @@ const ALL_CLASSES: [usize; 26] = [
     0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25,
 ];
 
-/// Parameter vector: pan, tilt, roll (deg), ln focal, x, y, z (m), k1.
-fn to_vec(c: &CameraParams) -> [f64; 8] {
+/// Parameter vector: pan, tilt, roll (deg), ln focal, x, y, z (m), k1, principal point (px).
+fn to_vec(c: &CameraParams) -> [f64; 10] {
     [
         c.pan_deg,
         c.tilt_deg,
@@ -977,10 +1013,12 @@ fn to_vec(c: &CameraParams) -> [f64; 8] {
         c.position_m[1],
         c.position_m[2],
         c.k1,
+        c.principal_point[0],
+        c.principal_point[1],
     ]
 }
 
-fn from_vec(v: &[f64], base: &CameraParams) -> CameraParams {
+fn from_vec(v: &[f64; 10]) -> CameraParams {
     CameraParams {
         pan_deg: v[0],
         tilt_deg: v[1],
@@ -988,7 +1026,7 @@ fn from_vec(v: &[f64], base: &CameraParams) -> CameraParams {
         focal_px: v[3].exp(),
         position_m: [v[4], v[5], v[6]],
         k1: v[7],
-        principal_point: base.principal_point,
+        principal_point: [v[8], v[9]],
     }
 }
 
@@ -1048,10 +1086,13 @@ fn refine_problem(
     let huber = pr.p.huber_px * pr.scale;
     for round in 0..rounds {
         let full = to_vec(&cur);
-        let idx: Vec<usize> = (0..8)
+        // The principal point moves with the lens, when it has a prior.
+        let free_pp = free.k1 && pr.p.prior_principal_px > 0.0;
+        let idx: Vec<usize> = (0..10)
             .filter(|&i| match i {
                 4..=6 => free.position,
                 7 => free.k1,
+                8 | 9 => free_pp,
                 _ => true,
             })
             .collect();
@@ -1062,7 +1103,8 @@ fn refine_problem(
                 0..=2 => 1e-4,
                 3 => 1e-6,
                 4..=6 => 1e-4,
-                _ => 1e-6,
+                7 => 1e-6,
+                _ => 1e-3,
             })
             .collect();
         let pairs: Vec<(usize, usize)> = assign
@@ -1096,7 +1138,7 @@ fn refine_problem(
             for (j, &i) in idx.iter().enumerate() {
                 v[i] = x[j];
             }
-            let view = View::new(from_vec(&v, &cur));
+            let view = View::new(from_vec(&v));
             let vp = &view.params;
             let key = [
                 vp.focal_px.to_bits(),
@@ -1138,6 +1180,11 @@ fn refine_problem(
             // Weak priors, in pixel-like units (one unit per standard deviation).
             out.push(v[2] / pr.p.prior_roll_deg);
             out.push(v[7] / pr.p.prior_k1);
+            if free_pp {
+                let sigma = pr.p.prior_principal_px * pr.scale;
+                out.push((v[8] - pr.width / 2.0) / sigma);
+                out.push((v[9] - pr.height / 2.0) / sigma);
+            }
             if free.position {
                 for a in 0..3 {
                     out.push((v[4 + a] - prior_position[a]) / sigma_pos);
@@ -1154,7 +1201,7 @@ fn refine_problem(
         for (j, &i) in idx.iter().enumerate() {
             v[i] = best[j];
         }
-        let next = from_vec(&v, &cur);
+        let next = from_vec(&v);
         if !next.is_finite() || next.focal_px <= 1.0 {
             break;
         }
@@ -1232,6 +1279,29 @@ pub fn fit_camera(
 ) -> Option<Fit> {
     let support: Vec<[f64; 2]> = obs.iter().flat_map(|o| o.points.iter().copied()).collect();
     fit_camera_supported(model, obs, &support, &[], width, height, p)
+}
+
+/// [`fit_camera`] on each of several labellings of the same observations; the fit of the
+/// lowest coarse score wins (the first on a tie), `None` when none fits. For line annotations,
+/// whose left and right ends are ambiguous: `gsr eval-calib --lines` fits the labelling and
+/// its mirror, since a reverse-angle view named as if seen from the main side has a labelling
+/// that no camera on the main side (where the fit puts its cameras) reproduces.
+pub fn fit_camera_best_labelling(
+    model: &Model,
+    labellings: &[Vec<Observation>],
+    width: u32,
+    height: u32,
+    p: &FitParams,
+) -> Option<Fit> {
+    let mut best: Option<Fit> = None;
+    for obs in labellings {
+        if let Some(f) = fit_camera(model, obs, width, height, p) {
+            if best.as_ref().is_none_or(|b| f.score < b.score) {
+                best = Some(f);
+            }
+        }
+    }
+    best
 }
 
 /// The support of a camera: a truncated quadratic cost (MSAC, Torr and Zisserman, "MLESAC",
@@ -2314,6 +2384,61 @@ mod tests {
             foot_error(&full.params, &early.params) < 0.01,
             "{early:?} vs {full:?}"
         );
+    }
+
+    #[test]
+    fn an_off_centre_principal_point_is_recovered_from_annotated_lines() {
+        let t = CameraParams {
+            principal_point: [480.0 + 24.0, 270.0 - 15.0],
+            ..truth()
+        };
+        let obs = observe(&t, true);
+        let model = Model::new();
+        let free = fit_camera(&model, &obs, 960, 540, &FitParams::annotated_lines()).unwrap();
+        let fixed_params = FitParams {
+            prior_principal_px: 0.0,
+            ..FitParams::annotated_lines()
+        };
+        let fixed = fit_camera(&model, &obs, 960, 540, &fixed_params).unwrap();
+        // The horizontal offset is recovered; the vertical one trades with the tilt and the
+        // height under the prior, on the same lines.
+        assert!(
+            (free.params.principal_point[0] - t.principal_point[0]).abs() < 3.0,
+            "{free:?}"
+        );
+        assert!(foot_error(&t, &free.params) < 0.05, "{free:?}");
+        assert!(free.rms_px < 0.3, "{free:?}");
+        // A centred camera cannot explain the same lines as well.
+        assert_eq!(fixed.params.principal_point, [480.0, 270.0]);
+        assert!(fixed.rms_px > 2.0 * free.rms_px, "{fixed:?} vs {free:?}");
+    }
+
+    #[test]
+    fn the_labelling_that_fits_best_is_chosen() {
+        let t = truth();
+        let right = observe(&t, true);
+        // Every class named as the next one: no camera reproduces it.
+        let wrong: Vec<Observation> = right
+            .iter()
+            .map(|o| Observation {
+                points: o.points.clone(),
+                class: o.class.map(|c| {
+                    let i = PitchClass::ALL.iter().position(|k| *k == c).unwrap();
+                    PitchClass::ALL[(i + 1) % 26]
+                }),
+            })
+            .collect();
+        let model = Model::new();
+        let p = FitParams::annotated_lines();
+        for labellings in [
+            vec![wrong.clone(), right.clone()],
+            vec![right.clone(), wrong.clone()],
+        ] {
+            let fit = fit_camera_best_labelling(&model, &labellings, 960, 540, &p).unwrap();
+            assert!(fit.rms_px < 0.3, "{fit:?}");
+            assert!(foot_error(&t, &fit.params) < 0.05, "{fit:?}");
+        }
+        assert!(fit_camera_best_labelling(&model, &[], 960, 540, &p).is_none());
     }
 
     #[test]

@@ -10,7 +10,10 @@ pub mod lm;
 pub mod model;
 pub mod view;
 
-pub use fit::{fit_camera, refine_camera, Fit, FitParams, FreeParams, Model, Observation};
+pub use fit::{
+    fit_camera, fit_camera_best_labelling, refine_camera, Fit, FitParams, FreeParams, Model,
+    Observation,
+};
 pub use frame::{
     calibrate_clip, calibrate_evidence, calibrate_image, CalibParams, ClipParams, FrameCalib,
     FrameEvidence, FrameStatus, RmsTier, ValidityParams,

@@ -15,14 +15,15 @@ use std::collections::HashMap;
 use indicatif::{ProgressBar, ProgressStyle};
 
 use gsr::calib::{
-    calibrate_image, fit_camera, CalibParams, FitParams, FrameStatus, Model, Observation, View,
+    calibrate_image, fit_camera_best_labelling, CalibParams, FitParams, FrameStatus, Model,
+    Observation, View,
 };
 use gsr::dataset::{
     list_frames, read_frame, read_labels, read_line_annotations, write_atomic, ImageInfo,
     LineAnnotations, PersonRecord, PitchAnnotation, LABELS_FILE,
 };
 use gsr::eval::calibration::{
-    mean_median, quantile, scale_points, CalibScores, EVAL_HEIGHT, EVAL_WIDTH,
+    mean_median, mirror_labels, quantile, scale_points, CalibScores, EVAL_HEIGHT, EVAL_WIDTH,
 };
 use gsr::pipeline::calibration::{calibrate_files, FrameOptions};
 use gsr::pitch::PitchClass;
@@ -144,12 +145,6 @@ fn observations(lines: &LineAnnotations, labelled: bool) -> Vec<Observation> {
         .collect()
 }
 
-/// Prior standard deviation of k1 when fitting annotated lines (see [`eval_lines`]).
-const LINES_PRIOR_K1: f64 = 0.6;
-
-/// Huber threshold of the fit to annotated lines, pixels at 960x540 (see [`eval_lines`]).
-const LINES_HUBER_PX: f64 = 6.0;
-
 pub(super) fn eval_lines(
     dir: &Path,
     unlabelled: bool,
@@ -160,27 +155,28 @@ pub(super) fn eval_lines(
         files.truncate(n);
     }
     let model = Model::new();
-    // Annotated line points are exact to a pixel or two, so their lens distortion is left to
-    // them: a weak k1 prior (first a standard deviation of 0.3 instead of the frames' 0.1: on
-    // sn22_lines acc@5 91.27% -> 91.82%, unlabelled 88.10% -> 88.93%, wc14/test_lines
-    // unlabelled 96.97% -> 97.39%; now 0.6, see below). For the same reason few of their points are outliers, and the score
-    // (every annotated point of a class within 5 px) is lost on the worst point of a class,
-    // most often by 5-7 px: the fit's Huber threshold is 6 px instead of the frames' 3, closer
-    // to least squares, with the k1 prior at 0.6 (sn22_lines acc@5 91.85% -> 92.59%,
-    // unlabelled 89.36% -> 89.48%, wc14/test_lines unlabelled 97.34% -> 97.56%; Huber 5, 8
-    // and 12 px gave 92.38, 92.31 and 92.27% labelled, a k1 prior of 1.0 92.61%).
-    let params = FitParams {
-        distinct_classes: true,
-        prior_k1: LINES_PRIOR_K1,
-        huber_px: LINES_HUBER_PX,
-        ..FitParams::default()
-    };
+    let params = FitParams::annotated_lines();
     let per: Vec<CalibScores> = files
         .par_iter()
         .map(|f| -> Result<CalibScores, Failure> {
             let lines = read_line_annotations(f).map_err(|e| Failure::Input(e.into()))?;
-            let obs = observations(&lines, !unlabelled);
-            let fit = fit_camera(&model, &obs, EVAL_WIDTH, EVAL_HEIGHT, &params);
+            // With class names, also the mirrored names (as sn-calibration's
+            // `symetric_classes` gives them, the labelling the metric scores against beside
+            // the given one): six reverse-angle frames of sn22_lines were fitted with it,
+            // none lost (acc@5 92.59% -> 92.79%, principal point fixed). The geometric
+            // half-turn of every class instead ([`PitchClass::mirror`], which pairs the goal
+            // posts the other way) also won on frames fitted right, as their main-side twin,
+            // whose posts the metric then counts wrong (91.93% against 93.90%).
+            let labellings: Vec<Vec<Observation>> = if unlabelled {
+                vec![observations(&lines, false)]
+            } else {
+                vec![
+                    observations(&lines, true),
+                    observations(&mirror_labels(&lines), true),
+                ]
+            };
+            let fit =
+                fit_camera_best_labelling(&model, &labellings, EVAL_WIDTH, EVAL_HEIGHT, &params);
             let cam = fit.map(|f| f.params.to_camera());
             let mut s = CalibScores::default();
             s.add(&scale_points(&lines, EVAL_WIDTH, EVAL_HEIGHT), cam.as_ref());

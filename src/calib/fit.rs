@@ -195,8 +195,9 @@ pub struct FitParams {
     /// Prior standard deviation of the principal point about the image centre, px at 960
     /// wide, in the refinements that free the lens (k1); 0 keeps it at the centre. Default 0:
     /// on frames the detected markings are too few and too noisy for it (with 10 px the DFL
-    /// keypoint frames' mean ground error went 0.81 -> 0.85 m); annotated lines use it (see
-    /// `gsr eval-calib --lines`).
+    /// keypoint frames' mean ground error went 0.81 -> 0.85 m, median 0.50 -> 0.52 m, while
+    /// `wc14/16.jpg` went 0.310 -> 0.280 m); annotated lines use it
+    /// ([`FitParams::annotated_lines`]).
     pub prior_principal_px: f64,
     /// Fit k1 in the final refinement. Default true.
     pub fit_k1: bool,
@@ -331,9 +332,10 @@ impl FitParams {
     ///   and 92.27% labelled).
     /// - Principal point free in the lens refinement, prior 30 px about the centre: broadcast
     ///   frames are not all centred on the optical axis, and a camera with a fixed centre
-    ///   missed many classes by 5-7 px (labelled, with the mirror of `gsr eval-calib --lines`: 92.79% ->
-    ///   93.90%, 93.54% at 10 px, 93.95% at 60, 94.09% at 120; unlabelled 89.48% -> 90.45%,
-    ///   90.43% at 60; wc14 97.56% -> 97.80%, 97.84% at 60 and 120).
+    ///   missed many classes by 5-7 px (labelled, with the mirrored labelling that `gsr
+    ///   eval-calib --lines` fits too: 92.79% -> 93.90%, 93.54% at 10 px, 93.95% at 60,
+    ///   94.09% at 120; unlabelled 89.48% -> 90.45%, 90.43% at 60; wc14 97.56% -> 97.80%,
+    ///   97.84% at 60 and 120).
     pub fn annotated_lines() -> Self {
         FitParams {
             distinct_classes: true,

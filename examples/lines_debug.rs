@@ -9,26 +9,13 @@
 
 use std::path::PathBuf;
 
-use gsr::calib::{fit_camera_best_labelling, FitParams, Model, Observation};
+use gsr::calib::{fit_camera_best_labelling, named_observations, FitParams, Model};
 use gsr::dataset::read_line_annotations;
 use gsr::eval::calibration::{
     distance_to_polyline, mirror_labels, projected_polylines, scale_points, Polylines, EVAL_HEIGHT,
     EVAL_WIDTH,
 };
-use gsr::pitch::PitchClass;
 use rayon::prelude::*;
-
-fn observations(px: &Polylines, labelled: bool) -> Vec<Observation> {
-    px.iter()
-        .filter_map(|(name, pts)| {
-            let class = name.parse::<PitchClass>().ok()?;
-            Some(Observation {
-                points: pts.clone(),
-                class: labelled.then_some(class),
-            })
-        })
-        .collect()
-}
 
 /// Accuracy at 5 px of a projection against one labelling, and the classes that miss.
 fn score(proj: &Polylines, ann: &Polylines) -> (f64, usize, Vec<String>) {
@@ -101,9 +88,12 @@ fn main() {
             let px = scale_points(&lines, EVAL_WIDTH, EVAL_HEIGHT);
             let mirrored = mirror_labels(&px);
             let labellings = if unlabelled {
-                vec![observations(&px, false)]
+                vec![named_observations(&px, false)]
             } else {
-                vec![observations(&px, true), observations(&mirrored, true)]
+                vec![
+                    named_observations(&px, true),
+                    named_observations(&mirrored, true),
+                ]
             };
             let Some(fit) =
                 fit_camera_best_labelling(&model, &labellings, EVAL_WIDTH, EVAL_HEIGHT, &params)

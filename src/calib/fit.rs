@@ -1283,6 +1283,25 @@ pub fn fit_camera(
     fit_camera_supported(model, obs, &support, &[], width, height, p)
 }
 
+/// Observations from point groups named by class (SoccerNet line annotations in pixels):
+/// one per group whose name is one of the 26 classes, with its class when `labelled`; other
+/// names are left out.
+pub fn named_observations(
+    groups: &std::collections::BTreeMap<String, Vec<[f64; 2]>>,
+    labelled: bool,
+) -> Vec<Observation> {
+    groups
+        .iter()
+        .filter_map(|(name, pts)| {
+            let class = name.parse::<PitchClass>().ok()?;
+            Some(Observation {
+                points: pts.clone(),
+                class: labelled.then_some(class),
+            })
+        })
+        .collect()
+}
+
 /// [`fit_camera`] on each of several labellings of the same observations; the fit of the
 /// lowest coarse score wins (the first on a tie), `None` when none fits. For line annotations,
 /// whose left and right ends are ambiguous: `gsr eval-calib --lines` fits the labelling and
@@ -2413,6 +2432,20 @@ mod tests {
         // A centred camera cannot explain the same lines as well.
         assert_eq!(fixed.params.principal_point, [480.0, 270.0]);
         assert!(fixed.rms_px > 2.0 * free.rms_px, "{fixed:?} vs {free:?}");
+    }
+
+    #[test]
+    fn named_groups_become_observations_of_their_class() {
+        let mut groups = std::collections::BTreeMap::new();
+        groups.insert("Side line top".to_string(), vec![[1.0, 2.0], [3.0, 4.0]]);
+        groups.insert("Goal unknown".to_string(), vec![[5.0, 6.0]]);
+        let labelled = named_observations(&groups, true);
+        assert_eq!(labelled.len(), 1);
+        assert_eq!(labelled[0].class, Some(PitchClass::SideLineTop));
+        assert_eq!(labelled[0].points, vec![[1.0, 2.0], [3.0, 4.0]]);
+        let unlabelled = named_observations(&groups, false);
+        assert_eq!(unlabelled.len(), 1);
+        assert_eq!(unlabelled[0].class, None);
     }
 
     #[test]

@@ -11,8 +11,8 @@ pub mod model;
 pub mod view;
 
 pub use fit::{
-    fit_camera, fit_camera_best_labelling, refine_camera, Fit, FitParams, FreeParams, Model,
-    Observation,
+    fit_camera, fit_camera_best_labelling, named_observations, refine_camera, Fit, FitParams,
+    FreeParams, Model, Observation,
 };
 pub use frame::{
     calibrate_clip, calibrate_evidence, calibrate_image, CalibParams, ClipParams, FrameCalib,

@@ -15,8 +15,8 @@ use std::collections::HashMap;
 use indicatif::{ProgressBar, ProgressStyle};
 
 use gsr::calib::{
-    calibrate_image, fit_camera_best_labelling, CalibParams, FitParams, FrameStatus, Model,
-    Observation, View,
+    calibrate_image, fit_camera_best_labelling, named_observations, CalibParams, FitParams,
+    FrameStatus, Model, Observation, View,
 };
 use gsr::dataset::{
     list_frames, read_frame, read_labels, read_line_annotations, write_atomic, ImageInfo,
@@ -26,7 +26,6 @@ use gsr::eval::calibration::{
     mean_median, mirror_labels, quantile, scale_points, CalibScores, EVAL_HEIGHT, EVAL_WIDTH,
 };
 use gsr::pipeline::calibration::{calibrate_files, FrameOptions};
-use gsr::pitch::PitchClass;
 use gsr::state::Role;
 use image::RgbImage;
 use nalgebra::{Matrix3, Vector3};
@@ -133,16 +132,7 @@ fn json_files(dir: &Path) -> Result<Vec<PathBuf>, Failure> {
 /// Observations (pixels at 960x540) from normalised annotations; names outside the 26 classes
 /// are not used for fitting.
 fn observations(lines: &LineAnnotations, labelled: bool) -> Vec<Observation> {
-    let px = scale_points(lines, EVAL_WIDTH, EVAL_HEIGHT);
-    px.iter()
-        .filter_map(|(name, pts)| {
-            let class = name.parse::<PitchClass>().ok()?;
-            Some(Observation {
-                points: pts.clone(),
-                class: labelled.then_some(class),
-            })
-        })
-        .collect()
+    named_observations(&scale_points(lines, EVAL_WIDTH, EVAL_HEIGHT), labelled)
 }
 
 pub(super) fn eval_lines(
@@ -164,9 +154,9 @@ pub(super) fn eval_lines(
             // `symetric_classes` gives them, the labelling the metric scores against beside
             // the given one): six reverse-angle frames of sn22_lines were fitted with it,
             // none lost (acc@5 92.59% -> 92.79%, principal point fixed). The geometric
-            // half-turn of every class instead ([`PitchClass::mirror`], which pairs the goal
-            // posts the other way) also won on frames fitted right, as their main-side twin,
-            // whose posts the metric then counts wrong (91.93% against 93.90%).
+            // half-turn of every class instead (`PitchClass::mirror`, which pairs the goal
+            // posts the other way) also won on frames fitted right, as their main-side
+            // twin, whose posts the metric then counts wrong (91.93% against 93.90%).
             let labellings: Vec<Vec<Observation>> = if unlabelled {
                 vec![observations(&lines, false)]
             } else {

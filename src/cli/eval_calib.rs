@@ -152,8 +152,9 @@ pub(super) fn eval_lines(
             let lines = read_line_annotations(f).map_err(|e| Failure::Input(e.into()))?;
             // With class names, also the mirrored names (as sn-calibration's
             // `symetric_classes` gives them, the labelling the metric scores against beside
-            // the given one): six reverse-angle frames of sn22_lines were fitted with it,
-            // none lost (acc@5 92.59% -> 92.79%, principal point fixed). The geometric
+            // the given one): six wrong frames of sn22_lines, reverse-angle views among
+            // them, gained 23-75 points with it, none lost (acc@5 92.59% -> 92.79%,
+            // principal point fixed). The geometric
             // half-turn of every class instead (`PitchClass::mirror`, which pairs the goal
             // posts the other way) also won on frames fitted right, as their main-side
             // twin, whose posts the metric then counts wrong (91.93% against 93.90%).

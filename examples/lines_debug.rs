@@ -12,43 +12,43 @@ use std::path::PathBuf;
 use gsr::calib::{fit_camera_best_labelling, named_observations, FitParams, Model};
 use gsr::dataset::read_line_annotations;
 use gsr::eval::calibration::{
-    distance_to_polyline, mirror_labels, projected_polylines, scale_points, Polylines, EVAL_HEIGHT,
-    EVAL_WIDTH,
+    class_outcomes, distance_to_polyline, mirror_labels, projected_polylines, scale_points,
+    ClassOutcome, Polylines, EVAL_HEIGHT, EVAL_WIDTH,
 };
 use rayon::prelude::*;
 
-/// Accuracy at 5 px of a projection against one labelling, and the classes that miss.
+/// Accuracy at 5 px of a projection against one labelling (the metric's own per-class
+/// outcomes), the classes counted, and what each class that is not a true positive missed by.
 fn score(proj: &Polylines, ann: &Polylines) -> (f64, usize, Vec<String>) {
     let (w, h) = (EVAL_WIDTH as f64, EVAL_HEIGHT as f64);
-    let (mut tp, mut n) = (0usize, 0usize);
-    let mut bad = Vec::new();
-    for (k, pl) in proj {
-        n += 1;
-        match ann.get(k) {
-            Some(pts) => {
+    let outcomes = class_outcomes(proj, ann, 5.0);
+    let tp = outcomes
+        .iter()
+        .filter(|(_, o)| *o == ClassOutcome::Tp)
+        .count();
+    let bad = outcomes
+        .iter()
+        .filter(|(_, o)| *o != ClassOutcome::Tp)
+        .map(|(k, o)| match (o, ann.get(k), proj.get(k)) {
+            (ClassOutcome::Fn, ..) => format!("{k}:fn"),
+            (_, Some(pts), Some(pl)) => {
                 let worst = pts
                     .iter()
                     .map(|p| distance_to_polyline(*p, pl))
                     .fold(0.0, f64::max);
-                if worst < 5.0 {
-                    tp += 1;
-                } else {
-                    bad.push(format!("{k}:{worst:.1}"));
-                }
+                format!("{k}:{worst:.1}")
             }
-            None => {
+            (_, _, pl) => {
                 let depth = pl
-                    .iter()
+                    .into_iter()
+                    .flatten()
                     .map(|q| q[0].min(q[1]).min(w - 1.0 - q[0]).min(h - 1.0 - q[1]))
                     .fold(0.0, f64::max);
-                bad.push(format!("{k}:unann@{depth:.1}"));
+                format!("{k}:unann@{depth:.1}")
             }
-        }
-    }
-    for k in ann.keys().filter(|k| !proj.contains_key(*k)) {
-        n += 1;
-        bad.push(format!("{k}:fn"));
-    }
+        })
+        .collect();
+    let n = outcomes.len();
     let acc = if n == 0 { 0.0 } else { tp as f64 / n as f64 };
     (acc, n, bad)
 }

@@ -1086,10 +1086,10 @@ fn refine_problem(
     let mut cur = start;
     let mut assign = pr.assignment(&View::new(cur), sparse);
     let huber = pr.p.huber_px * pr.scale;
+    // The principal point moves with the lens, when it has a prior.
+    let free_pp = free.k1 && pr.p.prior_principal_px > 0.0;
     for round in 0..rounds {
         let full = to_vec(&cur);
-        // The principal point moves with the lens, when it has a prior.
-        let free_pp = free.k1 && pr.p.prior_principal_px > 0.0;
         let idx: Vec<usize> = (0..10)
             .filter(|&i| match i {
                 4..=6 => free.position,

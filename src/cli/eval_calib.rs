@@ -129,12 +129,6 @@ fn json_files(dir: &Path) -> Result<Vec<PathBuf>, Failure> {
     Ok(files)
 }
 
-/// Observations (pixels at 960x540) from normalised annotations; names outside the 26 classes
-/// are not used for fitting.
-fn observations(lines: &LineAnnotations, labelled: bool) -> Vec<Observation> {
-    named_observations(&scale_points(lines, EVAL_WIDTH, EVAL_HEIGHT), labelled)
-}
-
 pub(super) fn eval_lines(
     dir: &Path,
     unlabelled: bool,
@@ -150,6 +144,8 @@ pub(super) fn eval_lines(
         .par_iter()
         .map(|f| -> Result<CalibScores, Failure> {
             let lines = read_line_annotations(f).map_err(|e| Failure::Input(e.into()))?;
+            // Pixels at 960x540; names outside the 26 classes are not used for fitting.
+            let px = scale_points(&lines, EVAL_WIDTH, EVAL_HEIGHT);
             // With class names, also the mirrored names (as sn-calibration's
             // `symetric_classes` gives them, the labelling the metric scores against beside
             // the given one): six wrong frames of sn22_lines, reverse-angle views among
@@ -159,18 +155,18 @@ pub(super) fn eval_lines(
             // posts the other way) also won on frames fitted right, as their main-side
             // twin, whose posts the metric then counts wrong (91.93% against 93.90%).
             let labellings: Vec<Vec<Observation>> = if unlabelled {
-                vec![observations(&lines, false)]
+                vec![named_observations(&px, false)]
             } else {
                 vec![
-                    observations(&lines, true),
-                    observations(&mirror_labels(&lines), true),
+                    named_observations(&px, true),
+                    named_observations(&mirror_labels(&px), true),
                 ]
             };
             let fit =
                 fit_camera_best_labelling(&model, &labellings, EVAL_WIDTH, EVAL_HEIGHT, &params);
             let cam = fit.map(|f| f.params.to_camera());
             let mut s = CalibScores::default();
-            s.add(&scale_points(&lines, EVAL_WIDTH, EVAL_HEIGHT), cam.as_ref());
+            s.add(&px, cam.as_ref());
             Ok(s)
         })
         .collect::<Result<_, _>>()?;

@@ -298,6 +298,101 @@ fn yolo_ground_truth_is_denormalised_with_the_prediction_size() {
 }
 
 #[test]
+fn roles_of_matched_boxes_are_scored_against_yolo_classes() {
+    let dir = tempfile::tempdir().unwrap();
+    let labels = dir.path().join("labels");
+    std::fs::create_dir_all(&labels).unwrap();
+    // 1000x500: a player, a goalkeeper, a referee and an unmatched player.
+    std::fs::write(
+        labels.join("000001.txt"),
+        "2 0.1 0.2 0.04 0.2\n1 0.3 0.2 0.04 0.2\n3 0.5 0.2 0.04 0.2\n2 0.9 0.8 0.04 0.2\n",
+    )
+    .unwrap();
+    let with_role = |b: [f64; 4], role: Option<Role>, team: Option<Team>| DetectionRecord {
+        role: role.map(|r| r.as_str().to_string()),
+        team: team.map(|t| t.as_str().to_string()),
+        ..det(b, None)
+    };
+    let pred = dir.path().join("pred");
+    write_pred(
+        &pred,
+        "000001",
+        (1000, 500),
+        vec![
+            with_role(
+                [80.0, 50.0, 40.0, 100.0],
+                Some(Role::Player),
+                Some(Team::Left),
+            ),
+            // The keeper called a player; the referee given no role.
+            with_role([280.0, 50.0, 40.0, 100.0], Some(Role::Player), None),
+            with_role([480.0, 50.0, 40.0, 100.0], None, None),
+            // An unmatched prediction does not count in the role table.
+            with_role([700.0, 300.0, 40.0, 100.0], Some(Role::Referee), None),
+        ],
+    );
+    let j = run_json(
+        &["--pred", &s(&pred), "--yolo", &s(&labels), "--roles"],
+        &dir.path().join("r.json"),
+    );
+    let r = &j["roles"];
+    assert_eq!(
+        (r["matched"].clone(), r["correct"].clone()),
+        (3.into(), 1.into())
+    );
+    assert!((r["accuracy"].as_f64().unwrap() - 1.0 / 3.0).abs() < 1e-12);
+    assert_eq!(r["recall"]["player"], 1.0);
+    assert_eq!(r["recall"]["goalkeeper"], 0.0);
+    assert_eq!(r["recall"]["referee"], 0.0);
+    assert_eq!(r["precision"]["player"], 0.5);
+    assert_eq!(r["confusion"]["goalkeeper"]["player"], 1);
+    assert_eq!(r["confusion"]["referee"]["none"], 1);
+    // The text table.
+    let out = gsr(&[
+        "eval-det",
+        "--pred",
+        &s(&pred),
+        "--yolo",
+        &s(&labels),
+        "--roles",
+    ]);
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    assert!(
+        out.stdout
+            .contains("role accuracy          0.333 (1 of 3 matched boxes)"),
+        "{}",
+        out.stdout
+    );
+    assert!(
+        out.stdout.contains("recall goalkeeper      0.000 (0 of 1)"),
+        "{}",
+        out.stdout
+    );
+    // Without --roles there is no role table.
+    let j = run_json(
+        &["--pred", &s(&pred), "--yolo", &s(&labels)],
+        &dir.path().join("r2.json"),
+    );
+    assert!(j.get("roles").is_none());
+    // A detection file with a team that is no side is refused, naming the field.
+    std::fs::write(
+        pred.join("000001.json"),
+        r#"{"image":"000001.jpg","width":1000,"height":500,"detections":[{"x":1,"y":1,"w":2,"h":4,"score":0.5,"team":"north"}]}"#,
+    )
+    .unwrap();
+    let out = gsr(&[
+        "eval-det",
+        "--pred",
+        &s(&pred),
+        "--yolo",
+        &s(&labels),
+        "--roles",
+    ]);
+    assert_eq!(out.code, 2, "{}", out.stderr);
+    assert!(out.stderr.contains("detections[0].team"), "{}", out.stderr);
+}
+
+#[test]
 fn bad_input_exits_2_naming_the_file_or_image() {
     let dir = tempfile::tempdir().unwrap();
     let seq = write_sequence(dir.path(), "SNGS-001");

@@ -14,9 +14,12 @@ use gsr::dataset::{
     read_frame, read_yolo_labels, write_detection_file, DetectionFile, DetectionRecord,
 };
 use gsr::detect::DetectParams;
+use gsr::identify::IdentifyParams;
 use gsr::pipeline::calibration::{calibrate_clip_files, FrameOptions};
-use gsr::pipeline::detection::{detect_files, DetectedFrame};
+use gsr::pipeline::detection::{detect_and_observe_files, DetectedFrame};
+use gsr::pipeline::identification::identify_frame;
 use gsr::render::overlay::{draw_border, draw_box, draw_labelled_box};
+use gsr::state::{Attributes, Role};
 
 #[derive(Args, Debug)]
 pub struct DetectArgs {
@@ -50,12 +53,15 @@ pub struct DetectArgs {
     quiet: bool,
 }
 
-/// The detection file of one frame.
+/// The detection file of one frame: every box with its role, team and number as the frame
+/// alone shows them ([`identify_frame`]; role `other` for people beyond the lines).
 pub fn detection_file(
     image: &std::path::Path,
     f: &DetectedFrame,
     params: &DetectParams,
+    identify: &IdentifyParams,
 ) -> DetectionFile {
+    let attrs = identify_frame(&f.detections, &f.evidence, identify);
     DetectionFile {
         image: image
             .file_name()
@@ -66,11 +72,14 @@ pub fn detection_file(
         detections: f
             .detections
             .iter()
-            .map(|d| DetectionRecord {
-                role: d
-                    .is_beyond_lines(params)
-                    .then(|| gsr::state::Role::Other.as_str().to_string()),
-                ..DetectionRecord::new(&d.image_box, d.score, d.pitch)
+            .zip(&attrs)
+            .map(|(d, a)| {
+                let a = if d.is_beyond_lines(params) {
+                    Attributes::new(Role::Other, None, None)
+                } else {
+                    *a
+                };
+                DetectionRecord::new(&d.image_box, d.score, d.pitch).with_attributes(&a)
             })
             .collect(),
     }
@@ -88,6 +97,7 @@ pub fn run(a: DetectArgs) -> Result<(), Failure> {
         }
         params.min_score = s;
     }
+    let identify = IdentifyParams::default();
     let bar = frame_bar(a.quiet, 2 * total as u64, "calibrating and detecting");
     let (mut n_frames, mut n_calibrated, mut n_dets) = (0usize, 0usize, 0usize);
     let mut base = 0u64;
@@ -101,8 +111,10 @@ pub fn run(a: DetectArgs) -> Result<(), Failure> {
         })
         .map_err(|e| Failure::Input(e.into()))?;
         base += frames.len() as u64;
-        let detected = detect_files(frames, &clip, &params, &|n| bar.set_position(base + n))
-            .map_err(|e| Failure::Input(e.into()))?;
+        let detected = detect_and_observe_files(frames, &clip, &params, &identify, &|n| {
+            bar.set_position(base + n)
+        })
+        .map_err(|e| Failure::Input(e.into()))?;
         base += frames.len() as u64;
         n_frames += frames.len();
         n_calibrated += detected.iter().filter(|d| d.camera.is_some()).count();
@@ -114,7 +126,7 @@ pub fn run(a: DetectArgs) -> Result<(), Failure> {
                 let stem = stem_of(f);
                 write_detection_file(
                     &a.out.join(format!("{stem}.json")),
-                    &detection_file(f, d, &params),
+                    &detection_file(f, d, &params, &identify),
                 )
                 .map_err(|e| Failure::Input(e.into()))?;
                 if a.overlay {

@@ -24,7 +24,9 @@ use super::Failure;
 use gsr::dataset::{
     read_detection_file, read_labels, read_yolo_labels, write_atomic, DetectionFile, LABELS_FILE,
 };
-use gsr::eval::detection::{DetectionBox, DetectionCounts, DEFAULT_IOU_THRESHOLD};
+use gsr::eval::detection::{
+    match_image, DetectionBox, DetectionCounts, RoleCounts, DEFAULT_IOU_THRESHOLD,
+};
 use gsr::geom::PitchPoint;
 use gsr::state::Role;
 
@@ -58,6 +60,23 @@ pub struct EvalDetArgs {
     /// the DFL boxes.
     #[arg(long)]
     skip_other: bool,
+    /// Also score the roles of matched boxes: role accuracy, and recall and precision per role
+    /// (the prediction's `role`; none counts as wrong). With --yolo, classes 1, 2 and 3 are
+    /// goalkeeper, player and referee (the Roboflow football-players convention of the DFL
+    /// boxes); with --gt, the annotated roles.
+    #[arg(long)]
+    roles: bool,
+}
+
+/// The role of a YOLO class in the Roboflow football-players convention (0 ball, 1 goalkeeper,
+/// 2 player, 3 referee); None for any other class.
+pub fn yolo_role(class: u32) -> Option<Role> {
+    match class {
+        1 => Some(Role::Goalkeeper),
+        2 => Some(Role::Player),
+        3 => Some(Role::Referee),
+        _ => None,
+    }
 }
 
 /// One evaluated image.
@@ -65,6 +84,7 @@ struct ImageResult {
     /// "SEQ/stem" with --gt, "stem" with --yolo.
     name: String,
     counts: DetectionCounts,
+    roles: RoleCounts,
 }
 
 /// Ground truth of one image and where its predictions must be.
@@ -79,7 +99,8 @@ struct Truth {
 }
 
 enum TruthBoxes {
-    Known(Vec<DetectionBox>),
+    /// Boxes with their annotated roles.
+    Known(Vec<(DetectionBox, Option<Role>)>),
     Yolo(PathBuf),
 }
 
@@ -161,7 +182,10 @@ fn soccernet_truth(pred: &Path, seqs: &[PathBuf]) -> Result<(Vec<Truth>, usize),
                     .bbox_pitch
                     .filter(|bp| bp.is_finite())
                     .map(|bp| PitchPoint::new(bp.x_bottom_middle, bp.y_bottom_middle));
-                boxes.push(DetectionBox::new(b.to_box(), pitch));
+                boxes.push((
+                    DetectionBox::new(b.to_box(), pitch),
+                    Some(p.attributes.role),
+                ));
             }
             truths.push(Truth {
                 name: format!("{seq_name}/{stem}"),
@@ -250,24 +274,26 @@ fn score_image(
             )));
         }
     }
-    let gt: Vec<DetectionBox> = match &t.boxes {
-        TruthBoxes::Known(b) => b.clone(),
+    let (gt, gt_roles): (Vec<DetectionBox>, Vec<Option<Role>>) = match &t.boxes {
+        TruthBoxes::Known(b) => b.iter().copied().unzip(),
         TruthBoxes::Yolo(file) => read_yolo_labels(file, doc.width, doc.height)
             .map_err(input)?
             .into_iter()
             .filter(|b| classes.contains(&b.class))
-            .map(|b| DetectionBox::new(b.image_box, None))
-            .collect(),
+            .map(|b| (DetectionBox::new(b.image_box, None), yolo_role(b.class)))
+            .unzip(),
     };
-    let pred: Vec<DetectionBox> = doc
+    let (pred, pred_roles): (Vec<DetectionBox>, Vec<Option<Role>>) = doc
         .detections
         .iter()
         .filter(|d| !(skip_other && d.role() == Some(Role::Other)))
-        .map(|d| DetectionBox::new(d.image_box(), d.pitch_point()))
-        .collect();
+        .map(|d| (DetectionBox::new(d.image_box(), d.pitch_point()), d.role()))
+        .unzip();
+    let matches = match_image(&gt, &pred, iou);
     Ok(ImageResult {
         name: t.name.clone(),
-        counts: DetectionCounts::of_image(&gt, &pred, iou),
+        counts: DetectionCounts::from_matches(gt.len(), pred.len(), &matches),
+        roles: RoleCounts::of_matches(&matches, &gt_roles, &pred_roles),
     })
 }
 
@@ -294,6 +320,83 @@ fn counts_json(c: &DetectionCounts) -> Value {
     })
 }
 
+/// The roles scored: every true role with matched boxes, and the predicted roles seen.
+fn role_names(c: &RoleCounts) -> (Vec<Role>, Vec<Option<Role>>) {
+    let truth: BTreeSet<Role> = c.confusion.keys().map(|k| k.0).collect();
+    let pred: BTreeSet<Option<Role>> = c.confusion.keys().map(|k| k.1).collect();
+    (truth.into_iter().collect(), pred.into_iter().collect())
+}
+
+fn pred_name(r: Option<Role>) -> &'static str {
+    r.map_or("none", Role::as_str)
+}
+
+fn roles_json(c: &RoleCounts) -> Value {
+    let (truth, pred) = role_names(c);
+    let mut recall = serde_json::Map::new();
+    let mut precision = serde_json::Map::new();
+    let mut confusion = serde_json::Map::new();
+    for &g in &truth {
+        recall.insert(g.as_str().into(), opt(c.recall(g)));
+        let row: serde_json::Map<String, Value> = pred
+            .iter()
+            .filter_map(|&p| {
+                let n = c.confusion.get(&(g, p)).copied().unwrap_or(0);
+                (n > 0).then(|| (pred_name(p).to_string(), json!(n)))
+            })
+            .collect();
+        confusion.insert(g.as_str().into(), Value::Object(row));
+    }
+    for p in pred.iter().flatten() {
+        precision.insert(p.as_str().into(), opt(c.precision(*p)));
+    }
+    json!({
+        "matched": c.matched(),
+        "correct": c.correct(),
+        "accuracy": opt(c.accuracy()),
+        "recall": recall,
+        "precision": precision,
+        "confusion": confusion,
+    })
+}
+
+fn print_roles(c: &RoleCounts) {
+    let (truth, pred) = role_names(c);
+    println!(
+        "role accuracy          {} ({} of {} matched boxes)",
+        fmt_opt(c.accuracy(), ""),
+        c.correct(),
+        c.matched()
+    );
+    for &g in &truth {
+        let (found, total) = c.of_role(g);
+        println!(
+            "recall {:<15} {} ({found} of {total})",
+            g.as_str(),
+            fmt_opt(c.recall(g), "")
+        );
+    }
+    for p in pred.iter().flatten() {
+        println!(
+            "precision {:<12} {}",
+            p.as_str(),
+            fmt_opt(c.precision(*p), "")
+        );
+    }
+    print!("confusion (true \\ predicted) {:>10}", "");
+    for &p in &pred {
+        print!(" {:>10}", pred_name(p));
+    }
+    println!();
+    for &g in &truth {
+        print!("  {:<38}", g.as_str());
+        for &p in &pred {
+            print!(" {:>10}", c.confusion.get(&(g, p)).copied().unwrap_or(0));
+        }
+        println!();
+    }
+}
+
 fn fmt_opt(v: Option<f64>, unit: &str) -> String {
     v.map_or_else(|| "-".to_string(), |x| format!("{x:.3}{unit}"))
 }
@@ -311,8 +414,10 @@ pub fn run(a: EvalDetArgs) -> Result<(), Failure> {
         .map(|t| score_image(t, &a.yolo_classes, a.iou, a.skip_other))
         .collect::<Result<_, _>>()?;
     let mut total = DetectionCounts::default();
+    let mut roles = RoleCounts::default();
     for r in &images {
         total.merge(&r.counts);
+        roles.merge(&r.roles);
     }
     let s = total.scores();
     if a.per_image {
@@ -359,9 +464,15 @@ pub fn run(a: EvalDetArgs) -> Result<(), Failure> {
             fmt_opt(s.pitch_error_p95_m, " m")
         );
     }
+    if a.roles {
+        print_roles(&roles);
+    }
     if let Some(path) = &a.json {
         let mut doc = counts_json(&total);
         if let Value::Object(o) = &mut doc {
+            if a.roles {
+                o.insert("roles".into(), roles_json(&roles));
+            }
             o.insert("iou_threshold".into(), json!(a.iou));
             o.insert("skipped_prediction_files".into(), json!(skipped));
             let per_image: Vec<Value> = images

@@ -42,15 +42,21 @@ use gsr::dataset::{
     write_atomic, ImageId, MotSequence, Split,
 };
 use gsr::detect::DetectParams;
-use gsr::eval::detection::{match_image, DetectionBox, DetectionCounts, DEFAULT_IOU_THRESHOLD};
+use gsr::eval::detection::{
+    match_image, DetectionBox, DetectionCounts, RoleCounts, DEFAULT_IOU_THRESHOLD,
+};
 use gsr::eval::hota::mean;
 use gsr::eval::{score_sequence, EvalParams, EvalSpace};
 use gsr::geom::ImageBox;
 use gsr::geom::{Camera, WorldPoint};
+use gsr::identify::IdentifyParams;
 use gsr::pipeline::calibration::{
     calibrate_clip_files, calibrate_files, CalibratedFrame, FrameOptions,
 };
-use gsr::pipeline::detection::detect_files;
+use gsr::pipeline::detection::{detect_and_observe_files, detect_files};
+use gsr::pipeline::identification::identify_frame;
+
+use super::eval_det::yolo_role;
 use gsr::pipeline::run::{run_clip, RunParams};
 use gsr::state::{GameState, Role};
 
@@ -1078,6 +1084,32 @@ fn detection_figures(
     )
 }
 
+/// The role figures of summed role counts, as figures `{prefix}.{accuracy,
+/// goalkeeper_recall,referee_recall,player_recall}` (0 without boxes of that role), and their
+/// text for the report line.
+fn role_figures(fig: &mut Figures, prefix: &str, c: &RoleCounts) -> String {
+    fig.set(format!("{prefix}.accuracy"), c.accuracy().unwrap_or(0.0));
+    let mut parts = vec![format!(
+        "role accuracy {:>5.1}% ({} of {})",
+        100.0 * c.accuracy().unwrap_or(0.0),
+        c.correct(),
+        c.matched()
+    )];
+    for r in [Role::Goalkeeper, Role::Referee, Role::Player] {
+        let (found, total) = c.of_role(r);
+        fig.set(
+            format!("{prefix}.{}_recall", r.as_str()),
+            c.recall(r).unwrap_or(0.0),
+        );
+        parts.push(format!(
+            "{} {:>5.1}% ({found} of {total})",
+            r.as_str(),
+            100.0 * c.recall(r).unwrap_or(0.0)
+        ));
+    }
+    parts.join("  ")
+}
+
 /// Athlete detection on real frames, IoU 0.5: the `dfl/boxes` frames as `gsr detect
 /// --independent --display-aspect 16:9` sees them, against their labelled athletes (the ball
 /// left out, and the people the detector puts beyond the lines, role `other`, left out as the
@@ -1097,42 +1129,52 @@ fn detection(data: &Path, limit: Option<usize>, fig: &mut Figures) -> Result<(),
     };
     let clip =
         calibrate_clip_files(&files, &CalibParams::default(), options, &|_| {}).map_err(input)?;
-    let detected = detect_files(&files, &clip, &params, &|_| {}).map_err(input)?;
+    let identify = IdentifyParams::default();
+    let detected =
+        detect_and_observe_files(&files, &clip, &params, &identify, &|_| {}).map_err(input)?;
     let ms = 1e3 * t.elapsed().as_secs_f64() / files.len().max(1) as f64;
-    let mut rows: Vec<(String, DetectionCounts, (u64, u64))> = Vec::new();
+    let mut rows: Vec<(String, DetectionCounts, (u64, u64), RoleCounts)> = Vec::new();
     for (f, d) in files.iter().zip(&detected) {
         let key = f
             .file_stem()
             .map(|s| s.to_string_lossy().to_string())
             .unwrap_or_default();
         let label = dir.join("labels").join(format!("{key}.txt"));
-        let gt: Vec<DetectionBox> = read_yolo_labels(&label, d.width, d.height)
-            .map_err(input)?
-            .into_iter()
-            .filter(|b| b.class != 0)
-            .map(|b| DetectionBox::new(b.image_box, None))
-            .collect();
-        let pred: Vec<DetectionBox> = d
+        let (gt, gt_roles): (Vec<DetectionBox>, Vec<Option<Role>>) =
+            read_yolo_labels(&label, d.width, d.height)
+                .map_err(input)?
+                .into_iter()
+                .filter(|b| b.class != 0)
+                .map(|b| (DetectionBox::new(b.image_box, None), yolo_role(b.class)))
+                .unzip();
+        let attrs = identify_frame(&d.detections, &d.evidence, &identify);
+        let (pred, pred_roles): (Vec<DetectionBox>, Vec<Option<Role>>) = d
             .detections
             .iter()
-            .filter(|x| !x.is_beyond_lines(&params))
-            .map(|x| DetectionBox::new(x.image_box, x.pitch))
-            .collect();
+            .zip(&attrs)
+            .filter(|(x, _)| !x.is_beyond_lines(&params))
+            .map(|(x, a)| (DetectionBox::new(x.image_box, x.pitch), Some(a.role)))
+            .unzip();
+        let matches = match_image(&gt, &pred, DEFAULT_IOU_THRESHOLD);
         rows.push((
             dfl_match(&key),
-            DetectionCounts::of_image(&gt, &pred, DEFAULT_IOU_THRESHOLD),
+            DetectionCounts::from_matches(gt.len(), pred.len(), &matches),
             crowd_counts(&gt, &pred),
+            RoleCounts::of_matches(&matches, &gt_roles, &pred_roles),
         ));
     }
     println!(
         "detection on dfl/boxes: {} frames, IoU 0.5, people beyond the lines (role other) left out ({ms:.0} ms per frame for calibration and detection, 2 threads)",
         files.len()
     );
+    let mut role_lines = Vec::new();
     let mut emit = |name: &str, sel: &dyn Fn(&str) -> bool| {
         let mut c = DetectionCounts::default();
+        let mut roles = RoleCounts::default();
         let (mut n, mut crowd, mut crowd_found) = (0, 0, 0);
-        for (_, r, (g, f)) in rows.iter().filter(|r| sel(&r.0)) {
+        for (_, r, (g, f), rc) in rows.iter().filter(|r| sel(&r.0)) {
             c.merge(r);
+            roles.merge(rc);
             n += 1;
             crowd += g;
             crowd_found += f;
@@ -1144,8 +1186,16 @@ fn detection(data: &Path, limit: Option<usize>, fig: &mut Figures) -> Result<(),
             (crowd, crowd_found),
         );
         println!("  {name:<22} {n:>4} frames  {line}");
+        let line = role_figures(fig, &format!("roles.dfl_boxes.{name}"), &roles);
+        role_lines.push(format!("  {name:<22} {n:>4} frames  {line}"));
     };
     each_split(rows.iter().map(|r| r.0.as_str()), &mut emit);
+    println!(
+        "roles on dfl/boxes (each frame a still, `gsr detect --independent` as above): matched boxes, people beyond the lines left out"
+    );
+    for l in role_lines {
+        println!("{l}");
+    }
     // SNMOT-060 as a clip.
     let seq = data.join("sequences/snmot060");
     let files = list_frames(&seq.join("img1")).map_err(input)?;

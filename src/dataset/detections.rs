@@ -2,12 +2,14 @@
 //!
 //! A detection file is one JSON document per image:
 //! `{"image": "000001.jpg", "width": 1920, "height": 1080, "detections": [{"x": .., "y": ..,
-//! "w": .., "h": .., "score": .., "pitch": {"x": .., "y": ..}, "role": "other"}]}`: boxes in
-//! pixels with a top-left origin, `pitch` (optional, absent or null) the bottom-middle of the box
-//! on the pitch in metres (SoccerNet convention, DESIGN.md section 3), `role` (optional) the
-//! detector's role guess: `"other"` for a person whose feet are beyond the pitch lines (staff,
-//! ball boys, photographers; an assistant referee's role comes from identification in
-//! `gsr run`), absent otherwise.
+//! "w": .., "h": .., "score": .., "pitch": {"x": .., "y": ..}, "role": "player", "team": "left",
+//! "jersey": "10"}]}`: boxes in pixels with a top-left origin, `pitch` (optional, absent or null)
+//! the bottom-middle of the box on the pitch in metres (SoccerNet convention, DESIGN.md section
+//! 3), `role` (optional) the role: `"other"` for a person whose feet are beyond the pitch lines
+//! (staff, ball boys, photographers), else the still's own identification (`gsr detect` reads
+//! each frame on its own: kits, positions and numbers of that frame only; see
+//! `gsr::pipeline::identification::identify_frame`), absent when nothing identified it; `team`
+//! (optional) `"left"` or `"right"`; `jersey` (optional) the number read, a decimal string.
 //!
 //! A YOLO label file has one line `class cx cy w h` per box, the centre and size normalised by
 //! the image width and height (Ultralytics / Darknet convention); blank lines are skipped.
@@ -52,9 +54,16 @@ pub struct DetectionRecord {
     /// Bottom-middle of the box on the pitch, metres; absent or null when unknown.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub pitch: Option<PitchXY>,
-    /// The detector's role guess (`other` beyond the lines); absent when it has none.
+    /// The role (`other` beyond the lines, else the still's identification); absent when
+    /// unknown.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub role: Option<String>,
+    /// The team side, `left` or `right`; absent when unknown.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub team: Option<String>,
+    /// The jersey number read, a decimal string; absent when none was read.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub jersey: Option<String>,
 }
 
 impl DetectionRecord {
@@ -67,6 +76,18 @@ impl DetectionRecord {
             score,
             pitch: pitch.map(|p| PitchXY { x: p.x_m, y: p.y_m }),
             role: None,
+            team: None,
+            jersey: None,
+        }
+    }
+
+    /// This record with the role, team and number of `a`.
+    pub fn with_attributes(self, a: &crate::state::Attributes) -> Self {
+        DetectionRecord {
+            role: Some(a.role.as_str().to_string()),
+            team: a.team.map(|t| t.as_str().to_string()),
+            jersey: a.jersey.map(|j| j.to_string()),
+            ..self
         }
     }
 
@@ -149,6 +170,24 @@ fn validate(file: &Path, doc: &DetectionFile) -> Result<(), DatasetError> {
                 return Err(DatasetError::invalid(
                     file,
                     format!("detections[{i}].role"),
+                    e.to_string(),
+                ));
+            }
+        }
+        if let Some(t) = &d.team {
+            if let Err(e) = t.parse::<crate::state::Team>() {
+                return Err(DatasetError::invalid(
+                    file,
+                    format!("detections[{i}].team"),
+                    e.to_string(),
+                ));
+            }
+        }
+        if let Some(j) = &d.jersey {
+            if let Err(e) = j.parse::<crate::state::JerseyNumber>() {
+                return Err(DatasetError::invalid(
+                    file,
+                    format!("detections[{i}].jersey"),
                     e.to_string(),
                 ));
             }

@@ -14,6 +14,7 @@
 use super::assignment::max_weight_assignment;
 use super::calibration::quantile;
 use crate::geom::{ImageBox, PitchPoint};
+use crate::state::Role;
 
 /// TrackEval's and PASCAL VOC's usual IoU threshold.
 pub const DEFAULT_IOU_THRESHOLD: f64 = 0.5;
@@ -143,6 +144,87 @@ impl DetectionCounts {
     }
 }
 
+/// Roles of matched boxes: a confusion table of the ground-truth role against the predicted
+/// one (`None`: the prediction names no role), summed over images. Role accuracy is the share
+/// of matched boxes whose predicted role is the true one (a box without a role is wrong); the
+/// recall of a role is that share among the matched boxes of that true role.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct RoleCounts {
+    /// (true role, predicted role) -> matched boxes.
+    pub confusion: std::collections::BTreeMap<(Role, Option<Role>), u64>,
+}
+
+impl RoleCounts {
+    /// The role table of one image's matches (`gt_roles[m.gt_index]`, `pred_roles[m.pred_index]`;
+    /// a ground-truth box without a role is not counted).
+    pub fn of_matches(
+        matches: &[DetectionMatch],
+        gt_roles: &[Option<Role>],
+        pred_roles: &[Option<Role>],
+    ) -> Self {
+        let mut c = RoleCounts::default();
+        for m in matches {
+            if let Some(Some(g)) = gt_roles.get(m.gt_index) {
+                let p = pred_roles.get(m.pred_index).copied().flatten();
+                *c.confusion.entry((*g, p)).or_default() += 1;
+            }
+        }
+        c
+    }
+
+    pub fn merge(&mut self, other: &RoleCounts) {
+        for (k, v) in &other.confusion {
+            *self.confusion.entry(*k).or_default() += v;
+        }
+    }
+
+    /// Matched boxes with a true role.
+    pub fn matched(&self) -> u64 {
+        self.confusion.values().sum()
+    }
+
+    /// Matched boxes whose predicted role is the true one.
+    pub fn correct(&self) -> u64 {
+        self.confusion
+            .iter()
+            .filter(|((g, p), _)| Some(*g) == *p)
+            .map(|(_, v)| v)
+            .sum()
+    }
+
+    /// `correct / matched`; None without matched boxes.
+    pub fn accuracy(&self) -> Option<f64> {
+        let n = self.matched();
+        (n > 0).then(|| self.correct() as f64 / n as f64)
+    }
+
+    /// (found, matched boxes of true role `r`).
+    pub fn of_role(&self, r: Role) -> (u64, u64) {
+        let n = self.confusion.iter().filter(|((g, _), _)| *g == r);
+        let total: u64 = n.clone().map(|(_, v)| v).sum();
+        let found = self.confusion.get(&(r, Some(r))).copied().unwrap_or(0);
+        (found, total)
+    }
+
+    /// Share of the matched boxes of true role `r` predicted as `r`; None without any.
+    pub fn recall(&self, r: Role) -> Option<f64> {
+        let (found, total) = self.of_role(r);
+        (total > 0).then(|| found as f64 / total as f64)
+    }
+
+    /// Share of the matched boxes predicted as `r` that are `r`; None without any.
+    pub fn precision(&self, r: Role) -> Option<f64> {
+        let total: u64 = self
+            .confusion
+            .iter()
+            .filter(|((_, p), _)| *p == Some(r))
+            .map(|(_, v)| v)
+            .sum();
+        let found = self.confusion.get(&(r, Some(r))).copied().unwrap_or(0);
+        (total > 0).then(|| found as f64 / total as f64)
+    }
+}
+
 /// Scores as fractions (not percent).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DetectionScores {
@@ -194,6 +276,42 @@ mod tests {
         assert_eq!(s.pitch_error_median_m, None);
         // A stricter threshold drops the shifted pair.
         assert_eq!(DetectionCounts::of_image(&gt, &pred, 0.7).tp, 1);
+    }
+
+    #[test]
+    fn role_counts_of_known_matches() {
+        let gt = [
+            b(0.0, 0.0, 10.0, 10.0),
+            b(100.0, 0.0, 10.0, 10.0),
+            b(200.0, 0.0, 10.0, 10.0),
+            b(300.0, 0.0, 10.0, 10.0),
+        ];
+        // gt 0 found as a player, gt 1 (a keeper) as a player, gt 2 (referee) with no role,
+        // gt 3 not found.
+        let pred = [
+            b(101.0, 0.0, 10.0, 10.0),
+            b(0.0, 0.0, 10.0, 10.0),
+            b(200.0, 0.0, 10.0, 10.0),
+        ];
+        let m = match_image(&gt, &pred, 0.5);
+        assert_eq!(m.len(), 3);
+        let g = [
+            Some(Role::Player),
+            Some(Role::Goalkeeper),
+            Some(Role::Referee),
+            Some(Role::Player),
+        ];
+        let p = [Some(Role::Player), Some(Role::Player), None];
+        let mut c = RoleCounts::of_matches(&m, &g, &p);
+        assert_eq!((c.matched(), c.correct()), (3, 1));
+        assert_eq!(c.recall(Role::Goalkeeper), Some(0.0));
+        assert_eq!(c.recall(Role::Player), Some(1.0));
+        assert_eq!(c.precision(Role::Player), Some(0.5));
+        assert_eq!(c.precision(Role::Referee), None);
+        c.merge(&c.clone());
+        assert_eq!((c.matched(), c.correct()), (6, 2));
+        assert!((c.accuracy().unwrap() - 1.0 / 3.0).abs() < 1e-12);
+        assert_eq!(c.of_role(Role::Referee), (0, 2));
     }
 
     #[test]

@@ -28,8 +28,16 @@ pub struct KitParams {
     pub shorts_side_share: f64,
     /// Boxes lower than this give no sample, pixels; default 14.
     pub min_height_px: f64,
-    /// A mode needs at least this many pixels; default 12.
+    /// A mode needs at least this many pixels; default 12 ...
     pub min_mode_pixels: usize,
+    /// ... or this share of the window's grid points when that is fewer (small boxes), but
+    /// never fewer than 4 pixels; default 0.25.
+    pub min_mode_share: f64,
+    /// A pixel the grass model accepts is grass here only within this distance (8-bit sRGB)
+    /// of the mean grass beside the box, when the box has grass beside it; default 30. A dark
+    /// green shirt the clip's grass model takes for shadowed grass stays kit when the grass
+    /// around the athlete is lighter (infinite: every pixel of the grass model is grass).
+    pub local_grass_radius_srgb: f32,
     /// Pixels are read on a grid with about this many per window side at most; default 40
     /// (large boxes are subsampled).
     pub max_samples_per_side: usize,
@@ -50,6 +58,8 @@ impl Default for KitParams {
             shorts_side_share: 0.25,
             min_height_px: 14.0,
             min_mode_pixels: 12,
+            min_mode_share: 0.25,
+            local_grass_radius_srgb: 30.0,
             max_samples_per_side: 40,
             mode_radius_srgb: 24.0,
             grass_strip_share: 0.5,
@@ -155,22 +165,33 @@ impl KitSampler {
         self.grass_lut[lut_index(p)]
     }
 
+    /// Grass at this athlete: the grass model's, and near the grass beside the box when it
+    /// has some (`local`, mean sRGB).
+    fn is_grass_here(&self, p: [u8; 3], local: Option<[f32; 3]>) -> bool {
+        self.is_grass(p)
+            && local.is_none_or(|g| {
+                let d2: f32 = (0..3).map(|k| (p[k] as f32 - g[k]).powi(2)).sum();
+                d2 <= self.params.local_grass_radius_srgb.powi(2)
+            })
+    }
+
     /// Pixels of a window (shares of the box), on a grid of at most `max_samples_per_side`
-    /// per side, clipped to the image.
+    /// per side, clipped to the image, and the number of grid points.
     fn window(
         &self,
         img: &RgbImage,
         b: &ImageBox,
         rows: (f64, f64),
         side_share: f64,
-    ) -> Vec<[u8; 3]> {
+        local: Option<[f32; 3]>,
+    ) -> (Vec<[u8; 3]>, usize) {
         let (w, h) = (img.width() as f64, img.height() as f64);
         let x0 = (b.x_px + side_share * b.w_px).max(0.0);
         let x1 = (b.x_px + (1.0 - side_share) * b.w_px).min(w);
         let y0 = (b.y_px + rows.0 * b.h_px).max(0.0);
         let y1 = (b.y_px + rows.1 * b.h_px).min(h);
         if x1 - x0 < 1.0 || y1 - y0 < 1.0 {
-            return Vec::new();
+            return (Vec::new(), 0);
         }
         let n = self.params.max_samples_per_side.max(2) as f64;
         let sx = ((x1 - x0) / n).max(1.0);
@@ -188,28 +209,38 @@ impl KitSampler {
                         && v >= 0
                         && u < wi
                         && v < hi
-                        && self.is_grass(img.get_pixel(u as u32, v as u32).0)
+                        && self.is_grass_here(img.get_pixel(u as u32, v as u32).0, local)
                 })
         };
         let mut out = Vec::new();
+        let mut grid = 0usize;
         let mut y = y0;
         while y < y1 {
             let mut x = x0;
             while x < x1 {
                 let p = img.get_pixel(x as u32, y as u32).0;
-                if !self.is_grass(p) && !near_grass(x as i64, y as i64) {
+                grid += 1;
+                if !self.is_grass_here(p, local) && !near_grass(x as i64, y as i64) {
                     out.push(p);
                 }
                 x += sx;
             }
             y += sy;
         }
-        out
+        (out, grid)
+    }
+
+    /// Pixels a mode needs in a window of `grid` points ([`KitParams::min_mode_share`]).
+    fn min_mode_pixels(&self, grid: usize) -> usize {
+        let p = &self.params;
+        let share = (p.min_mode_share * grid as f64).ceil() as usize;
+        p.min_mode_pixels.min(share).max(4)
     }
 
     /// The dominant colour of `pixels` (grass left out; skin left out unless most pixels are
-    /// skin), as mean linear RGB and the number of pixels in the mode.
-    fn mode(&self, pixels: &[[u8; 3]]) -> Option<([f32; 3], usize)> {
+    /// skin), as mean linear RGB and the number of pixels in the mode, which needs `need`
+    /// pixels at least.
+    fn mode(&self, pixels: &[[u8; 3]], need: usize) -> Option<([f32; 3], usize)> {
         let not_grass = pixels;
         let no_skin: Vec<[u8; 3]> = not_grass.iter().copied().filter(|p| !is_skin(*p)).collect();
         let used = if no_skin.len() * 2 >= not_grass.len() {
@@ -217,7 +248,7 @@ impl KitSampler {
         } else {
             not_grass.to_vec()
         };
-        if used.len() < self.params.min_mode_pixels {
+        if used.len() < need {
             return None;
         }
         const LEVELS: usize = 8;
@@ -267,7 +298,7 @@ impl KitSampler {
             }
             centre = sum.map(|s| s / members as f32);
         }
-        if members < self.params.min_mode_pixels {
+        if members < need {
             return None;
         }
         // Mean in linear light of the members around the final centre.
@@ -282,7 +313,7 @@ impl KitSampler {
                 count += 1;
             }
         }
-        if count < self.params.min_mode_pixels {
+        if count < need {
             return None;
         }
         Some((sum.map(|s| s / count as f32), count))
@@ -290,12 +321,14 @@ impl KitSampler {
 
     /// Mean linear luminance of the grass pixels in strips left and right of the lower half of
     /// the box.
-    fn grass_beside(&self, img: &RgbImage, b: &ImageBox) -> Option<f32> {
+    /// ... as (mean linear luminance, mean sRGB).
+    fn grass_beside(&self, img: &RgbImage, b: &ImageBox) -> Option<(f32, [f32; 3])> {
         let strip = self.params.grass_strip_share * b.w_px.max(4.0);
         let (w, h) = (img.width() as f64, img.height() as f64);
         let y0 = (b.y_px + 0.5 * b.h_px).max(0.0);
         let y1 = (b.y_px + b.h_px).min(h);
         let mut sum = 0.0f32;
+        let mut srgb = [0f32; 3];
         let mut n = 0usize;
         for (x0, x1) in [
             (b.x_px - strip, b.x_px),
@@ -314,6 +347,9 @@ impl KitSampler {
                     let p = img.get_pixel(x as u32, y as u32).0;
                     if self.is_grass(p) {
                         sum += luminance(p.map(|c| self.linear[c as usize]));
+                        for k in 0..3 {
+                            srgb[k] += p[k] as f32;
+                        }
                         n += 1;
                     }
                     x += sx;
@@ -321,7 +357,7 @@ impl KitSampler {
                 y += sy;
             }
         }
-        (n >= self.params.min_grass_pixels).then(|| sum / n as f32)
+        (n >= self.params.min_grass_pixels).then(|| (sum / n as f32, srgb.map(|c| c / n as f32)))
     }
 
     /// The kit colours of the athlete in box `b` (None: box too small, or no clear shirt
@@ -331,14 +367,16 @@ impl KitSampler {
         if !(b.h_px >= p.min_height_px && b.w_px >= 2.0) {
             return None;
         }
-        let shirt = self.window(img, b, p.shirt_rows, p.shirt_side_share);
-        let (shirt_linear, shirt_pixels) = self.mode(&shirt)?;
-        let shorts = self.window(img, b, p.shorts_rows, p.shorts_side_share);
-        let shorts_linear = self.mode(&shorts).map(|m| m.0);
+        let beside = self.grass_beside(img, b);
+        let local = beside.map(|g| g.1);
+        let (shirt, grid) = self.window(img, b, p.shirt_rows, p.shirt_side_share, local);
+        let (shirt_linear, shirt_pixels) = self.mode(&shirt, self.min_mode_pixels(grid))?;
+        let (shorts, grid) = self.window(img, b, p.shorts_rows, p.shorts_side_share, local);
+        let shorts_linear = self.mode(&shorts, self.min_mode_pixels(grid)).map(|m| m.0);
         Some(KitSample {
             shirt_linear,
             shorts_linear,
-            grass_luminance: self.grass_beside(img, b),
+            grass_luminance: beside.map(|g| g.0),
             shirt_pixels,
         })
     }

@@ -96,6 +96,73 @@ pub fn kit_descriptor(samples: &[KitSample], reference: Option<f32>) -> Option<K
     })
 }
 
+/// The role and team of each athlete of one still (`athletes[i]`: the kit sample, the place
+/// and the image x of one detection, frame numbers ignored): the teams are split from the
+/// frame's kits as for a clip ([`team::cluster_teams`]), the odd kits named by
+/// [`role::assign_still_roles`], every player joins the nearer team kit, and the sides come from
+/// the teams' pitch x (image x without a camera). Numbers are left to the caller (one read
+/// each, no vote).
+pub fn identify_still(athletes: &[TrackletEvidence], p: &IdentifyParams) -> Vec<Attributes> {
+    let reference = reference_grass_luminance(athletes);
+    let kits: Vec<Option<KitDescriptor>> = athletes
+        .iter()
+        .map(|t| kit_descriptor(&t.kits, reference))
+        .collect();
+    let weights = vec![1.0; athletes.len()];
+    let clusters = team::cluster_teams(&kits, &weights, &p.team);
+    let place = |t: &TrackletEvidence| t.places.first().map(|q| q.1);
+    let places: Vec<Option<[f64; 2]>> = athletes.iter().map(place).collect();
+    let nearer = |i: usize| {
+        clusters.as_ref().and_then(|c| {
+            let d = c.distances[i];
+            (kits[i].is_some() && d[0].is_finite()).then(|| {
+                if d[0] <= d[1] {
+                    (0usize, d[0])
+                } else {
+                    (1, d[1])
+                }
+            })
+        })
+    };
+    let odd: Vec<Option<f32>> = (0..athletes.len())
+        .map(|i| nearer(i).map(|n| n.1))
+        .collect();
+    let roles = role::assign_still_roles(&odd, &places, &p.role);
+    let team_index: Vec<Option<usize>> = (0..athletes.len())
+        .map(|i| {
+            (roles[i] == Role::Player)
+                .then(|| nearer(i).map(|n| n.0))
+                .flatten()
+        })
+        .collect();
+    let points = |pos: &dyn Fn(usize) -> Option<f64>| -> Vec<(u32, usize, f64)> {
+        (0..athletes.len())
+            .filter_map(|i| Some((1, team_index[i]?, pos(i)?)))
+            .collect()
+    };
+    let pitch_points = points(&|i| places[i].map(|q| q[0]));
+    let left = if pitch_points.is_empty() {
+        team::left_team(&points(&|i| athletes[i].image_x.first().map(|x| x.1)))
+    } else {
+        team::left_team(&pitch_points)
+    };
+    (0..athletes.len())
+        .map(|i| {
+            let team = match roles[i] {
+                Role::Player => match (team_index[i], left) {
+                    (Some(k), Some(l)) => Some(if k == l { Team::Left } else { Team::Right }),
+                    _ => None,
+                },
+                Role::Goalkeeper => {
+                    places[i].map(|q| if q[0] > 0.0 { Team::Right } else { Team::Left })
+                }
+                _ => None,
+            };
+            Attributes::new(roles[i], team, None)
+        })
+        .collect()
+}
+
 /// The attributes of every tracklet of one clip (same order as `tracklets`). `roles`, when
 /// given, fixes the role of each tracklet (a role oracle): teams and numbers are then found for
 /// those roles, so the team and jersey steps are measured without role errors.
@@ -198,4 +265,70 @@ pub fn identify_tracklets(
             Attributes::new(role, team, jersey)
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use colour::srgb_to_linear;
+
+    /// One detection of a still: a shirt colour (sRGB, with some spread by `k`) and a place.
+    fn athlete(rgb: [u8; 3], k: u8, place: Option<[f64; 2]>, image_x: f64) -> TrackletEvidence {
+        let c = rgb.map(|v| srgb_to_linear(v.saturating_add(k % 7)));
+        TrackletEvidence {
+            kits: vec![KitSample {
+                shirt_linear: c,
+                shorts_linear: None,
+                grass_luminance: Some(0.2),
+                shirt_pixels: 40,
+            }],
+            places: place.map(|q| (1, q)).into_iter().collect(),
+            image_x: vec![(1, image_x)],
+            reads: Vec::new(),
+            observations: 1,
+        }
+    }
+
+    #[test]
+    fn a_still_gives_teams_sides_one_keeper_and_one_referee() {
+        let (red, blue) = ([200, 30, 40], [30, 60, 200]);
+        let mut a = Vec::new();
+        // Red plays on the left half, blue on the right.
+        for i in 0..8u8 {
+            let x = -5.0 - 4.0 * i as f64;
+            a.push(athlete(red, i, Some([x, 3.0 * i as f64 - 10.0]), 500.0 + x));
+            a.push(athlete(
+                blue,
+                i,
+                Some([-x, 10.0 - 3.0 * i as f64]),
+                500.0 - x,
+            ));
+        }
+        a.push(athlete([230, 230, 30], 0, Some([-49.0, 1.0]), 100.0)); // keeper, left
+        a.push(athlete([20, 20, 20], 0, Some([2.0, 5.0]), 500.0)); // referee
+        let attrs = identify_still(&a, &IdentifyParams::default());
+        for (i, at) in attrs.iter().take(16).enumerate() {
+            let want = if i % 2 == 0 { Team::Left } else { Team::Right };
+            assert_eq!(
+                (at.role, at.team),
+                (Role::Player, Some(want)),
+                "athlete {i}"
+            );
+        }
+        assert_eq!(
+            (attrs[16].role, attrs[16].team),
+            (Role::Goalkeeper, Some(Team::Left))
+        );
+        assert_eq!((attrs[17].role, attrs[17].team), (Role::Referee, None));
+        // Without a camera the sides come from the image, the oddest kit is the referee and no
+        // one is a keeper.
+        for t in &mut a {
+            t.places.clear();
+        }
+        let attrs = identify_still(&a, &IdentifyParams::default());
+        assert_eq!(attrs[0].team, Some(Team::Left));
+        assert_eq!(attrs[1].team, Some(Team::Right));
+        assert!(attrs.iter().all(|t| t.role != Role::Goalkeeper));
+        assert_eq!(attrs.iter().filter(|t| t.role == Role::Referee).count(), 1);
+    }
 }

@@ -37,6 +37,98 @@ pub struct RoleParams {
     /// share of its points; default 4 m and 0.6.
     pub referee_inside_m: f64,
     pub referee_inside_share: f64,
+    /// Roles of a single still ([`assign_still_roles`]).
+    pub still: StillRoleParams,
+}
+
+/// Settings of [`assign_still_roles`]: the odd kits of one frame, each seen once.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StillRoleParams {
+    /// A goalkeeper's kit is at least this far from both team kits, delta E; default 15.
+    pub goalkeeper_delta_e: f32,
+    /// ... and he stands within this distance of his goal line, metres; default 22 (the
+    /// penalty area's depth and a keeper stepping out of it) ...
+    pub goalkeeper_reach_m: f64,
+    /// ... and within this distance of the pitch's long axis, metres; default 25. The deepest
+    /// such kit at least `goalkeeper_line_gap_m` in front of the goal line is the keeper (the
+    /// goal frame and net give detections on the line itself), else the deepest; default 1.5.
+    pub goalkeeper_half_width_m: f64,
+    pub goalkeeper_line_gap_m: f64,
+    /// The main referee's kit is at least this far from both team kits, delta E; default 25.
+    pub referee_delta_e: f32,
+    /// An assistant referee (within `RoleParams::touchline_band_m` of a touchline) has a kit at
+    /// least this far from both team kits, delta E; default 25.
+    pub assistant_delta_e: f32,
+}
+
+impl Default for StillRoleParams {
+    fn default() -> Self {
+        StillRoleParams {
+            goalkeeper_delta_e: 15.0,
+            goalkeeper_reach_m: 22.0,
+            goalkeeper_half_width_m: 25.0,
+            goalkeeper_line_gap_m: 1.5,
+            referee_delta_e: 25.0,
+            assistant_delta_e: 25.0,
+        }
+    }
+}
+
+/// Roles of the athletes of one still: `odd_delta_e[i]` is how far athlete i's kit is from the
+/// nearer team kit (None: no kit), `places[i]` his pitch position (None: not on a camera).
+/// One frame gives one colour sample per athlete, too few to group odd kits as
+/// [`assign_outlier_roles`] does over a clip, but a frame has at most one goalkeeper per side,
+/// one main referee and two assistants. So: per side, of the odd kits within the goalkeeper's
+/// reach of that goal, the deepest is the goalkeeper; of the other odd kits inside the pitch
+/// (or without a position), the oddest is the main referee; odd kits on a touchline band are
+/// assistants (referees); everyone else is a player.
+pub fn assign_still_roles(
+    odd_delta_e: &[Option<f32>],
+    places: &[Option<[f64; 2]>],
+    p: &RoleParams,
+) -> Vec<Role> {
+    let s = &p.still;
+    let n = odd_delta_e.len();
+    let mut roles = vec![Role::Player; n];
+    let odd = |i: usize, limit: f32| odd_delta_e[i].is_some_and(|d| d >= limit);
+    let place = |i: usize| places.get(i).copied().flatten();
+    for side in [-1.0f64, 1.0] {
+        let keeper = (0..n)
+            .filter(|&i| odd(i, s.goalkeeper_delta_e))
+            .filter_map(|i| place(i).map(|q| (i, q)))
+            .filter(|(_, q)| {
+                q[0] * side > 0.0
+                    && q[0].abs() >= HALF_LENGTH_M - s.goalkeeper_reach_m
+                    && q[1].abs() <= s.goalkeeper_half_width_m
+            })
+            .max_by(|a, b| {
+                let off_line = |q: &[f64; 2]| q[0].abs() <= HALF_LENGTH_M - s.goalkeeper_line_gap_m;
+                off_line(&a.1)
+                    .cmp(&off_line(&b.1))
+                    .then(a.1[0].abs().total_cmp(&b.1[0].abs()))
+                    .then(b.0.cmp(&a.0))
+            });
+        if let Some((i, _)) = keeper {
+            roles[i] = Role::Goalkeeper;
+        }
+    }
+    let on_band =
+        |i: usize| place(i).is_some_and(|q| q[1].abs() >= HALF_WIDTH_M - p.touchline_band_m);
+    let referee = (0..n)
+        .filter(|&i| roles[i] == Role::Player && !on_band(i) && odd(i, s.referee_delta_e))
+        .max_by(|&a, &b| {
+            let d = |i: usize| odd_delta_e[i].unwrap_or(0.0);
+            d(a).total_cmp(&d(b)).then(b.cmp(&a))
+        });
+    if let Some(i) = referee {
+        roles[i] = Role::Referee;
+    }
+    for (i, r) in roles.iter_mut().enumerate() {
+        if *r == Role::Player && on_band(i) && odd(i, s.assistant_delta_e) {
+            *r = Role::Referee;
+        }
+    }
+    roles
 }
 
 impl Default for RoleParams {
@@ -53,6 +145,7 @@ impl Default for RoleParams {
             assistant_min_travel_m: 4.0,
             referee_inside_m: 4.0,
             referee_inside_share: 0.6,
+            still: StillRoleParams::default(),
         }
     }
 }
@@ -383,6 +476,44 @@ mod tests {
             roles,
             vec![Some(Role::Goalkeeper), None, Some(Role::Goalkeeper)]
         );
+    }
+
+    #[test]
+    fn still_roles_take_one_keeper_per_side_one_referee_and_the_assistants() {
+        let p = RoleParams::default();
+        let odd = [
+            Some(3.0),  // player
+            Some(40.0), // keeper, left, deepest odd kit there
+            Some(30.0), // odd kit in the left box, less deep: a player
+            Some(60.0), // the oddest inside: referee
+            Some(35.0), // odd but not the oddest: player
+            Some(50.0), // on the far touchline: assistant
+            Some(10.0), // on the near touchline, a team kit: player
+            None,       // no kit: player
+            Some(45.0), // odd kit deep on the right, outside the reach: not a keeper
+        ];
+        let places = [
+            Some([0.0, 0.0]),
+            Some([-50.0, 2.0]),
+            Some([-40.0, -5.0]),
+            Some([5.0, 10.0]),
+            Some([-10.0, 3.0]),
+            Some([12.0, -34.5]),
+            Some([3.0, 33.0]),
+            Some([1.0, 1.0]),
+            Some([20.0, 0.0]),
+        ];
+        let roles = assign_still_roles(&odd, &places, &p);
+        use Role::*;
+        assert_eq!(
+            roles,
+            vec![Player, Goalkeeper, Player, Referee, Player, Referee, Player, Player, Player]
+        );
+        // Without positions only the oddest kit is named: the referee.
+        let roles = assign_still_roles(&odd, &[None; 9], &p);
+        assert_eq!(roles.iter().filter(|r| **r == Referee).count(), 1);
+        assert_eq!(roles[3], Referee);
+        assert!(!roles.contains(&Goalkeeper));
     }
 
     #[test]

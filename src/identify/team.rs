@@ -31,6 +31,11 @@ pub struct TeamParams {
     pub min_samples_for_outlier: usize,
     /// Lloyd refinement steps; default 10.
     pub refine_steps: usize,
+    /// Two starting kits closer than this are not tried as the two teams, delta E; default
+    /// 20 (teams wear contrasting kits: a start splitting one team by its light and shaded
+    /// shirts would leave the other team as outliers). When no pair is that far apart, the
+    /// closest pairs are allowed again.
+    pub min_start_separation_delta_e: f32,
 }
 
 impl Default for TeamParams {
@@ -42,6 +47,7 @@ impl Default for TeamParams {
             outlier_spread_factor: 3.5,
             min_samples_for_outlier: 5,
             refine_steps: 10,
+            min_start_separation_delta_e: 20.0,
         }
     }
 }
@@ -140,9 +146,16 @@ pub fn cluster_teams(
     let cap2 = p.trim_radius_delta_e * p.trim_radius_delta_e;
     // Exhaustive start: the pair of tracklets that best explains the others.
     let mut best: Option<(f64, usize, usize)> = None;
+    let widest = idx
+        .iter()
+        .enumerate()
+        .flat_map(|(a_pos, &a)| idx[a_pos + 1..].iter().map(move |&b| (a, b)))
+        .map(|(a, b)| dist(kit(a), kit(b)))
+        .fold(0f32, f32::max);
+    let separation = p.min_start_separation_delta_e.min(widest).max(1e-3);
     for (a_pos, &a) in idx.iter().enumerate() {
         for &b in &idx[a_pos + 1..] {
-            if dist(kit(a), kit(b)) < 1e-3 {
+            if dist(kit(a), kit(b)) < separation {
                 continue;
             }
             let cost: f64 = idx

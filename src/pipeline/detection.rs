@@ -60,6 +60,34 @@ pub fn detect_files(
     )
 }
 
+/// [`detect_files`] that also takes the identification evidence of every detection (kit
+/// colours against the clip's grass model, or a frame's own for independent frames, and a read
+/// number) from the same decoded frame.
+pub fn detect_and_observe_files(
+    frames: &[PathBuf],
+    clip: &CalibratedClip,
+    params: &DetectParams,
+    identify: &crate::identify::IdentifyParams,
+    progress: &(dyn Fn(u64) + Sync),
+) -> Result<Vec<DetectedFrame>, DatasetError> {
+    if frames.len() != clip.frames.len() {
+        // detect_files' error: the calibration is of another clip.
+        return detect_files(frames, clip, params, progress);
+    }
+    let cameras: Vec<Option<Camera>> = clip.frames.iter().map(|f| f.camera()).collect();
+    let aspects: Vec<f64> = clip.frames.iter().map(|f| f.pixel_aspect()).collect();
+    let observer = Observer::new(clip.grass.as_ref(), identify);
+    detect_files_with(
+        frames,
+        &cameras,
+        Some(&aspects),
+        clip.grass.as_ref(),
+        params,
+        Some(&observer),
+        progress,
+    )
+}
+
 /// [`detect_files`] with the cameras given per frame (`cameras[i]` for `frames[i]`), the
 /// display width over height of a stored pixel per frame (None: the camera's, square without
 /// one; see [`ClipDetector::detect_with_aspect`]) and the clip's grass model (None: each frame
@@ -104,22 +132,29 @@ pub fn detect_files_with(
                 .or(camera.as_ref().map(pixel_aspect))
                 .unwrap_or(1.0);
             let foreign = clip_size.is_some_and(|s| s != (img.width(), img.height()));
-            let detections = match &shared {
-                _ if foreign => Vec::new(),
-                Some(d) => d.detect_with_aspect(&img, camera.as_ref(), pa),
+            // A frame without a shared grass model fits its own (kept for its kit colours).
+            let (detections, own_grass) = match &shared {
+                _ if foreign => (Vec::new(), None),
+                Some(d) => (d.detect_with_aspect(&img, camera.as_ref(), pa), None),
                 None => match GrassModel::fit(&[&img], &GrassParams::default()) {
-                    Ok(g) => ClipDetector::new(g, params.clone()).detect_with_aspect(
-                        &img,
-                        camera.as_ref(),
-                        pa,
+                    Ok(g) => (
+                        ClipDetector::new(g.clone(), params.clone()).detect_with_aspect(
+                            &img,
+                            camera.as_ref(),
+                            pa,
+                        ),
+                        Some(g),
                     ),
-                    Err(_) => Vec::new(),
+                    Err(_) => (Vec::new(), None),
                 },
             };
             let evidence = observer
                 .map(|o| {
                     let boxes: Vec<ImageBox> = detections.iter().map(|d| d.image_box).collect();
-                    o.observe(&img, &boxes)
+                    match &own_grass {
+                        Some(g) => o.observe_with_grass(&img, &boxes, g),
+                        None => o.observe(&img, &boxes),
+                    }
                 })
                 .unwrap_or_default();
             progress(done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1);

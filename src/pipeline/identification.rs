@@ -4,12 +4,13 @@
 
 use image::RgbImage;
 
+use crate::detect::AthleteDetection;
 use crate::field::GrassModel;
 use crate::geom::ImageBox;
 use crate::identify::colour::{KitSample, KitSampler};
 use crate::identify::jersey::{read_number, torso_occluded, DigitTemplates, JerseyRead};
-use crate::identify::{identify_tracklets, IdentifyParams, TrackletEvidence};
-use crate::state::{Attributes, Track};
+use crate::identify::{identify_still, identify_tracklets, IdentifyParams, TrackletEvidence};
+use crate::state::{Attributes, Role, Track};
 
 /// What one detection showed.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -39,13 +40,34 @@ impl Observer {
     /// The evidence of each box of one frame, in order. A box whose torso is hidden by a box
     /// in front of it is not read (its number would be the front athlete's).
     pub fn observe(&self, img: &RgbImage, boxes: &[ImageBox]) -> Vec<DetectionEvidence> {
+        self.observe_using(self.sampler.as_ref(), img, boxes)
+    }
+
+    /// [`Observer::observe`] for a frame of its own (an independent still), whose kit colours
+    /// are taken against the frame's own grass model.
+    pub fn observe_with_grass(
+        &self,
+        img: &RgbImage,
+        boxes: &[ImageBox],
+        grass: &GrassModel,
+    ) -> Vec<DetectionEvidence> {
+        let sampler = KitSampler::new(grass, self.params.kit.clone());
+        self.observe_using(Some(&sampler), img, boxes)
+    }
+
+    fn observe_using(
+        &self,
+        sampler: Option<&KitSampler>,
+        img: &RgbImage,
+        boxes: &[ImageBox],
+    ) -> Vec<DetectionEvidence> {
         boxes
             .iter()
             .map(|b| {
                 // `torso_occluded` skips the box itself among all the frame's boxes.
                 let hidden = torso_occluded(b, boxes, &self.params.jersey);
                 DetectionEvidence {
-                    kit: self.sampler.as_ref().and_then(|s| s.sample(img, b)),
+                    kit: sampler.and_then(|s| s.sample(img, b)),
                     read: (!hidden)
                         .then(|| read_number(img, b, &self.templates, &self.params.jersey))
                         .flatten(),
@@ -68,7 +90,8 @@ pub struct SourcedTrack {
 }
 
 /// Gathers each track's evidence (`evidence[frame - 1][detection]`) and sets its attributes
-/// (`roles`, when given, fixes each track's role). Returns the attributes given, in track order.
+/// (`roles`, when given, fixes each track's role). A clip of one frame is identified as a still
+/// ([`identify_frame`]'s rules). Returns the attributes given, in track order.
 pub fn identify_tracks(
     tracks: &mut [SourcedTrack],
     evidence: &[Vec<DetectionEvidence>],
@@ -105,9 +128,61 @@ pub fn identify_tracks(
             e
         })
         .collect();
-    let attrs = identify_tracklets(&gathered, roles, params);
+    // A clip of one frame is a still: no tracklet has more than one look.
+    let attrs = if evidence.len() == 1 && roles.is_none() {
+        let mut attrs = identify_still(&gathered, params);
+        for (a, e) in attrs.iter_mut().zip(&gathered) {
+            a.jersey = still_number(a, e.reads.first(), params);
+        }
+        attrs
+    } else {
+        identify_tracklets(&gathered, roles, params)
+    };
     for (t, a) in tracks.iter_mut().zip(&attrs) {
         t.track.attributes = *a;
     }
     attrs
+}
+
+/// The attributes of each detection of one frame read on its own, as for a single still (no
+/// tracks, no vote over time): roles and teams by [`identify_still`] (teams split from the
+/// frame's kits, at most one keeper per side, one main referee, assistants on the touchlines),
+/// and a number is kept when its one read reaches
+/// [`JerseyParams::still_min_confidence`](crate::identify::jersey::JerseyParams). `evidence`
+/// is in detection order (missing entries: nothing observed).
+pub fn identify_frame(
+    detections: &[AthleteDetection],
+    evidence: &[DetectionEvidence],
+    params: &IdentifyParams,
+) -> Vec<Attributes> {
+    let gathered: Vec<TrackletEvidence> = detections
+        .iter()
+        .enumerate()
+        .map(|(i, d)| {
+            let b = &d.image_box;
+            let ev = evidence.get(i).copied().unwrap_or_default();
+            TrackletEvidence {
+                kits: ev.kit.into_iter().collect(),
+                places: d.pitch.iter().map(|p| (1, [p.x_m, p.y_m])).collect(),
+                image_x: vec![(1, b.x_px + 0.5 * b.w_px)],
+                reads: Vec::new(),
+                observations: 1,
+            }
+        })
+        .collect();
+    let mut attrs = identify_still(&gathered, params);
+    for (i, a) in attrs.iter_mut().enumerate() {
+        a.jersey = still_number(a, evidence.get(i).and_then(|e| e.read).as_ref(), params);
+    }
+    attrs
+}
+
+/// The number of a player seen once: his one read, when confident enough.
+fn still_number(
+    a: &Attributes,
+    read: Option<&JerseyRead>,
+    params: &IdentifyParams,
+) -> Option<crate::state::JerseyNumber> {
+    read.filter(|r| a.role == Role::Player && r.confidence >= params.jersey.still_min_confidence)
+        .map(|r| r.number)
 }

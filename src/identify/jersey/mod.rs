@@ -137,6 +137,9 @@ pub struct JerseyParams {
     /// numbers' together.
     /// Default: `3.0`.
     pub vote_dominance: f64,
+    /// A single still (no tracklet to vote over) keeps a read of at least this confidence.
+    /// Default: `0.8`.
+    pub still_min_confidence: f64,
 }
 
 impl Default for JerseyParams {
@@ -178,6 +181,7 @@ impl Default for JerseyParams {
             min_vote_total: 1.0,
             min_vote_per_observation: 0.0,
             vote_dominance: 3.0,
+            still_min_confidence: 0.8,
         }
     }
 }

@@ -3,7 +3,8 @@
 //! [--display-aspect 1.7778] [--all]`. Prints one tab-separated row per matched box (with
 //! --all, per detected box; unmatched ones have true role "-"): image, true role (YOLO 1
 //! goalkeeper, 2 player, 3 referee), predicted role, team, shirt and shorts CIELAB, distances
-//! to the frame's two team centres, pitch x and y, box height.
+//! to the two team centres of the frame's kits (all boxes' kits: `identify_frame` leaves the
+//! people beyond the lines out first), pitch x and y, box height.
 
 use std::path::PathBuf;
 
@@ -11,7 +12,7 @@ use gsr::calib::CalibParams;
 use gsr::dataset::{list_frames, read_yolo_labels};
 use gsr::detect::DetectParams;
 use gsr::eval::detection::{match_image, DetectionBox};
-use gsr::identify::team::cluster_teams;
+use gsr::identify::team::{cluster_teams, TeamParams};
 use gsr::identify::{kit_descriptor, reference_grass_luminance, IdentifyParams, TrackletEvidence};
 use gsr::pipeline::calibration::{calibrate_clip_files, FrameOptions};
 use gsr::pipeline::detection::detect_and_observe_files;
@@ -51,7 +52,7 @@ fn main() {
             .iter()
             .map(|x| DetectionBox::new(x.image_box, None))
             .collect();
-        let attrs = identify_frame(&d.detections, &d.evidence, &idp);
+        let attrs = identify_frame(&d.detections, &d.evidence, &DetectParams::default(), &idp);
         let ev: Vec<TrackletEvidence> = d
             .evidence
             .iter()
@@ -66,7 +67,11 @@ fn main() {
             .iter()
             .map(|t| kit_descriptor(&t.kits, reference))
             .collect();
-        let clusters = cluster_teams(&kits, &vec![1.0; kits.len()], &idp.team);
+        let still_team = TeamParams {
+            min_start_separation_delta_e: idp.role.still.team_start_separation_delta_e,
+            ..idp.team.clone()
+        };
+        let clusters = cluster_teams(&kits, &vec![1.0; kits.len()], &still_team);
         let matches = match_image(&gt_boxes, &pred, 0.5);
         for pred_index in 0..pred.len() {
             let truth = match matches.iter().find(|m| m.pred_index == pred_index) {

@@ -390,6 +390,19 @@ fn roles_of_matched_boxes_are_scored_against_yolo_classes() {
     ]);
     assert_eq!(out.code, 2, "{}", out.stderr);
     assert!(out.stderr.contains("detections[0].team"), "{}", out.stderr);
+    // So is a number that is not a canonical decimal.
+    std::fs::write(
+        pred.join("000001.json"),
+        r#"{"image":"000001.jpg","width":1000,"height":500,"detections":[{"x":1,"y":1,"w":2,"h":4,"score":0.5,"jersey":"07"}]}"#,
+    )
+    .unwrap();
+    let out = gsr(&["eval-det", "--pred", &s(&pred), "--yolo", &s(&labels)]);
+    assert_eq!(out.code, 2, "{}", out.stderr);
+    assert!(
+        out.stderr.contains("detections[0].jersey"),
+        "{}",
+        out.stderr
+    );
 }
 
 #[test]

@@ -19,7 +19,6 @@ use gsr::pipeline::calibration::{calibrate_clip_files, FrameOptions};
 use gsr::pipeline::detection::{detect_and_observe_files, DetectedFrame};
 use gsr::pipeline::identification::identify_frame;
 use gsr::render::overlay::{draw_border, draw_box, draw_labelled_box};
-use gsr::state::{Attributes, Role};
 
 #[derive(Args, Debug)]
 pub struct DetectArgs {
@@ -54,14 +53,14 @@ pub struct DetectArgs {
 }
 
 /// The detection file of one frame: every box with its role, team and number as the frame
-/// alone shows them ([`identify_frame`]; role `other` for people beyond the lines).
+/// alone shows them ([`identify_frame`]: role `other` for people beyond the lines).
 pub fn detection_file(
     image: &std::path::Path,
     f: &DetectedFrame,
     params: &DetectParams,
     identify: &IdentifyParams,
 ) -> DetectionFile {
-    let attrs = identify_frame(&f.detections, &f.evidence, identify);
+    let attrs = identify_frame(&f.detections, &f.evidence, params, identify);
     DetectionFile {
         image: image
             .file_name()
@@ -73,14 +72,7 @@ pub fn detection_file(
             .detections
             .iter()
             .zip(&attrs)
-            .map(|(d, a)| {
-                let a = if d.is_beyond_lines(params) {
-                    Attributes::new(Role::Other, None, None)
-                } else {
-                    *a
-                };
-                DetectionRecord::new(&d.image_box, d.score, d.pitch).with_attributes(&a)
-            })
+            .map(|(d, a)| DetectionRecord::new(&d.image_box, d.score, d.pitch).with_attributes(a))
             .collect(),
     }
 }

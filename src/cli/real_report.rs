@@ -21,10 +21,12 @@
 //! - `detection`: athlete detection precision, recall and F1 at IoU 0.5 on `dfl/boxes` (per
 //!   split and match, people beyond the lines left out as the labels leave them out) and on
 //!   SNMOT-060 (as one clip, against `gt.txt`), with the recall of athletes in crowds (boxes
-//!   overlapping another labelled box).
+//!   overlapping another labelled box); and the roles of the matched `dfl/boxes` boxes, each
+//!   frame read as a still (accuracy, goalkeeper, referee and player recall).
 //! - `tracking`: SNMOT-060 through the whole pipeline, scored in image space against
 //!   `gt.txt` with the identities of `tests/data/snmot060/gameinfo.ini`: HOTA, MOTA, IDF1,
-//!   predicted tracks per true track.
+//!   predicted tracks per true track; and the same run's team, role and jersey figures against
+//!   those identities (our labels, `gsr::eval::attributes`).
 
 use std::collections::{BTreeMap, HashMap};
 use std::path::{Path, PathBuf};
@@ -38,10 +40,11 @@ use serde_json::json;
 use super::Failure;
 use gsr::calib::{CalibParams, FrameStatus};
 use gsr::dataset::{
-    list_frames, mot_predictions, mot_rows, mot_sequence_with, parse_gameinfo, read_yolo_labels,
-    write_atomic, ImageId, MotSequence, Split,
+    list_frames, mot_identified_predictions, mot_predictions, mot_rows, mot_sequence_with,
+    parse_gameinfo, read_yolo_labels, write_atomic, ImageId, MotSequence, Split,
 };
 use gsr::detect::DetectParams;
+use gsr::eval::attributes::attribute_counts;
 use gsr::eval::detection::{
     match_image, DetectionBox, DetectionCounts, RoleCounts, DEFAULT_IOU_THRESHOLD,
 };
@@ -1147,7 +1150,7 @@ fn detection(data: &Path, limit: Option<usize>, fig: &mut Figures) -> Result<(),
                 .filter(|b| b.class != 0)
                 .map(|b| (DetectionBox::new(b.image_box, None), yolo_role(b.class)))
                 .unzip();
-        let attrs = identify_frame(&d.detections, &d.evidence, &identify);
+        let attrs = identify_frame(&d.detections, &d.evidence, &params, &identify);
         let (pred, pred_roles): (Vec<DetectionBox>, Vec<Option<Role>>) = d
             .detections
             .iter()
@@ -1164,7 +1167,7 @@ fn detection(data: &Path, limit: Option<usize>, fig: &mut Figures) -> Result<(),
         ));
     }
     println!(
-        "detection on dfl/boxes: {} frames, IoU 0.5, people beyond the lines (role other) left out ({ms:.0} ms per frame for calibration and detection, 2 threads)",
+        "detection on dfl/boxes: {} frames, IoU 0.5, people beyond the lines (role other) left out ({ms:.0} ms per frame for calibration, detection and the kit and number reads, 2 threads)",
         files.len()
     );
     let mut role_lines = Vec::new();
@@ -1276,6 +1279,31 @@ fn tracking(data: &Path, fig: &mut Figures) -> Result<(), Failure> {
     fig.set(format!("{k}.det_recall"), c.recall);
     fig.set(format!("{k}.det_f1"), c.f1);
     fig.set(format!("{k}.ms_per_frame"), ms);
+    // Identification of the same run against the labels of tests/data/snmot060/gameinfo.ini.
+    let ided = mot_identified_predictions(&GameState::from_tracks(&run.tracks), Split::Valid);
+    let a = attribute_counts(&gt.labels.persons, &ided.records);
+    let k = "identification.snmot060";
+    fig.set(format!("{k}.team"), a.team_accuracy());
+    fig.set(format!("{k}.role"), a.role_accuracy());
+    // Jersey precision only when some tracklet gives a number (no NaN among the figures).
+    if a.tracks_given > 0 {
+        fig.set(format!("{k}.jersey_precision"), a.jersey_precision());
+    }
+    fig.set(format!("{k}.jersey_recall"), a.jersey_recall());
+    let ident_line = format!(
+        "identification on sequences/snmot060 (the same run, against the labels of tests/data/snmot060/gameinfo.ini; {} matched boxes): team {:.1}% ({} of {} players and keepers), role {:.1}%, jersey tracklets {} of {} given right (precision {:.1}%), {} of {} numbered players found (recall {:.1}%)",
+        a.matched,
+        100.0 * a.team_accuracy(),
+        a.team_right,
+        a.team_total,
+        100.0 * a.role_accuracy(),
+        a.tracks_given_right,
+        a.tracks_given,
+        100.0 * a.jersey_precision(),
+        a.tracks_found,
+        a.tracks_numbered,
+        100.0 * a.jersey_recall(),
+    );
     println!(
         "tracking on sequences/snmot060 ({} frames, gsr run defaults, image space, ball left out): HOTA {:.1} (DetA {:.1}, AssA {:.1}), MOTA {:.1}, IDF1 {:.1}, {} identity switches, {} predicted tracks for {} true ones, {:.2} predicted tracks per true track; detection at IoU 0.5 precision {:.1}% recall {:.1}% F1 {:.3} ({ms:.0} ms per frame for the whole pipeline)",
         files.len(),
@@ -1292,6 +1320,7 @@ fn tracking(data: &Path, fig: &mut Figures) -> Result<(), Failure> {
         100.0 * c.recall,
         c.f1
     );
+    println!("{ident_line}");
     Ok(())
 }
 

@@ -32,10 +32,10 @@ pub use labels::{
 };
 pub use lines::{read_line_annotations, LineAnnotations};
 pub use mot::{
-    is_mot_sequence, mot_image_id, mot_predictions, mot_rows, mot_sequence_with, parse_gameinfo,
-    parse_tracklet_class, read_gameinfo, read_mot_rows, read_mot_sequence, read_seqinfo,
-    rekey_to_mot_frames, write_mot, MotIdentity, MotRow, MotSequence, SeqInfo, GAMEINFO_FILE,
-    MOT_GT_FILE, MOT_SEQUENCE_NUMBER, SEQINFO_FILE,
+    is_mot_sequence, mot_identified_predictions, mot_image_id, mot_predictions, mot_rows,
+    mot_sequence_with, parse_gameinfo, parse_tracklet_class, read_gameinfo, read_mot_rows,
+    read_mot_sequence, read_seqinfo, rekey_to_mot_frames, write_mot, MotIdentity, MotRow,
+    MotSequence, SeqInfo, GAMEINFO_FILE, MOT_GT_FILE, MOT_SEQUENCE_NUMBER, SEQINFO_FILE,
 };
 pub use predictions::{read_predictions, write_predictions, Predictions};
 pub use records::{

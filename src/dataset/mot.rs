@@ -389,6 +389,39 @@ pub fn mot_image_id(split: Split, frame: u32) -> String {
     ImageId::new(split, MOT_SEQUENCE_NUMBER, frame).to_string()
 }
 
+/// The athletes of a game state as predictions keyed like a MOT sequence's frames (image ids
+/// of [`mot_image_id`]): image boxes with role, team and number, on every frame with an image
+/// box (also frames without a camera), the ball left out; for identification figures against
+/// a MOT sequence with a `gameinfo.ini`.
+pub fn mot_identified_predictions(state: &GameState, split: Split) -> Predictions {
+    let mut records = Vec::new();
+    for f in &state.frames {
+        for a in &f.athletes {
+            if a.attributes.role == Role::Ball {
+                continue;
+            }
+            if let Some(b) = &a.image_box {
+                let who = MotIdentity {
+                    role: a.attributes.role,
+                    team: a.attributes.team,
+                    jersey: a.attributes.jersey,
+                };
+                records.push(mot_record(
+                    mot_image_id(split, f.frame),
+                    a.track_id,
+                    who,
+                    BboxImage::from_box(b),
+                    a.confidence,
+                ));
+            }
+        }
+    }
+    Predictions {
+        records,
+        skipped_non_object: 0,
+    }
+}
+
 /// Predictions read from MOT rows: image boxes only, every row an athlete (role player).
 pub fn mot_predictions(rows: &[MotRow], split: Split) -> Predictions {
     let who = MotIdentity {

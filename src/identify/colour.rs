@@ -34,7 +34,7 @@ pub struct KitParams {
     /// never fewer than 4 pixels; default 0.25.
     pub min_mode_share: f64,
     /// A pixel the grass model accepts is grass here only within this distance (8-bit sRGB)
-    /// of the mean grass beside the box, when the box has grass beside it; default 30. A dark
+    /// of the mean grass beside the box, when the box has grass beside it; default 60. A dark
     /// green shirt the clip's grass model takes for shadowed grass stays kit when the grass
     /// around the athlete is lighter (infinite: every pixel of the grass model is grass).
     pub local_grass_radius_srgb: f32,
@@ -59,7 +59,7 @@ impl Default for KitParams {
             min_height_px: 14.0,
             min_mode_pixels: 12,
             min_mode_share: 0.25,
-            local_grass_radius_srgb: 30.0,
+            local_grass_radius_srgb: 60.0,
             max_samples_per_side: 40,
             mode_radius_srgb: 24.0,
             grass_strip_share: 0.5,
@@ -148,6 +148,9 @@ pub struct KitSampler {
     params: KitParams,
 }
 
+/// Mean sRGB of the grass beside a box, left and right (None: too little grass on that side).
+type LocalGrass = [Option<[f32; 3]>; 2];
+
 fn lut_index(p: [u8; 3]) -> usize {
     ((p[0] as usize >> 3) << 10) | ((p[1] as usize >> 3) << 5) | (p[2] as usize >> 3)
 }
@@ -165,14 +168,19 @@ impl KitSampler {
         self.grass_lut[lut_index(p)]
     }
 
-    /// Grass at this athlete: the grass model's, and near the grass beside the box when it
-    /// has some (`local`, mean sRGB).
-    fn is_grass_here(&self, p: [u8; 3], local: Option<[f32; 3]>) -> bool {
-        self.is_grass(p)
-            && local.is_none_or(|g| {
-                let d2: f32 = (0..3).map(|k| (p[k] as f32 - g[k]).powi(2)).sum();
-                d2 <= self.params.local_grass_radius_srgb.powi(2)
-            })
+    /// Grass at this athlete: the grass model's, and near the grass beside the box on either
+    /// side when it has some there (`local`: mean sRGB of the left and right strips; each side
+    /// apart, as mowing stripes may meet at the athlete).
+    fn is_grass_here(&self, p: [u8; 3], local: LocalGrass) -> bool {
+        if !self.is_grass(p) {
+            return false;
+        }
+        let r2 = self.params.local_grass_radius_srgb.powi(2);
+        let near = |g: &[f32; 3]| (0..3).map(|k| (p[k] as f32 - g[k]).powi(2)).sum::<f32>() <= r2;
+        match local {
+            [None, None] => true,
+            [a, b] => a.as_ref().is_some_and(near) || b.as_ref().is_some_and(near),
+        }
     }
 
     /// Pixels of a window (shares of the box), on a grid of at most `max_samples_per_side`
@@ -183,7 +191,7 @@ impl KitSampler {
         b: &ImageBox,
         rows: (f64, f64),
         side_share: f64,
-        local: Option<[f32; 3]>,
+        local: LocalGrass,
     ) -> (Vec<[u8; 3]>, usize) {
         let (w, h) = (img.width() as f64, img.height() as f64);
         let x0 = (b.x_px + side_share * b.w_px).max(0.0);
@@ -319,27 +327,32 @@ impl KitSampler {
         Some((sum.map(|s| s / count as f32), count))
     }
 
-    /// Mean linear luminance of the grass pixels in strips left and right of the lower half of
-    /// the box.
-    /// ... as (mean linear luminance, mean sRGB).
-    fn grass_beside(&self, img: &RgbImage, b: &ImageBox) -> Option<(f32, [f32; 3])> {
+    /// The grass pixels in strips left and right of the lower half of the box: their mean
+    /// linear luminance (None: fewer than `min_grass_pixels`), and the mean sRGB of each
+    /// strip's (None for a strip with fewer than `min_grass_pixels / 2`).
+    fn grass_beside(&self, img: &RgbImage, b: &ImageBox) -> (Option<f32>, LocalGrass) {
         let strip = self.params.grass_strip_share * b.w_px.max(4.0);
         let (w, h) = (img.width() as f64, img.height() as f64);
         let y0 = (b.y_px + 0.5 * b.h_px).max(0.0);
         let y1 = (b.y_px + b.h_px).min(h);
         let mut sum = 0.0f32;
-        let mut srgb = [0f32; 3];
         let mut n = 0usize;
-        for (x0, x1) in [
+        let mut local: LocalGrass = [None, None];
+        for (side, (x0, x1)) in [
             (b.x_px - strip, b.x_px),
             (b.x_px + b.w_px, b.x_px + b.w_px + strip),
-        ] {
+        ]
+        .into_iter()
+        .enumerate()
+        {
             let (x0, x1) = (x0.max(0.0), x1.min(w));
             if x1 - x0 < 1.0 || y1 - y0 < 1.0 {
                 continue;
             }
             let sx = ((x1 - x0) / 8.0).max(1.0);
             let sy = ((y1 - y0) / 16.0).max(1.0);
+            let mut srgb = [0f32; 3];
+            let mut m = 0usize;
             let mut y = y0;
             while y < y1 {
                 let mut x = x0;
@@ -350,14 +363,21 @@ impl KitSampler {
                         for k in 0..3 {
                             srgb[k] += p[k] as f32;
                         }
-                        n += 1;
+                        m += 1;
                     }
                     x += sx;
                 }
                 y += sy;
             }
+            n += m;
+            if m > 0 && 2 * m >= self.params.min_grass_pixels {
+                local[side] = Some(srgb.map(|c| c / m as f32));
+            }
         }
-        (n >= self.params.min_grass_pixels).then(|| (sum / n as f32, srgb.map(|c| c / n as f32)))
+        (
+            (n >= self.params.min_grass_pixels).then(|| sum / n as f32),
+            local,
+        )
     }
 
     /// The kit colours of the athlete in box `b` (None: box too small, or no clear shirt
@@ -367,8 +387,7 @@ impl KitSampler {
         if !(b.h_px >= p.min_height_px && b.w_px >= 2.0) {
             return None;
         }
-        let beside = self.grass_beside(img, b);
-        let local = beside.map(|g| g.1);
+        let (grass_luminance, local) = self.grass_beside(img, b);
         let (shirt, grid) = self.window(img, b, p.shirt_rows, p.shirt_side_share, local);
         let (shirt_linear, shirt_pixels) = self.mode(&shirt, self.min_mode_pixels(grid))?;
         let (shorts, grid) = self.window(img, b, p.shorts_rows, p.shorts_side_share, local);
@@ -376,7 +395,7 @@ impl KitSampler {
         Some(KitSample {
             shirt_linear,
             shorts_linear,
-            grass_luminance: beside.map(|g| g.0),
+            grass_luminance,
             shirt_pixels,
         })
     }

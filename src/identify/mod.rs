@@ -109,7 +109,11 @@ pub fn identify_still(athletes: &[TrackletEvidence], p: &IdentifyParams) -> Vec<
         .map(|t| kit_descriptor(&t.kits, reference))
         .collect();
     let weights = vec![1.0; athletes.len()];
-    let clusters = team::cluster_teams(&kits, &weights, &p.team);
+    let team_params = TeamParams {
+        min_start_separation_delta_e: p.role.still.team_start_separation_delta_e,
+        ..p.team.clone()
+    };
+    let clusters = team::cluster_teams(&kits, &weights, &team_params);
     let place = |t: &TrackletEvidence| t.places.first().map(|q| q.1);
     let places: Vec<Option<[f64; 2]>> = athletes.iter().map(place).collect();
     let nearer = |i: usize| {

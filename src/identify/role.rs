@@ -44,15 +44,19 @@ pub struct RoleParams {
 /// Settings of [`assign_still_roles`]: the odd kits of one frame, each seen once.
 #[derive(Debug, Clone, PartialEq)]
 pub struct StillRoleParams {
+    /// The two-means start of a still's team split needs two kits this far apart, delta E
+    /// (`TeamParams::min_start_separation_delta_e` for stills); default 20.
+    pub team_start_separation_delta_e: f32,
     /// A goalkeeper's kit is at least this far from both team kits, delta E; default 15.
     pub goalkeeper_delta_e: f32,
-    /// ... and he stands within this distance of his goal line, metres; default 22 (the
-    /// penalty area's depth and a keeper stepping out of it) ...
+    /// ... he stands within this distance of his goal line, metres; default 22 (the penalty
+    /// area's depth and a keeper stepping out of it) ...
     pub goalkeeper_reach_m: f64,
-    /// ... and within this distance of the pitch's long axis, metres; default 25. The deepest
-    /// such kit at least `goalkeeper_line_gap_m` in front of the goal line is the keeper (the
-    /// goal frame and net give detections on the line itself), else the deepest; default 1.5.
+    /// ... and within this distance of the pitch's long axis, metres; default 25.
     pub goalkeeper_half_width_m: f64,
+    /// The deepest such kit at least this far in front of the goal line is the keeper (the goal
+    /// frame and net give detections on the line itself), else the deepest, metres; default
+    /// 1.5.
     pub goalkeeper_line_gap_m: f64,
     /// The main referee's kit is at least this far from both team kits, delta E; default 25.
     pub referee_delta_e: f32,
@@ -64,6 +68,7 @@ pub struct StillRoleParams {
 impl Default for StillRoleParams {
     fn default() -> Self {
         StillRoleParams {
+            team_start_separation_delta_e: 20.0,
             goalkeeper_delta_e: 15.0,
             goalkeeper_reach_m: 22.0,
             goalkeeper_half_width_m: 25.0,
@@ -77,11 +82,12 @@ impl Default for StillRoleParams {
 /// Roles of the athletes of one still: `odd_delta_e[i]` is how far athlete i's kit is from the
 /// nearer team kit (None: no kit), `places[i]` his pitch position (None: not on a camera).
 /// One frame gives one colour sample per athlete, too few to group odd kits as
-/// [`assign_outlier_roles`] does over a clip, but a frame has at most one goalkeeper per side,
-/// one main referee and two assistants. So: per side, of the odd kits within the goalkeeper's
-/// reach of that goal, the deepest is the goalkeeper; of the other odd kits inside the pitch
-/// (or without a position), the oddest is the main referee; odd kits on a touchline band are
-/// assistants (referees); everyone else is a player.
+/// [`assign_outlier_roles`] does over a clip, but a frame has at most one goalkeeper per side
+/// and one main referee. So: anyone more than `RoleParams::outside_m` beyond the touch or goal
+/// lines is other (staff, ball boys, photographers); per side, of the odd kits within the
+/// goalkeeper's reach of that goal, the deepest is the goalkeeper; of the other odd kits inside
+/// the pitch away from the touchlines (or without a position), the oddest is the main referee;
+/// odd kits on a touchline band are assistants (referees); everyone else is a player.
 pub fn assign_still_roles(
     odd_delta_e: &[Option<f32>],
     places: &[Option<[f64; 2]>],
@@ -89,12 +95,23 @@ pub fn assign_still_roles(
 ) -> Vec<Role> {
     let s = &p.still;
     let n = odd_delta_e.len();
-    let mut roles = vec![Role::Player; n];
-    let odd = |i: usize, limit: f32| odd_delta_e[i].is_some_and(|d| d >= limit);
     let place = |i: usize| places.get(i).copied().flatten();
+    let outside = |q: [f64; 2]| {
+        q[0].abs() > HALF_LENGTH_M + p.outside_m || q[1].abs() > HALF_WIDTH_M + p.outside_m
+    };
+    let mut roles: Vec<Role> = (0..n)
+        .map(|i| {
+            if place(i).is_some_and(outside) {
+                Role::Other
+            } else {
+                Role::Player
+            }
+        })
+        .collect();
+    let odd = |i: usize, limit: f32| odd_delta_e[i].is_some_and(|d| d >= limit);
     for side in [-1.0f64, 1.0] {
         let keeper = (0..n)
-            .filter(|&i| odd(i, s.goalkeeper_delta_e))
+            .filter(|&i| roles[i] == Role::Player && odd(i, s.goalkeeper_delta_e))
             .filter_map(|i| place(i).map(|q| (i, q)))
             .filter(|(_, q)| {
                 q[0] * side > 0.0
@@ -114,8 +131,9 @@ pub fn assign_still_roles(
     }
     let on_band =
         |i: usize| place(i).is_some_and(|q| q[1].abs() >= HALF_WIDTH_M - p.touchline_band_m);
+    let inside = |i: usize| place(i).is_none_or(|q| q[0].abs() <= HALF_LENGTH_M && !on_band(i));
     let referee = (0..n)
-        .filter(|&i| roles[i] == Role::Player && !on_band(i) && odd(i, s.referee_delta_e))
+        .filter(|&i| roles[i] == Role::Player && inside(i) && odd(i, s.referee_delta_e))
         .max_by(|&a, &b| {
             let d = |i: usize| odd_delta_e[i].unwrap_or(0.0);
             d(a).total_cmp(&d(b)).then(b.cmp(&a))
@@ -509,6 +527,17 @@ mod tests {
             roles,
             vec![Player, Goalkeeper, Player, Referee, Player, Referee, Player, Player, Player]
         );
+        // Someone behind the goal or beyond a touchline is other, however odd his kit, and
+        // takes neither the keeper's nor the referee's place.
+        let mut odd2 = odd.to_vec();
+        let mut places2 = places.to_vec();
+        odd2.push(Some(90.0));
+        places2.push(Some([-55.0, 1.0])); // behind the left goal
+        odd2.push(Some(95.0));
+        places2.push(Some([0.0, 37.0])); // beyond the near touchline
+        let roles2 = assign_still_roles(&odd2, &places2, &p);
+        assert_eq!(&roles2[..9], &roles[..]);
+        assert_eq!(&roles2[9..], &[Other, Other]);
         // Without positions only the oddest kit is named: the referee.
         let roles = assign_still_roles(&odd, &[None; 9], &p);
         assert_eq!(roles.iter().filter(|r| **r == Referee).count(), 1);

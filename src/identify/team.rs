@@ -2,7 +2,8 @@
 //! (goalkeepers, referees, staff), and which team defends the left goal.
 //!
 //! Method: a trimmed two-means in CIELAB (shirt colour, shorts colour at a lower weight). Every
-//! pair of tracklets is tried as the two starting centres and scored by the weighted sum of
+//! pair of tracklets (at least `min_start_separation_delta_e` apart) is tried as the two
+//! starting centres and scored by the weighted sum of
 //! squared distances to the nearer centre, each distance capped at the trimming radius, so a
 //! handful of odd kits cannot pull a centre (an exhaustive, deterministic start instead of
 //! random restarts: a clip has tens of tracklets). Lloyd steps on the points within the radius
@@ -31,10 +32,11 @@ pub struct TeamParams {
     pub min_samples_for_outlier: usize,
     /// Lloyd refinement steps; default 10.
     pub refine_steps: usize,
-    /// Two starting kits closer than this are not tried as the two teams, delta E; default
-    /// 20 (teams wear contrasting kits: a start splitting one team by its light and shaded
-    /// shirts would leave the other team as outliers). When no pair is that far apart, the
-    /// closest pairs are allowed again.
+    /// Two starting kits closer than this are not tried as the two teams, delta E; default 0
+    /// (every pair tried). [`crate::identify::identify_still`] uses 20: a frame gives one
+    /// noisy sample per athlete, and a start splitting one team into its light and shaded
+    /// shirts, leaving the other team as outliers, can then explain the samples best. When no
+    /// pair is that far apart, every pair is tried.
     pub min_start_separation_delta_e: f32,
 }
 
@@ -47,7 +49,7 @@ impl Default for TeamParams {
             outlier_spread_factor: 3.5,
             min_samples_for_outlier: 5,
             refine_steps: 10,
-            min_start_separation_delta_e: 20.0,
+            min_start_separation_delta_e: 0.0,
         }
     }
 }
@@ -152,7 +154,11 @@ pub fn cluster_teams(
         .flat_map(|(a_pos, &a)| idx[a_pos + 1..].iter().map(move |&b| (a, b)))
         .map(|(a, b)| dist(kit(a), kit(b)))
         .fold(0f32, f32::max);
-    let separation = p.min_start_separation_delta_e.min(widest).max(1e-3);
+    let separation = if widest >= p.min_start_separation_delta_e {
+        p.min_start_separation_delta_e.max(1e-3)
+    } else {
+        1e-3
+    };
     for (a_pos, &a) in idx.iter().enumerate() {
         for &b in &idx[a_pos + 1..] {
             if dist(kit(a), kit(b)) < separation {

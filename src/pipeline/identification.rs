@@ -4,7 +4,7 @@
 
 use image::RgbImage;
 
-use crate::detect::AthleteDetection;
+use crate::detect::{AthleteDetection, DetectParams};
 use crate::field::GrassModel;
 use crate::geom::ImageBox;
 use crate::identify::colour::{KitSample, KitSampler};
@@ -145,20 +145,26 @@ pub fn identify_tracks(
 }
 
 /// The attributes of each detection of one frame read on its own, as for a single still (no
-/// tracks, no vote over time): roles and teams by [`identify_still`] (teams split from the
-/// frame's kits, at most one keeper per side, one main referee, assistants on the touchlines),
-/// and a number is kept when its one read reaches
+/// tracks, no vote over time): a detection beyond the lines by the detector's own rule
+/// ([`AthleteDetection::is_beyond_lines`], role `other` in `gsr detect`'s files) is other and
+/// left out of the rest; the others' roles and teams come from [`identify_still`] (teams split
+/// from the frame's kits, at most one keeper per side, one main referee, assistants on the
+/// touchlines), and a number is kept when its one read reaches
 /// [`JerseyParams::still_min_confidence`](crate::identify::jersey::JerseyParams). `evidence`
 /// is in detection order (missing entries: nothing observed).
 pub fn identify_frame(
     detections: &[AthleteDetection],
     evidence: &[DetectionEvidence],
+    detect: &DetectParams,
     params: &IdentifyParams,
 ) -> Vec<Attributes> {
-    let gathered: Vec<TrackletEvidence> = detections
+    let kept: Vec<usize> = (0..detections.len())
+        .filter(|&i| !detections[i].is_beyond_lines(detect))
+        .collect();
+    let gathered: Vec<TrackletEvidence> = kept
         .iter()
-        .enumerate()
-        .map(|(i, d)| {
+        .map(|&i| {
+            let d = &detections[i];
             let b = &d.image_box;
             let ev = evidence.get(i).copied().unwrap_or_default();
             TrackletEvidence {
@@ -170,9 +176,10 @@ pub fn identify_frame(
             }
         })
         .collect();
-    let mut attrs = identify_still(&gathered, params);
-    for (i, a) in attrs.iter_mut().enumerate() {
-        a.jersey = still_number(a, evidence.get(i).and_then(|e| e.read).as_ref(), params);
+    let mut attrs = vec![Attributes::new(Role::Other, None, None); detections.len()];
+    for (&i, mut a) in kept.iter().zip(identify_still(&gathered, params)) {
+        a.jersey = still_number(&a, evidence.get(i).and_then(|e| e.read).as_ref(), params);
+        attrs[i] = a;
     }
     attrs
 }

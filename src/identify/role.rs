@@ -277,9 +277,12 @@ fn colour_groups(kits: &[KitDescriptor], p: &RoleParams) -> Vec<usize> {
 
 /// Roles of outlier-kit tracklets (`kits[i]` with `places[i]`; a tracklet without a place is a
 /// referee if its colour group is the referees', else other). The referees of a match share
-/// one kit: when referee-like tracklets fall into several colour groups, only the largest group
-/// (most tracklets, then most samples) is the referees'; the others get None: not an odd kit
-/// after all, but a team member whose colour came out wrong (they rejoin the nearer team).
+/// one kit: when referee-like tracklets fall into several colour groups, only one group is the
+/// referees': one with an assistant walking a touchline first (a player does not walk the
+/// touchline; two team members whose sleeves gave their colour can look like a main referee
+/// each), then the largest (most tracklets, then most samples); the others get None: not an
+/// odd kit after all, but team members whose colour came out wrong (they rejoin the nearer
+/// team).
 pub fn assign_outlier_roles(
     kits: &[KitDescriptor],
     places: &[Option<TrackletPlace>],
@@ -287,12 +290,14 @@ pub fn assign_outlier_roles(
 ) -> Vec<Option<Role>> {
     let groups = colour_groups(kits, p);
     let roles = first_roles(&groups, places, p);
-    let mut size: std::collections::BTreeMap<usize, (usize, usize)> = Default::default();
+    // (walks a touchline, tracklets, samples) of each referee-like group.
+    let mut size: std::collections::BTreeMap<usize, (bool, usize, usize)> = Default::default();
     for (i, r) in roles.iter().enumerate() {
         if *r == Some(Role::Referee) {
             let e = size.entry(groups[i]).or_default();
-            e.0 += 1;
-            e.1 += kits[i].samples;
+            e.0 |= places[i].as_ref().is_some_and(|pl| pl.is_assistant_like(p));
+            e.1 += 1;
+            e.2 += kits[i].samples;
         }
     }
     let main = size
@@ -474,6 +479,30 @@ mod tests {
                 Some(Role::Referee),
                 None
             ]
+        );
+    }
+
+    #[test]
+    fn the_referee_group_is_the_one_with_an_assistant() {
+        // Two team members whose samples came out grey (more samples than the referees) look
+        // like main referees; the yellow pair has an assistant on the touchline: it is the
+        // referees', the grey pair rejoins the teams.
+        let yellow = kit(88.0, -30.0, 82.0);
+        let grey = KitDescriptor {
+            samples: 300,
+            ..kit(80.0, -11.0, 9.0)
+        };
+        let kits = [yellow, yellow, grey, grey];
+        let places = [
+            place(&walk(-10.0, 10.0, 5.0)),
+            place(&walk(-40.0, -15.0, -34.8)),
+            place(&walk(-15.0, -10.0, 17.0)),
+            place(&walk(-20.0, -17.0, 4.0)),
+        ];
+        let roles = assign_outlier_roles(&kits, &places, &RoleParams::default());
+        assert_eq!(
+            roles,
+            vec![Some(Role::Referee), Some(Role::Referee), None, None]
         );
     }
 

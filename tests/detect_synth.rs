@@ -58,6 +58,7 @@ fn detect_command_finds_the_athletes_of_a_rendered_clip() {
         assert_eq!((d.width, d.height), (960, 540));
         assert_eq!(d.image, f.file_name().unwrap().to_string_lossy());
         assert!(out.join(format!("{stem}.png")).is_file());
+        assert!(d.detections.iter().all(|x| x.role().is_some()), "{stem}");
         for det in &d.detections {
             assert!(det.w > 0.0 && det.h > 0.0 && (0.0..=1.0).contains(&det.score));
             assert!(det.x >= 0.0 && det.y >= 0.0 && det.x + det.w <= 960.0 + 1e-9);
@@ -71,6 +72,7 @@ fn detect_command_finds_the_athletes_of_a_rendered_clip() {
         out.to_str().unwrap(),
         "--gt",
         c.seq.to_str().unwrap(),
+        "--roles",
         "--json",
         json.to_str().unwrap(),
     ]);
@@ -85,27 +87,9 @@ fn detect_command_finds_the_athletes_of_a_rendered_clip() {
     );
     let med = figure(&v, "pitch_error_median_m");
     assert!(med <= 0.5, "pitch error median {med} m");
-    // Every box carries the frame's own read of its role (each frame alone: one keeper per
-    // side, one main referee, assistants). Measured on this clip: role accuracy 0.970 of 760
-    // matched boxes, players 0.989, referees 0.711 (32 of 45); asserted with margin.
-    for f in &frames {
-        let stem = f.file_stem().unwrap().to_string_lossy().to_string();
-        let d = read_detection_file(&out.join(format!("{stem}.json"))).unwrap();
-        assert!(d.detections.iter().all(|x| x.role().is_some()), "{stem}");
-    }
-    let json = c.dir.path().join("roles.json");
-    let r = gsr(&[
-        "eval-det",
-        "--pred",
-        out.to_str().unwrap(),
-        "--gt",
-        c.seq.to_str().unwrap(),
-        "--roles",
-        "--json",
-        json.to_str().unwrap(),
-    ]);
-    assert_eq!(r.code, 0, "{}", r.stderr);
-    let v: serde_json::Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
+    // Roles of the matched boxes, each frame read alone (one keeper per side, one main
+    // referee, assistants). Measured on this clip: role accuracy 0.970 of 760 matched boxes,
+    // players 0.989, referees 0.711 (32 of 45); asserted with margin.
     let roles = &v["roles"];
     let acc = figure(roles, "accuracy");
     assert!(acc >= 0.93, "role accuracy {acc}: {}", r.stdout);

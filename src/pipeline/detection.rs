@@ -36,6 +36,30 @@ pub fn detect_files(
     params: &DetectParams,
     progress: &(dyn Fn(u64) + Sync),
 ) -> Result<Vec<DetectedFrame>, DatasetError> {
+    detect_clip(frames, clip, params, None, progress)
+}
+
+/// [`detect_files`] that also takes the identification evidence of every detection (kit
+/// colours against the clip's grass model, or a frame's own for independent frames, and a read
+/// number) from the same decoded frame.
+pub fn detect_and_observe_files(
+    frames: &[PathBuf],
+    clip: &CalibratedClip,
+    params: &DetectParams,
+    identify: &crate::identify::IdentifyParams,
+    progress: &(dyn Fn(u64) + Sync),
+) -> Result<Vec<DetectedFrame>, DatasetError> {
+    let observer = Observer::new(clip.grass.as_ref(), identify);
+    detect_clip(frames, clip, params, Some(&observer), progress)
+}
+
+fn detect_clip(
+    frames: &[PathBuf],
+    clip: &CalibratedClip,
+    params: &DetectParams,
+    observer: Option<&Observer>,
+    progress: &(dyn Fn(u64) + Sync),
+) -> Result<Vec<DetectedFrame>, DatasetError> {
     if frames.len() != clip.frames.len() {
         return Err(DatasetError::Invalid {
             file: frames.first().cloned().unwrap_or_default(),
@@ -55,35 +79,7 @@ pub fn detect_files(
         Some(&aspects),
         clip.grass.as_ref(),
         params,
-        None,
-        progress,
-    )
-}
-
-/// [`detect_files`] that also takes the identification evidence of every detection (kit
-/// colours against the clip's grass model, or a frame's own for independent frames, and a read
-/// number) from the same decoded frame.
-pub fn detect_and_observe_files(
-    frames: &[PathBuf],
-    clip: &CalibratedClip,
-    params: &DetectParams,
-    identify: &crate::identify::IdentifyParams,
-    progress: &(dyn Fn(u64) + Sync),
-) -> Result<Vec<DetectedFrame>, DatasetError> {
-    if frames.len() != clip.frames.len() {
-        // detect_files' error: the calibration is of another clip.
-        return detect_files(frames, clip, params, progress);
-    }
-    let cameras: Vec<Option<Camera>> = clip.frames.iter().map(|f| f.camera()).collect();
-    let aspects: Vec<f64> = clip.frames.iter().map(|f| f.pixel_aspect()).collect();
-    let observer = Observer::new(clip.grass.as_ref(), identify);
-    detect_files_with(
-        frames,
-        &cameras,
-        Some(&aspects),
-        clip.grass.as_ref(),
-        params,
-        Some(&observer),
+        observer,
         progress,
     )
 }

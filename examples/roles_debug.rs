@@ -3,8 +3,8 @@
 //! [--display-aspect 1.7778] [--all]`. Prints one tab-separated row per matched box (with
 //! --all, per detected box; unmatched ones have true role "-"): image, true role (YOLO 1
 //! goalkeeper, 2 player, 3 referee), predicted role, team, shirt and shorts CIELAB, distances
-//! to the two team centres of the frame's kits (all boxes' kits: `identify_frame` leaves the
-//! people beyond the lines out first), pitch x and y, box height.
+//! to the two team centres of the frame's kits, pitch x and y, box height. The people beyond
+//! the lines are left out first, as `identify_frame` and `gsr real-report` leave them out.
 
 use std::path::PathBuf;
 
@@ -35,8 +35,8 @@ fn main() {
         .expect("calibration");
     let all = args.iter().any(|a| a == "--all");
     let idp = IdentifyParams::default();
-    let detected = detect_and_observe_files(&files, &clip, &DetectParams::default(), &idp, &|_| {})
-        .expect("detection");
+    let dp = DetectParams::default();
+    let detected = detect_and_observe_files(&files, &clip, &dp, &idp, &|_| {}).expect("detection");
     println!("image\ttrue\tpred\tteam\tL\ta\tb\tsL\tsa\tsb\td0\td1\tx\ty\th");
     for (f, d) in files.iter().zip(&detected) {
         let stem = f.file_stem().unwrap().to_string_lossy().to_string();
@@ -47,17 +47,19 @@ fn main() {
             .iter()
             .map(|b| DetectionBox::new(b.image_box, None))
             .collect();
-        let pred: Vec<DetectionBox> = d
-            .detections
-            .iter()
-            .map(|x| DetectionBox::new(x.image_box, None))
+        // As identify_frame and the report: the people beyond the lines left out first.
+        let kept: Vec<usize> = (0..d.detections.len())
+            .filter(|&i| !d.detections[i].is_beyond_lines(&dp))
             .collect();
-        let attrs = identify_frame(&d.detections, &d.evidence, &DetectParams::default(), &idp);
-        let ev: Vec<TrackletEvidence> = d
-            .evidence
+        let pred: Vec<DetectionBox> = kept
             .iter()
-            .map(|e| TrackletEvidence {
-                kits: e.kit.into_iter().collect(),
+            .map(|&i| DetectionBox::new(d.detections[i].image_box, None))
+            .collect();
+        let attrs = identify_frame(&d.detections, &d.evidence, &dp, &idp);
+        let ev: Vec<TrackletEvidence> = kept
+            .iter()
+            .map(|&i| TrackletEvidence {
+                kits: d.evidence.get(i).and_then(|e| e.kit).into_iter().collect(),
                 observations: 1,
                 ..Default::default()
             })
@@ -84,7 +86,7 @@ fn main() {
                 None if all => "-",
                 None => continue,
             };
-            let a = attrs[pred_index];
+            let a = attrs[kept[pred_index]];
             let k = kits[pred_index];
             let (s, sh) = match k {
                 Some(k) => (k.shirt_lab, k.shorts_lab.unwrap_or([f32::NAN; 3])),
@@ -94,7 +96,7 @@ fn main() {
                 .as_ref()
                 .map(|c| c.distances[pred_index])
                 .unwrap_or([f32::NAN; 2]);
-            let det = &d.detections[pred_index];
+            let det = &d.detections[kept[pred_index]];
             let (x, y) = det.pitch.map_or((f64::NAN, f64::NAN), |p| (p.x_m, p.y_m));
             println!(
                 "{stem}\t{truth}\t{}\t{}\t{:.1}\t{:.1}\t{:.1}\t{:.1}\t{:.1}\t{:.1}\t{:.1}\t{:.1}\t{x:.1}\t{y:.1}\t{:.0}",

@@ -1283,20 +1283,26 @@ fn tracking(data: &Path, fig: &mut Figures) -> Result<(), Failure> {
     let ided = mot_identified_predictions(&GameState::from_tracks(&run.tracks), Split::Valid);
     let a = attribute_counts(&gt.labels.persons, &ided.records);
     let k = "identification.snmot060";
-    fig.set(format!("{k}.team"), a.team_accuracy());
-    fig.set(format!("{k}.role"), a.role_accuracy());
-    // Jersey precision only when some tracklet gives a number (no NaN among the figures).
-    if a.tracks_given > 0 {
-        fig.set(format!("{k}.jersey_precision"), a.jersey_precision());
+    // A share without a denominator is left out (no NaN among the figures).
+    for (name, v) in [
+        ("team", a.team_accuracy()),
+        ("role", a.role_accuracy()),
+        ("jersey_precision", a.jersey_precision()),
+        ("jersey_recall", a.jersey_recall()),
+    ] {
+        if v.is_finite() {
+            fig.set(format!("{k}.{name}"), v);
+        }
     }
-    fig.set(format!("{k}.jersey_recall"), a.jersey_recall());
     let ident_line = format!(
-        "identification on sequences/snmot060 (the same run, against the labels of tests/data/snmot060/gameinfo.ini; {} matched boxes): team {:.1}% ({} of {} players and keepers), role {:.1}%, jersey tracklets {} of {} given right (precision {:.1}%), {} of {} numbered players found (recall {:.1}%)",
+        "identification on sequences/snmot060 (the same run, against the labels of tests/data/snmot060/gameinfo.ini; {} matched boxes): team {:.1}% ({} of {} players and keepers), role {:.2}% ({} of {}), jersey tracklets {} of {} given right (precision {:.1}%), {} of {} numbered players found (recall {:.1}%)",
         a.matched,
         100.0 * a.team_accuracy(),
         a.team_right,
         a.team_total,
         100.0 * a.role_accuracy(),
+        a.role_right,
+        a.matched,
         a.tracks_given_right,
         a.tracks_given,
         100.0 * a.jersey_precision(),

@@ -324,26 +324,30 @@ pub fn read_mot_rows(file: &Path) -> Result<Vec<MotRow>, DatasetError> {
     Ok(rows)
 }
 
+/// Every athlete of a game state with an image box, with its frame number and box, in every
+/// frame (also frames without a camera), the ball left out.
+fn athlete_boxes(
+    state: &GameState,
+) -> impl Iterator<Item = (u32, &crate::state::AthleteState, &crate::geom::ImageBox)> {
+    state.frames.iter().flat_map(|f| {
+        f.athletes
+            .iter()
+            .filter(|a| a.attributes.role != Role::Ball)
+            .filter_map(move |a| a.image_box.as_ref().map(|b| (f.frame, a, b)))
+    })
+}
+
 /// The MOT rows of a game state: every athlete with an image box, in every frame (also frames
 /// without a camera, which the SoccerNet-GSR file must leave out), the ball left out.
 pub fn mot_rows(state: &GameState) -> Vec<MotRow> {
-    let mut rows = Vec::new();
-    for f in &state.frames {
-        for a in &f.athletes {
-            if a.attributes.role == Role::Ball {
-                continue;
-            }
-            if let Some(b) = &a.image_box {
-                rows.push(MotRow {
-                    frame: f.frame,
-                    id: a.track_id,
-                    bbox: BboxImage::from_box(b),
-                    conf: a.confidence.unwrap_or(1.0),
-                });
-            }
-        }
-    }
-    rows
+    athlete_boxes(state)
+        .map(|(frame, a, b)| MotRow {
+            frame,
+            id: a.track_id,
+            bbox: BboxImage::from_box(b),
+            conf: a.confidence.unwrap_or(1.0),
+        })
+        .collect()
 }
 
 /// Writes MOT rows atomically as `frame,id,x,y,w,h,conf,-1,-1,-1`.
@@ -394,28 +398,22 @@ pub fn mot_image_id(split: Split, frame: u32) -> String {
 /// box (also frames without a camera), the ball left out; for identification figures against
 /// a MOT sequence with a `gameinfo.ini`.
 pub fn mot_identified_predictions(state: &GameState, split: Split) -> Predictions {
-    let mut records = Vec::new();
-    for f in &state.frames {
-        for a in &f.athletes {
-            if a.attributes.role == Role::Ball {
-                continue;
-            }
-            if let Some(b) = &a.image_box {
-                let who = MotIdentity {
-                    role: a.attributes.role,
-                    team: a.attributes.team,
-                    jersey: a.attributes.jersey,
-                };
-                records.push(mot_record(
-                    mot_image_id(split, f.frame),
-                    a.track_id,
-                    who,
-                    BboxImage::from_box(b),
-                    a.confidence,
-                ));
-            }
-        }
-    }
+    let records = athlete_boxes(state)
+        .map(|(frame, a, b)| {
+            let who = MotIdentity {
+                role: a.attributes.role,
+                team: a.attributes.team,
+                jersey: a.attributes.jersey,
+            };
+            mot_record(
+                mot_image_id(split, frame),
+                a.track_id,
+                who,
+                BboxImage::from_box(b),
+                a.confidence,
+            )
+        })
+        .collect();
     Predictions {
         records,
         skipped_non_object: 0,

@@ -34,9 +34,10 @@ pub struct KitParams {
     /// never fewer than 4 pixels; default 0.25.
     pub min_mode_share: f64,
     /// A pixel the grass model accepts is grass here only within this distance (8-bit sRGB)
-    /// of the mean grass beside the box, when the box has grass beside it; default 60. A dark
-    /// green shirt the clip's grass model takes for shadowed grass stays kit when the grass
-    /// around the athlete is lighter (infinite: every pixel of the grass model is grass).
+    /// of either side's mean grass beside the box (left and right strips apart), when the box
+    /// has grass beside it; default 60. A dark green shirt the clip's grass model takes for
+    /// shadowed grass stays kit when the grass around the athlete is lighter (infinite: every
+    /// pixel of the grass model is grass).
     pub local_grass_radius_srgb: f32,
     /// Pixels are read on a grid with about this many per window side at most; default 40
     /// (large boxes are subsampled).

@@ -278,11 +278,12 @@ fn colour_groups(kits: &[KitDescriptor], p: &RoleParams) -> Vec<usize> {
 /// Roles of outlier-kit tracklets (`kits[i]` with `places[i]`; a tracklet without a place is a
 /// referee if its colour group is the referees', else other). The referees of a match share
 /// one kit: when referee-like tracklets fall into several colour groups, only one group is the
-/// referees': one with an assistant walking a touchline first (a player does not walk the
-/// touchline; two team members whose sleeves gave their colour can look like a main referee
-/// each), then the largest (most tracklets, then most samples); the others get None: not an
-/// odd kit after all, but team members whose colour came out wrong (they rejoin the nearer
-/// team).
+/// referees': one holding both an assistant walking a touchline and a referee in open play
+/// first (two team members whose sleeves gave their colour can each look like a main referee,
+/// and a winger can walk a touchline, but a full set of officials in one odd colour is rare
+/// among players), then the largest (most tracklets, then most samples); the others get None:
+/// not an odd kit after all, but team members whose colour came out wrong (they rejoin the
+/// nearer team).
 pub fn assign_outlier_roles(
     kits: &[KitDescriptor],
     places: &[Option<TrackletPlace>],
@@ -290,19 +291,23 @@ pub fn assign_outlier_roles(
 ) -> Vec<Option<Role>> {
     let groups = colour_groups(kits, p);
     let roles = first_roles(&groups, places, p);
-    // (walks a touchline, tracklets, samples) of each referee-like group.
-    let mut size: std::collections::BTreeMap<usize, (bool, usize, usize)> = Default::default();
+    // (walks a touchline, referees in open play, tracklets, samples) of each referee-like
+    // group; the first two make a full referee team.
+    let mut size: std::collections::BTreeMap<usize, (bool, bool, usize, usize)> =
+        Default::default();
     for (i, r) in roles.iter().enumerate() {
         if *r == Some(Role::Referee) {
             let e = size.entry(groups[i]).or_default();
-            e.0 |= places[i].as_ref().is_some_and(|pl| pl.is_assistant_like(p));
-            e.1 += 1;
-            e.2 += kits[i].samples;
+            let pl = places[i].as_ref();
+            e.0 |= pl.is_some_and(|pl| pl.is_assistant_like(p));
+            e.1 |= pl.is_some_and(|pl| pl.is_main_referee_like(p) && !pl.is_assistant_like(p));
+            e.2 += 1;
+            e.3 += kits[i].samples;
         }
     }
     let main = size
         .iter()
-        .max_by_key(|(g, s)| (**s, std::cmp::Reverse(**g)))
+        .max_by_key(|(g, s)| (s.0 && s.1, s.2, s.3, std::cmp::Reverse(**g)))
         .map(|(g, _)| *g);
     roles
         .into_iter()

@@ -138,6 +138,16 @@ fn write_predictions(dir: &Path) {
     write_pred(dir, "000009", hd, vec![]);
 }
 
+/// A YOLO label folder `dir/labels` with one `<stem>.txt` per (stem, text).
+fn write_yolo_labels(dir: &Path, files: &[(&str, &str)]) -> PathBuf {
+    let labels = dir.join("labels");
+    std::fs::create_dir_all(&labels).unwrap();
+    for (stem, text) in files {
+        std::fs::write(labels.join(format!("{stem}.txt")), text).unwrap();
+    }
+    labels
+}
+
 fn run_json(args: &[&str], out: &Path) -> Value {
     let out_s = out.display().to_string();
     let mut all: Vec<&str> = vec!["eval-det"];
@@ -241,16 +251,15 @@ fn several_sequences_read_per_sequence_subfolders() {
 #[test]
 fn yolo_ground_truth_is_denormalised_with_the_prediction_size() {
     let dir = tempfile::tempdir().unwrap();
-    let labels = dir.path().join("labels");
-    std::fs::create_dir_all(&labels).unwrap();
     // 1000x500: a player at (450, 200, 100, 100) and a ball at (95, 47.5, 10, 5); a goalkeeper
     // at (200, 100, 100, 50) in image 2.
-    std::fs::write(
-        labels.join("000001.txt"),
-        "2 0.5 0.5 0.1 0.2\n0 0.1 0.1 0.01 0.01\n",
-    )
-    .unwrap();
-    std::fs::write(labels.join("000002.txt"), "1 0.25 0.25 0.1 0.1\n").unwrap();
+    let labels = write_yolo_labels(
+        dir.path(),
+        &[
+            ("000001", "2 0.5 0.5 0.1 0.2\n0 0.1 0.1 0.01 0.01\n"),
+            ("000002", "1 0.25 0.25 0.1 0.1\n"),
+        ],
+    );
     let pred = dir.path().join("pred");
     let size = (1000, 500);
     write_pred(
@@ -300,14 +309,14 @@ fn yolo_ground_truth_is_denormalised_with_the_prediction_size() {
 #[test]
 fn roles_of_matched_boxes_are_scored_against_yolo_classes() {
     let dir = tempfile::tempdir().unwrap();
-    let labels = dir.path().join("labels");
-    std::fs::create_dir_all(&labels).unwrap();
     // 1000x500: a player, a goalkeeper, a referee and an unmatched player.
-    std::fs::write(
-        labels.join("000001.txt"),
-        "2 0.1 0.2 0.04 0.2\n1 0.3 0.2 0.04 0.2\n3 0.5 0.2 0.04 0.2\n2 0.9 0.8 0.04 0.2\n",
-    )
-    .unwrap();
+    let labels = write_yolo_labels(
+        dir.path(),
+        &[(
+            "000001",
+            "2 0.1 0.2 0.04 0.2\n1 0.3 0.2 0.04 0.2\n3 0.5 0.2 0.04 0.2\n2 0.9 0.8 0.04 0.2\n",
+        )],
+    );
     let with_role = |b: [f64; 4], role: Option<Role>, team: Option<Team>| DetectionRecord {
         role: role.map(|r| r.as_str().to_string()),
         team: team.map(|t| t.as_str().to_string()),
@@ -447,9 +456,7 @@ fn bad_input_exits_2_naming_the_file_or_image() {
     write_pred(&pred, "000002", (1920, 1080), vec![]);
 
     // A malformed YOLO line names the file and the line.
-    let labels = dir.path().join("labels");
-    std::fs::create_dir_all(&labels).unwrap();
-    std::fs::write(labels.join("000001.txt"), "2 0.5 0.5 0.1 0.2\n2 0.5 0.5\n").unwrap();
+    let labels = write_yolo_labels(dir.path(), &[("000001", "2 0.5 0.5 0.1 0.2\n2 0.5 0.5\n")]);
     check(
         &["--pred", &p, "--yolo", &s(&labels)],
         &["000001.txt", "line 2"],

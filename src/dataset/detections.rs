@@ -131,6 +131,22 @@ pub fn write_detection_file(file: &Path, doc: &DetectionFile) -> Result<(), Data
     write_json(file, doc)
 }
 
+/// A text field, when present, must parse as a `T` (a role, team or jersey number); the error
+/// names the field.
+fn check_text<T: std::str::FromStr>(
+    file: &Path,
+    field: String,
+    value: Option<&str>,
+) -> Result<(), DatasetError>
+where
+    T::Err: std::fmt::Display,
+{
+    match value.map(str::parse::<T>) {
+        Some(Err(e)) => Err(DatasetError::invalid(file, field, e.to_string())),
+        _ => Ok(()),
+    }
+}
+
 fn validate(file: &Path, doc: &DetectionFile) -> Result<(), DatasetError> {
     if doc.width == 0 || doc.height == 0 {
         return Err(DatasetError::invalid(
@@ -165,33 +181,10 @@ fn validate(file: &Path, doc: &DetectionFile) -> Result<(), DatasetError> {
                 ));
             }
         }
-        if let Some(r) = &d.role {
-            if let Err(e) = r.parse::<crate::state::Role>() {
-                return Err(DatasetError::invalid(
-                    file,
-                    format!("detections[{i}].role"),
-                    e.to_string(),
-                ));
-            }
-        }
-        if let Some(t) = &d.team {
-            if let Err(e) = t.parse::<crate::state::Team>() {
-                return Err(DatasetError::invalid(
-                    file,
-                    format!("detections[{i}].team"),
-                    e.to_string(),
-                ));
-            }
-        }
-        if let Some(j) = &d.jersey {
-            if let Err(e) = j.parse::<crate::state::JerseyNumber>() {
-                return Err(DatasetError::invalid(
-                    file,
-                    format!("detections[{i}].jersey"),
-                    e.to_string(),
-                ));
-            }
-        }
+        let field = |name: &str| format!("detections[{i}].{name}");
+        check_text::<crate::state::Role>(file, field("role"), d.role.as_deref())?;
+        check_text::<crate::state::Team>(file, field("team"), d.team.as_deref())?;
+        check_text::<crate::state::JerseyNumber>(file, field("jersey"), d.jersey.as_deref())?;
         if let Some(p) = d.pitch {
             if !(p.x.is_finite() && p.y.is_finite()) {
                 return Err(DatasetError::invalid(

@@ -103,11 +103,7 @@ pub fn kit_descriptor(samples: &[KitSample], reference: Option<f32>) -> Option<K
 /// the teams' pitch x (image x without a camera). Numbers are left to the caller (one read
 /// each, no vote).
 pub fn identify_still(athletes: &[TrackletEvidence], p: &IdentifyParams) -> Vec<Attributes> {
-    let reference = reference_grass_luminance(athletes);
-    let kits: Vec<Option<KitDescriptor>> = athletes
-        .iter()
-        .map(|t| kit_descriptor(&t.kits, reference))
-        .collect();
+    let kits = kit_descriptors(athletes);
     let weights = vec![1.0; athletes.len()];
     let team_params = TeamParams {
         min_start_separation_delta_e: p.role.still.team_start_separation_delta_e,
@@ -139,32 +135,8 @@ pub fn identify_still(athletes: &[TrackletEvidence], p: &IdentifyParams) -> Vec<
                 .flatten()
         })
         .collect();
-    let points = |pos: &dyn Fn(usize) -> Option<f64>| -> Vec<(u32, usize, f64)> {
-        (0..athletes.len())
-            .filter_map(|i| Some((1, team_index[i]?, pos(i)?)))
-            .collect()
-    };
-    let pitch_points = points(&|i| places[i].map(|q| q[0]));
-    let left = if pitch_points.is_empty() {
-        team::left_team(&points(&|i| athletes[i].image_x.first().map(|x| x.1)))
-    } else {
-        team::left_team(&pitch_points)
-    };
-    (0..athletes.len())
-        .map(|i| {
-            let team = match roles[i] {
-                Role::Player => match (team_index[i], left) {
-                    (Some(k), Some(l)) => Some(if k == l { Team::Left } else { Team::Right }),
-                    _ => None,
-                },
-                Role::Goalkeeper => {
-                    places[i].map(|q| if q[0] > 0.0 { Team::Right } else { Team::Left })
-                }
-                _ => None,
-            };
-            Attributes::new(roles[i], team, None)
-        })
-        .collect()
+    let keeper_x: Vec<Option<f64>> = places.iter().map(|q| q.map(|q| q[0])).collect();
+    with_sides(athletes, &roles, &team_index, &keeper_x)
 }
 
 /// The attributes of every tracklet of one clip (same order as `tracklets`). `roles`, when
@@ -175,11 +147,7 @@ pub fn identify_tracklets(
     roles_given: Option<&[Role]>,
     p: &IdentifyParams,
 ) -> Vec<Attributes> {
-    let reference = reference_grass_luminance(tracklets);
-    let kits: Vec<Option<KitDescriptor>> = tracklets
-        .iter()
-        .map(|t| kit_descriptor(&t.kits, reference))
-        .collect();
+    let kits = kit_descriptors(tracklets);
     let weights: Vec<f64> = tracklets.iter().map(|t| t.kits.len() as f64).collect();
     let places: Vec<Option<TrackletPlace>> = tracklets
         .iter()
@@ -219,54 +187,67 @@ pub fn identify_tracklets(
             }
         }
     }
-    // Sides: the team whose athletes stand at smaller x defends the left goal.
-    let side_points: Vec<(u32, usize, f64)> = tracklets
+    let keeper_x: Vec<Option<f64>> = places.iter().map(|pl| pl.map(|pl| pl.median_x_m)).collect();
+    let mut attrs = with_sides(tracklets, &roles, &team_index, &keeper_x);
+    for (a, t) in attrs.iter_mut().zip(tracklets) {
+        if a.role == Role::Player {
+            a.jersey = jersey::vote_number(&t.reads, t.observations, &p.jersey);
+        }
+    }
+    attrs
+}
+
+/// The kit descriptor of each tracklet, the shadow gain taken against the median grass
+/// luminance beside all of them.
+fn kit_descriptors(tracklets: &[TrackletEvidence]) -> Vec<Option<KitDescriptor>> {
+    let reference = reference_grass_luminance(tracklets);
+    tracklets
         .iter()
-        .enumerate()
-        .filter(|(i, _)| roles[*i] == Role::Player)
-        .filter_map(|(i, t)| team_index[i].map(|k| (k, t)))
-        .flat_map(|(k, t)| t.places.iter().map(move |(f, q)| (*f, k, q[0])))
-        .collect();
-    let left = if side_points.is_empty() {
-        // No camera anywhere in the clip: the team seen further left in the image is called
-        // left (right only for a main camera's view; such a clip has no pitch positions, so
-        // this names the split of overlays, never a scored prediction).
-        let image_points: Vec<(u32, usize, f64)> = tracklets
+        .map(|t| kit_descriptor(&t.kits, reference))
+        .collect()
+}
+
+/// Role and team side of each tracklet (no number): a player of team index k is on the side
+/// of that team, the team whose players stand at smaller pitch x defending the left goal; a
+/// goalkeeper on the side of the goal he stands in (`keeper_x[i]`, pitch x; x > 0 is the right
+/// side, as in role.rs).
+fn with_sides(
+    tracklets: &[TrackletEvidence],
+    roles: &[Role],
+    team_index: &[Option<usize>],
+    keeper_x: &[Option<f64>],
+) -> Vec<Attributes> {
+    let side_points = |pos: &dyn Fn(&TrackletEvidence) -> Vec<(u32, f64)>| {
+        tracklets
             .iter()
             .enumerate()
             .filter(|(i, _)| roles[*i] == Role::Player)
             .filter_map(|(i, t)| team_index[i].map(|k| (k, t)))
-            .flat_map(|(k, t)| t.image_x.iter().map(move |(f, x)| (*f, k, *x)))
-            .collect();
-        team::left_team(&image_points)
-    } else {
-        team::left_team(&side_points)
+            .flat_map(|(k, t)| pos(t).into_iter().map(move |(f, x)| (f, k, x)))
+            .collect::<Vec<(u32, usize, f64)>>()
     };
-    tracklets
-        .iter()
-        .enumerate()
-        .map(|(i, t)| {
-            let role = roles[i];
-            let team = match role {
+    let pitch_points = side_points(&|t| t.places.iter().map(|(f, q)| (*f, q[0])).collect());
+    let left = if pitch_points.is_empty() {
+        // No camera anywhere in the clip: the team seen further left in the image is called
+        // left (right only for a main camera's view; such a clip has no pitch positions, so
+        // this names the split of overlays, never a scored prediction).
+        team::left_team(&side_points(&|t| t.image_x.clone()))
+    } else {
+        team::left_team(&pitch_points)
+    };
+    (0..tracklets.len())
+        .map(|i| {
+            let team = match roles[i] {
                 Role::Player => match (team_index[i], left) {
                     (Some(k), Some(l)) => Some(if k == l { Team::Left } else { Team::Right }),
                     _ => None,
                 },
-                // The side of the goal he stands in (role.rs: x > 0 is the right side).
-                Role::Goalkeeper => places[i].map(|pl| {
-                    if pl.median_x_m > 0.0 {
-                        Team::Right
-                    } else {
-                        Team::Left
-                    }
-                }),
+                Role::Goalkeeper => {
+                    keeper_x[i].map(|x| if x > 0.0 { Team::Right } else { Team::Left })
+                }
                 _ => None,
             };
-            let jersey = match role {
-                Role::Player => jersey::vote_number(&t.reads, t.observations, &p.jersey),
-                _ => None,
-            };
-            Attributes::new(role, team, jersey)
+            Attributes::new(roles[i], team, None)
         })
         .collect()
 }

@@ -11,6 +11,7 @@ pub mod dataset;
 pub mod detect;
 pub mod eval;
 pub mod field;
+pub mod fonts;
 pub mod geom;
 pub mod identify;
 pub mod pipeline;

@@ -44,6 +44,7 @@ fn render(seed: u64) -> Rendered {
         seed,
         preset: Preset::Broadcast,
         scene: Default::default(),
+        ..Default::default()
     };
     synth_clip(dir.path(), &p, &|_| {}).unwrap();
     let seq = dir.path().join("valid/SNGS-003");

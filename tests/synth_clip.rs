@@ -32,6 +32,7 @@ fn render(preset: Preset, seed: u64) -> Rendered {
         seed,
         preset,
         scene: Default::default(),
+        ..Default::default()
     };
     synth_clip(dir.path(), &p, &|_| {}).unwrap();
     let root = dir.path().to_path_buf();

@@ -52,6 +52,7 @@ pub fn run(a: DemoArgs) -> Result<(), Failure> {
         seed: a.seed,
         preset,
         scene: Default::default(),
+        ..Default::default()
     };
     let bar = super::calib::frame_bar(a.quiet, a.frames as u64, "render");
     synth_clip(&gt, &params, &|n| bar.set_position(n)).map_err(|e| Failure::Input(e.into()))?;

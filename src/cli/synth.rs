@@ -13,8 +13,8 @@ use gsr::synth::scene::{Preset, SceneKind};
 #[derive(Args, Debug)]
 pub struct SynthArgs {
     /// Dataset root: writes ROOT/<split>/SNGS-XXX/{img1/, Labels-GameState.json}.
-    #[arg(long)]
-    out: PathBuf,
+    #[arg(long, required_unless_present = "list_number_fonts")]
+    out: Option<PathBuf>,
     /// Split name (train, valid, test, challenge).
     #[arg(long, default_value = "valid")]
     split: String,
@@ -40,6 +40,16 @@ pub struct SynthArgs {
     /// the penalty area, attackers closely marked, the camera on the goalmouth).
     #[arg(long, default_value = "open")]
     scene: String,
+    /// Typeface of the shirt numbers (default dejavu-sans-bold; see --list-number-fonts).
+    #[arg(long)]
+    number_font: Option<String>,
+    /// Print every embedded number font with its purpose (template: the reader's templates are
+    /// built from it; tuning: parameters may be tuned on it; report: held out) and exit.
+    #[arg(long)]
+    list_number_fonts: bool,
+    /// Two-colour shirt numbers: each digit outlined in an accent colour.
+    #[arg(long)]
+    outlined_numbers: bool,
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
@@ -55,6 +65,30 @@ pub fn run(a: SynthArgs) -> Result<(), Failure> {
     let split: Split = a.split.parse().map_err(bad)?;
     let preset: Preset = a.preset.parse().map_err(bad)?;
     let scene: SceneKind = a.scene.parse().map_err(bad)?;
+    if a.list_number_fonts {
+        for f in gsr::fonts::number_fonts() {
+            println!(
+                "{:<28} {:<9} {:<18} {}",
+                f.name,
+                f.purpose.as_str(),
+                f.family,
+                f.look
+            );
+        }
+        return Ok(());
+    }
+    let number_font = match &a.number_font {
+        None => None,
+        Some(name) => Some(gsr::fonts::number_font(name).ok_or_else(|| {
+            bad(format!(
+                "--number-font {name:?} is not an embedded font (one of: {})",
+                gsr::fonts::number_font_names()
+            ))
+        })?),
+    };
+    let Some(out) = a.out else {
+        return Err(bad("--out is required".into()));
+    };
     let (width, height) = parse_size(&a.size)
         .ok_or_else(|| bad(format!("--size {:?} is not WIDTHxHEIGHT", a.size)))?;
     let params = SynthParams {
@@ -67,6 +101,8 @@ pub fn run(a: SynthArgs) -> Result<(), Failure> {
         seed: a.seed,
         preset,
         scene,
+        number_font,
+        outlined_numbers: a.outlined_numbers,
     };
     let bar = if a.quiet {
         ProgressBar::hidden()
@@ -81,7 +117,7 @@ pub fn run(a: SynthArgs) -> Result<(), Failure> {
         .progress_chars("=> "),
     );
     let t = std::time::Instant::now();
-    let summary = synth_clip(&a.out, &params, &|n| bar.set_position(n)).map_err(|e| match e {
+    let summary = synth_clip(&out, &params, &|n| bar.set_position(n)).map_err(|e| match e {
         SynthError::Size { .. } | SynthError::Timing => Failure::Input(e.into()),
         other => Failure::Internal(other.into()),
     })?;

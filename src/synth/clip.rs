@@ -14,7 +14,7 @@ use std::path::{Path, PathBuf};
 use rayon::prelude::*;
 
 use super::camera_path::camera_path;
-use super::figure::{draw_text, render_athlete, render_ball, render_goal, Fonts};
+use super::figure::{draw_text, render_athlete, render_ball, render_goal, Fonts, TextStyle};
 use super::raster::{Canvas, Patch};
 use super::scene::{Preset, Scene, SceneKind, SceneParams};
 use super::stadium::Stadium;
@@ -23,6 +23,7 @@ use crate::dataset::{
     NormalizedPoint, PersonRecord, PitchAnnotation, RecordAttributes, SequenceInfo, Split,
     LABEL_SIDE_MARGIN_RATIO, LABEL_TOP_MARGIN_RATIO,
 };
+use crate::fonts::NumberFont;
 use crate::geom::{Camera, CameraError};
 use crate::pitch::PitchClass;
 use crate::rng::Rng;
@@ -42,6 +43,10 @@ pub struct SynthParams {
     pub preset: Preset,
     /// What happens (default open play).
     pub scene: SceneKind,
+    /// Typeface of the shirt numbers (default: the preset's, DejaVu Sans Bold).
+    pub number_font: Option<&'static NumberFont>,
+    /// Two-colour (outlined) shirt numbers (default off).
+    pub outlined_numbers: bool,
 }
 
 impl Default for SynthParams {
@@ -56,6 +61,8 @@ impl Default for SynthParams {
             seed: 1,
             preset: Preset::Broadcast,
             scene: SceneKind::Open,
+            number_font: None,
+            outlined_numbers: false,
         }
     }
 }
@@ -313,8 +320,11 @@ fn render_frame(
         oy + oh / 2.0,
         24.0 * scale,
         1.0,
-        [0.95, 0.95, 0.95],
-        1.0,
+        TextStyle {
+            colour: [0.95, 0.95, 0.95],
+            alpha: 1.0,
+            outline: None,
+        },
     );
     canvas.composite(&overlay);
     // Camera, in one pass per row: slight blur, colour cast, sensor noise, 8-bit output.
@@ -387,7 +397,11 @@ pub fn synth_clip(
     if p.frames == 0 || !(p.fps > 0.0 && p.fps.is_finite()) {
         return Err(SynthError::Timing);
     }
-    let params = SceneParams::preset(p.preset);
+    let mut params = SceneParams::preset(p.preset);
+    if let Some(f) = p.number_font {
+        params.number_font = f;
+    }
+    params.outlined_numbers |= p.outlined_numbers;
     let mut r = Rng::new(p.seed);
     let scene = Scene::simulate_kind(&mut r, &params, p.frames, p.fps, p.scene);
     let cameras = camera_path(&mut r, &params, &scene, p.width, p.height, p.fps);

@@ -10,19 +10,55 @@ use ab_glyph::{point, Font, FontRef, PxScale, ScaleFont};
 
 use super::raster::{Patch, PixelBox};
 use super::scene::{AgentPose, AgentSpec, BallPose, Rgb};
+use crate::fonts::{self, NumberFont};
 use crate::geom::{Camera, ImagePoint, WorldPoint};
 
-/// The embedded fonts (DejaVu Sans Bold for numbers and overlays).
+/// A parsed font and the share of its pixel scale that a digit's height takes.
+pub struct Face {
+    pub font: FontRef<'static>,
+    pub digit_height_of_scale: f32,
+    pub name: &'static str,
+}
+
+impl Face {
+    fn of(f: &NumberFont) -> Option<Face> {
+        let font = f.font()?;
+        // DejaVu Sans Bold keeps the factor the renderer has always used (digits are 0.729 em,
+        // the scale spans ascent - descent = 1.164 em), so its clips stay byte for byte.
+        let digit_height_of_scale = if f.name == fonts::default_number_font().name {
+            0.626
+        } else {
+            fonts::digit_height_of_scale(&font)
+        };
+        Some(Face {
+            font,
+            digit_height_of_scale,
+            name: f.name,
+        })
+    }
+}
+
+/// The embedded fonts: DejaVu Sans Bold for overlays, and every number font.
 pub struct Fonts {
-    pub bold: FontRef<'static>,
+    pub bold: Face,
+    numbers: Vec<Face>,
 }
 
 impl Fonts {
     pub fn new() -> Fonts {
         Fonts {
-            bold: FontRef::try_from_slice(dejavu::sans::bold())
-                .expect("the embedded DejaVu font parses"),
+            bold: Face::of(fonts::default_number_font()).expect("the embedded DejaVu font parses"),
+            numbers: fonts::number_fonts().filter_map(Face::of).collect(),
         }
+    }
+
+    /// The face of number font `f` (DejaVu Sans Bold for a font that does not parse, which a
+    /// unit test of [`crate::fonts`] rules out).
+    pub fn number(&self, f: &NumberFont) -> &Face {
+        self.numbers
+            .iter()
+            .find(|face| face.name == f.name)
+            .unwrap_or(&self.bold)
     }
 }
 
@@ -32,25 +68,30 @@ impl Default for Fonts {
     }
 }
 
-/// Fraction of the font's pixel scale that a digit's height takes (DejaVu Sans Bold: digits
-/// are 0.729 em, the scale spans ascent - descent = 1.164 em).
-const DIGIT_HEIGHT_OF_SCALE: f32 = 0.626;
+/// How printed text looks: its colour and opacity, and an optional outline drawn around the
+/// glyphs (colour, width in digit heights).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TextStyle {
+    pub colour: Rgb,
+    pub alpha: f32,
+    pub outline: Option<(Rgb, f64)>,
+}
 
 /// Draws `text` centred at (cx, cy) with digits `height_px` tall, squeezed horizontally by
 /// `squeeze` in (0, 1].
 #[allow(clippy::too_many_arguments)]
 pub fn draw_text(
     patch: &mut Patch,
-    font: &FontRef,
+    face: &Face,
     text: &str,
     cx: f64,
     cy: f64,
     height_px: f64,
     squeeze: f64,
-    colour: Rgb,
-    alpha: f32,
+    style: TextStyle,
 ) {
-    let sy = (height_px as f32 / DIGIT_HEIGHT_OF_SCALE).max(1.0);
+    let font = &face.font;
+    let sy = (height_px as f32 / face.digit_height_of_scale).max(1.0);
     let scale = PxScale {
         x: sy * squeeze as f32,
         y: sy,
@@ -62,20 +103,69 @@ pub fn draw_text(
         .sum();
     let mut x = cx as f32 - width / 2.0;
     let baseline = cy as f32 + height_px as f32 / 2.0;
+    let outline_px = style
+        .outline
+        .map(|(c, w)| (c, (w * height_px).round().max(1.0) as i64));
     for ch in text.chars() {
         let id = font.glyph_id(ch);
         let glyph = id.with_scale_and_position(scale, point(x, baseline));
         x += scaled.h_advance(id);
-        if let Some(outlined) = font.outline_glyph(glyph) {
-            let b = outlined.px_bounds();
+        let Some(outlined) = font.outline_glyph(glyph) else {
+            continue;
+        };
+        let b = outlined.px_bounds();
+        let (gx0, gy0) = (b.min.x as i64, b.min.y as i64);
+        let Some((oc, r)) = outline_px else {
             outlined.draw(|gx, gy, c| {
                 patch.paint(
-                    b.min.x as i64 + gx as i64,
-                    b.min.y as i64 + gy as i64,
-                    colour,
-                    c * alpha,
+                    gx0 + gx as i64,
+                    gy0 + gy as i64,
+                    style.colour,
+                    c * style.alpha,
                 );
             });
+            continue;
+        };
+        // Outlined: the coverage, dilated by a disc of radius r in the outline colour, then
+        // the glyph itself on top.
+        let (w, h) = (b.width() as i64 + 1, b.height() as i64 + 1);
+        let mut cov = vec![0.0f32; (w * h) as usize];
+        outlined.draw(|gx, gy, c| {
+            let (gx, gy) = (gx as i64, gy as i64);
+            if gx < w && gy < h {
+                cov[(gy * w + gx) as usize] = c.min(1.0);
+            }
+        });
+        let (dw, dh) = (w + 2 * r, h + 2 * r);
+        let mut dil = vec![0.0f32; (dw * dh) as usize];
+        for y in 0..h {
+            for x in 0..w {
+                let c = cov[(y * w + x) as usize];
+                if c <= 0.0 {
+                    continue;
+                }
+                for dy in -r..=r {
+                    for dx in -r..=r {
+                        if dx * dx + dy * dy > r * r {
+                            continue;
+                        }
+                        let i = ((y + r + dy) * dw + x + r + dx) as usize;
+                        dil[i] = dil[i].max(c);
+                    }
+                }
+            }
+        }
+        for y in 0..dh {
+            for x in 0..dw {
+                let c = dil[(y * dw + x) as usize];
+                patch.paint(gx0 - r + x, gy0 - r + y, oc, c * style.alpha);
+            }
+        }
+        for y in 0..h {
+            for x in 0..w {
+                let c = cov[(y * w + x) as usize];
+                patch.paint(gx0 + x, gy0 + y, style.colour, c * style.alpha);
+            }
         }
     }
 }
@@ -92,6 +182,9 @@ pub struct Figure {
     /// cos of the angle between the athlete's back and the camera (1 = back straight on).
     pub back_facing: f64,
 }
+
+/// Width of the outline of an outlined back number, in digit heights.
+const NUMBER_OUTLINE_OF_DIGIT: f64 = 0.07;
 
 fn shade(c: Rgb, k: f32) -> Rgb {
     [c[0] * k, c[1] * k, c[2] * k]
@@ -408,27 +501,33 @@ pub fn render_athlete(
             let alpha = (back_facing as f32 * 2.0).min(1.0);
             draw_text(
                 &mut patch,
-                &fonts.bold,
+                fonts.number(kit.number_font),
                 &n.to_string(),
                 centre.x_px,
                 centre.y_px,
                 back_number_px,
                 back_facing,
-                kit.number,
-                alpha,
+                TextStyle {
+                    colour: kit.number,
+                    alpha,
+                    outline: kit.number_outline.map(|c| (c, NUMBER_OUTLINE_OF_DIGIT)),
+                },
             );
         } else if back_facing < -0.3 {
             let chest = cam.project(at(0.08 * h, 0.05 * h, sh_h - 0.08 * h))?;
             draw_text(
                 &mut patch,
-                &fonts.bold,
+                fonts.number(kit.number_font),
                 &n.to_string(),
                 chest.x_px,
                 chest.y_px,
                 0.05 * h * px_per_m,
                 -back_facing,
-                kit.number,
-                0.9,
+                TextStyle {
+                    colour: kit.number,
+                    alpha: 0.9,
+                    outline: None,
+                },
             );
         }
     }
@@ -697,8 +796,11 @@ mod tests {
             50.0,
             30.0,
             1.0,
-            [1.0, 1.0, 1.0],
-            1.0,
+            TextStyle {
+                colour: [1.0, 1.0, 1.0],
+                alpha: 1.0,
+                outline: None,
+            },
         );
         let (_, y0, _, y1) = p.extent(0.5).unwrap();
         assert!(

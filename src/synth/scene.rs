@@ -6,6 +6,7 @@
 //! metres from play, the two assistants walk their touchlines level with the last defender.
 //! Speeds are capped at `max_speed_mps` and accelerations at `max_accel_mps2`.
 
+use crate::fonts::{self, NumberFont};
 use crate::rng::Rng;
 use crate::state::{Role, Team};
 
@@ -91,6 +92,10 @@ pub struct SceneParams {
     pub max_speed_mps: f64,
     /// Largest acceleration, m/s^2.
     pub max_accel_mps2: f64,
+    /// Typeface of the shirt numbers (every preset: DejaVu Sans Bold, a template font).
+    pub number_font: &'static NumberFont,
+    /// Two-colour numbers: an outline of an accent colour around each digit (presets: off).
+    pub outlined_numbers: bool,
 }
 
 impl SceneParams {
@@ -114,6 +119,8 @@ impl SceneParams {
                 motion_blur: false,
                 max_speed_mps: 7.0,
                 max_accel_mps2: 3.0,
+                number_font: fonts::default_number_font(),
+                outlined_numbers: false,
             },
             Preset::Broadcast => SceneParams {
                 fov_wide_deg: (28.0, 60.0),
@@ -133,6 +140,8 @@ impl SceneParams {
                 motion_blur: true,
                 max_speed_mps: 9.5,
                 max_accel_mps2: 4.0,
+                number_font: fonts::default_number_font(),
+                outlined_numbers: false,
             },
             Preset::Hard => SceneParams {
                 fov_wide_deg: (28.0, 60.0),
@@ -152,6 +161,8 @@ impl SceneParams {
                 motion_blur: true,
                 max_speed_mps: 9.5,
                 max_accel_mps2: 4.5,
+                number_font: fonts::default_number_font(),
+                outlined_numbers: false,
             },
         }
     }
@@ -168,6 +179,10 @@ pub struct Kit {
     pub socks: Rgb,
     /// Colour of the printed numbers.
     pub number: Rgb,
+    /// Typeface of the printed numbers.
+    pub number_font: &'static NumberFont,
+    /// Colour of the numbers' outline, for two-colour (outlined) numbers.
+    pub number_outline: Option<Rgb>,
 }
 
 fn rgb(r: u8, g: u8, b: u8) -> Rgb {
@@ -204,7 +219,25 @@ fn contrast_number(shirt: Rgb) -> Rgb {
     }
 }
 
-fn kit_of(shirt_idx: usize, r: &mut Rng) -> Kit {
+/// The outline of an outlined number: an accent unlike both the shirt and the number (gold
+/// around a light number, red around a dark one).
+fn outline_of(number: Rgb) -> Rgb {
+    if number[0] + number[1] + number[2] > 1.5 {
+        rgb(225, 180, 30)
+    } else {
+        rgb(200, 30, 40)
+    }
+}
+
+/// The number typeface and outline of the kits of `params`.
+fn number_look(params: &SceneParams, number: Rgb) -> (&'static NumberFont, Option<Rgb>) {
+    (
+        params.number_font,
+        params.outlined_numbers.then(|| outline_of(number)),
+    )
+}
+
+fn kit_of(shirt_idx: usize, r: &mut Rng, params: &SceneParams) -> Kit {
     let (a, b, c) = PALETTE[shirt_idx];
     let shirt = rgb(a, b, c);
     let shorts = if r.chance(0.5) {
@@ -214,11 +247,15 @@ fn kit_of(shirt_idx: usize, r: &mut Rng) -> Kit {
         rgb(a, b, c)
     };
     let socks = if r.chance(0.6) { shirt } else { shorts };
+    let number = contrast_number(shirt);
+    let (number_font, number_outline) = number_look(params, number);
     Kit {
         shirt,
         shorts,
         socks,
-        number: contrast_number(shirt),
+        number,
+        number_font,
+        number_outline,
     }
 }
 
@@ -258,7 +295,7 @@ impl Kits {
                 }
             }
         };
-        let teams = [kit_of(i, r), kit_of(j, r)];
+        let teams = [kit_of(i, r, params), kit_of(j, r, params)];
         // Goalkeepers: bright colours unlike either team.
         let gk_choices = [
             rgb(40, 220, 60),
@@ -272,11 +309,17 @@ impl Kits {
         while g1 == g0 {
             g1 = *r.pick(&gk_choices);
         }
-        let gk = |shirt: Rgb| Kit {
-            shirt,
-            shorts: rgb(25, 25, 30),
-            socks: shirt,
-            number: contrast_number(shirt),
+        let gk = |shirt: Rgb| {
+            let number = contrast_number(shirt);
+            let (number_font, number_outline) = number_look(params, number);
+            Kit {
+                shirt,
+                shorts: rgb(25, 25, 30),
+                socks: shirt,
+                number,
+                number_font,
+                number_outline,
+            }
         };
         let referee_shirt = *r.pick(&[
             rgb(20, 20, 24),
@@ -292,12 +335,16 @@ impl Kits {
                 shorts: rgb(20, 20, 24),
                 socks: rgb(20, 20, 24),
                 number: contrast_number(referee_shirt),
+                number_font: params.number_font,
+                number_outline: None,
             },
             staff: Kit {
                 shirt: rgb(60, 60, 70),
                 shorts: rgb(40, 40, 50),
                 socks: rgb(30, 30, 30),
                 number: rgb(200, 200, 200),
+                number_font: params.number_font,
+                number_outline: None,
             },
         }
     }

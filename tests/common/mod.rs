@@ -40,6 +40,7 @@ pub fn render_clip_sized(
         seed,
         preset,
         scene: Default::default(),
+        ..Default::default()
     };
     gsr::synth::clip::synth_clip(root, &p, &|_| {}).expect("render the clip");
     root.join(format!("valid/SNGS-{sequence:03}"))

@@ -1,7 +1,9 @@
 //! Jersey numbers: reading the back number of one athlete box with digit templates, and voting
 //! the reads of a tracklet into one number.
 //!
-//! Method (classical, no learned model): the digits 0-9 of five embedded DejaVu fonts are
+//! Method (classical, no learned model): the digits 0-9 of the embedded template fonts (five
+//! DejaVu faces, Liberation Sans Bold, Bebas Neue Bold and Comfortaa Bold: humanist,
+//! neo-grotesque, condensed, rounded, serif and monospaced digits; see [`crate::fonts`]) are
 //! rendered at several heights and normalised into templates ([`DigitTemplates`]). In a box,
 //! the torso window is segmented against its dominant (shirt) colour, components of back-number
 //! height are grouped into one or two digits, and each digit is classified by normalised

@@ -1,5 +1,7 @@
-//! Digit templates rendered from the embedded DejaVu fonts, and the fixed grid both templates
-//! and candidate digits are resampled onto before normalised cross-correlation.
+//! Digit templates rendered from the embedded template fonts ([`FontPurpose::Template`]: five
+//! DejaVu faces, Liberation Sans, Bebas Neue and Comfortaa; the tuning and report fonts are
+//! never used here), and the fixed grid both templates and candidate digits are resampled onto
+//! before normalised cross-correlation.
 //!
 //! A template is the glyph's coverage inside its ink box (coverage >= 0.5), resampled by area
 //! averaging to `GRID_W x GRID_H` cells and normalised to zero mean and unit norm. Stretching
@@ -9,6 +11,7 @@
 use ab_glyph::{point, Font, FontRef, PxScale};
 
 use super::JerseyParams;
+use crate::fonts::{self, FontPurpose};
 
 /// Grid width in cells.
 pub const GRID_W: usize = 10;
@@ -132,8 +135,7 @@ pub struct Template {
 /// Renders `digit` with digits about `height_px` tall; the coverage raster with a one-pixel
 /// margin, or None for a font without the glyph.
 pub fn render_digit(font: &FontRef, digit: u8, height_px: f32, x_phase_px: f32) -> Option<Raster> {
-    // DejaVu digits are about 0.63 of the pixel scale (ascent - descent).
-    let scale = PxScale::from(height_px / 0.63);
+    let scale = PxScale::from(height_px / fonts::digit_height_of_scale(font));
     let glyph = font
         .glyph_id(char::from(b'0' + digit))
         .with_scale_and_position(scale, point(x_phase_px, 0.0));
@@ -169,18 +171,6 @@ pub fn ink_box(r: &Raster, level: f32) -> Option<PixBox> {
     b
 }
 
-/// The fonts templates are made from (TTF bytes): bold, condensed bold, regular, serif bold and
-/// mono bold DejaVu.
-fn font_bytes() -> [&'static [u8]; 5] {
-    [
-        dejavu::sans::bold(),
-        dejavu::sans_condensed::bold(),
-        dejavu::sans::regular(),
-        dejavu::serif::bold(),
-        dejavu::sans_mono::bold(),
-    ]
-}
-
 /// Digit templates over fonts and render heights, built once per clip.
 #[derive(Debug, Clone)]
 pub struct DigitTemplates {
@@ -188,11 +178,12 @@ pub struct DigitTemplates {
 }
 
 impl DigitTemplates {
-    /// Renders the digits 0-9 of every embedded font at each of `params.template_heights_px`.
+    /// Renders the digits 0-9 of every template font at each of `params.template_heights_px`.
     pub fn new(params: &JerseyParams) -> Self {
         let mut templates = Vec::new();
-        for bytes in font_bytes() {
-            let Ok(font) = FontRef::try_from_slice(bytes) else {
+        let template_fonts = fonts::number_fonts().filter(|f| f.purpose == FontPurpose::Template);
+        for f in template_fonts {
+            let Some(font) = f.font() else {
                 continue;
             };
             for &h in &params.template_heights_px {
@@ -258,7 +249,11 @@ mod tests {
     fn templates_cover_every_digit_of_every_font_and_height() {
         let p = JerseyParams::default();
         let t = DigitTemplates::new(&p);
-        assert_eq!(t.len(), 5 * 10 * p.template_heights_px.len());
+        let n_fonts = fonts::number_fonts()
+            .filter(|f| f.purpose == FontPurpose::Template)
+            .count();
+        assert_eq!(n_fonts, 8);
+        assert_eq!(t.len(), n_fonts * 10 * p.template_heights_px.len());
         for d in 0..10u8 {
             assert!(t.templates.iter().any(|t| t.digit == d));
         }

@@ -35,12 +35,8 @@ fn clip() -> &'static Clip {
 }
 
 /// Measured on this clip (seed 3): team 100% and role 100% of 544 matched detections; 6
-/// tracklets given a number, all right, of 11 numbered; one tracklet whose number the ground
-/// truth never calls readable (a back at most 60 degrees off the view, digits of 9 px or more,
-/// unoccluded, inside the image: never all at once) is given one (30
-/// of its 154 detections; the DejaVu-only templates before Liberation, Bebas Neue and Comfortaa
-/// joined them left it null). Asserted with margin: team and role >= 95%, no wrong number, at
-/// least 4 right tracklets, at most one unnumbered tracklet given a number.
+/// tracklets given a number, all right, of 11 numbered; no number on an unnumbered player.
+/// Asserted with margin: team and role >= 95%, no wrong number, at least 4 right tracklets.
 #[test]
 fn run_with_oracles_identifies_the_athletes_of_a_rendered_clip() {
     let c = clip();
@@ -62,11 +58,9 @@ fn run_with_oracles_identifies_the_athletes_of_a_rendered_clip() {
     assert!(counts.team_accuracy() >= 0.95, "{counts:?}");
     assert!(counts.role_accuracy() >= 0.95, "{counts:?}");
     assert_eq!(counts.numbered_wrong, 0, "{counts:?}");
+    assert_eq!(counts.unnumbered_given, 0, "{counts:?}");
     assert!(counts.tracks_given_right >= 4, "{counts:?}");
-    assert!(
-        counts.tracks_given <= counts.tracks_given_right + 1,
-        "{counts:?}"
-    );
+    assert_eq!(counts.tracks_given, counts.tracks_given_right, "{counts:?}");
 
     // The command prints the same figures.
     let e = gsr(&[

@@ -112,9 +112,15 @@ pub struct JerseyParams {
     /// Digit heights (pixels) the templates are rendered at.
     /// Default: `vec![9.0, 12.0, 16.0, 24.0]`.
     pub template_heights_px: Vec<f64>,
-    /// Least normalised cross-correlation of a digit with its best template.
-    /// Default: `0.62`.
+    /// Least normalised cross-correlation of a digit with its best template (0.62 with the
+    /// DejaVu templates alone; more template fonts let noise find a closer template, and 0.66
+    /// removed every wrong tracklet of the broadcast tuning-font clips at no loss of recall).
+    /// Default: `0.66`.
     pub min_ncc: f64,
+    /// Least share of a digit's ink box that a hole (an enclosed non-ink region) must cover to
+    /// count: a digit with a hole cannot be 1, 2, 3, 5 or 7, one with two holes is 8.
+    /// Default: `0.03`.
+    pub min_hole_share: f64,
     /// Least margin of the best digit over the runner-up, and the margin of full confidence.
     /// Default: `0.04`.
     pub min_margin: f64,
@@ -174,7 +180,8 @@ impl Default for JerseyParams {
             min_flank_shirt_share: 0.85,
             squeeze_range: (0.4, 1.3),
             template_heights_px: vec![9.0, 12.0, 16.0, 24.0],
-            min_ncc: 0.62,
+            min_ncc: 0.66,
+            min_hole_share: 0.03,
             min_margin: 0.04,
             full_margin: 0.2,
             rival_ratio: 0.8,

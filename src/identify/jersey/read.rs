@@ -42,6 +42,7 @@ pub enum Stage {
     Polarity,
     Aspect,
     Ncc,
+    Topology,
     Margin,
     Zero,
     Rival,
@@ -436,6 +437,57 @@ fn polarity(t: &Torso, d: &DigitBox) -> f32 {
     }
 }
 
+/// Holes of the digit `d`: 4-connected regions of its box that are not its pixels, do not touch
+/// the box border, and cover at least `min_hole_share` of the box (and 2 pixels).
+fn holes(t: &Torso, d: &DigitBox, p: &JerseyParams) -> usize {
+    let b = d.bbox;
+    let (w, h) = (b.w(), b.h());
+    if w < 3 || h < 3 {
+        return 0;
+    }
+    let ink = |x: usize, y: usize| t.labels[(b.y0 + y) * t.w + b.x0 + x] == d.label;
+    let min_px = ((p.min_hole_share * (w * h) as f64).ceil() as usize).max(2);
+    let mut seen = vec![false; w * h];
+    let mut stack = Vec::new();
+    let mut n = 0;
+    for start in 0..w * h {
+        let (sx, sy) = (start % w, start / w);
+        if seen[start] || ink(sx, sy) {
+            continue;
+        }
+        seen[start] = true;
+        stack.push((sx, sy));
+        let (mut area, mut border) = (0usize, false);
+        while let Some((x, y)) = stack.pop() {
+            area += 1;
+            border |= x == 0 || y == 0 || x == w - 1 || y == h - 1;
+            let mut visit = |nx: usize, ny: usize| {
+                let i = ny * w + nx;
+                if !seen[i] && !ink(nx, ny) {
+                    seen[i] = true;
+                    stack.push((nx, ny));
+                }
+            };
+            if x > 0 {
+                visit(x - 1, y);
+            }
+            if x + 1 < w {
+                visit(x + 1, y);
+            }
+            if y > 0 {
+                visit(x, y - 1);
+            }
+            if y + 1 < h {
+                visit(x, y + 1);
+            }
+        }
+        if !border && area >= min_px {
+            n += 1;
+        }
+    }
+    n
+}
+
 /// Classifies one digit: (digit, confidence), None when no digit matches well and clearly.
 fn classify(
     t: &Torso,
@@ -467,6 +519,17 @@ fn classify(
     let s = templates.scores(&grid, b.aspect(), p.squeeze_range);
     let mut order: [usize; 10] = std::array::from_fn(|i| i);
     order.sort_by(|&a, &b| s[b].total_cmp(&s[a]).then(a.cmp(&b)));
+    // Topology, which no typeface changes: a digit with a clear hole is not 1, 2, 3, 5 or 7,
+    // one with two is 8. The best match breaking it is no read (a hole blur has closed says
+    // nothing, so only seen holes count).
+    let allowed = match holes(t, d, p) {
+        0 => true,
+        1 => !matches!(order[0], 1 | 2 | 3 | 5 | 7),
+        _ => order[0] == 8,
+    };
+    if !allowed {
+        return Err(Stage::Topology);
+    }
     let (s1, s2) = (s[order[0]] as f64, s[order[1]] as f64);
     if s1 < p.min_ncc {
         return Err(Stage::Ncc);
@@ -691,6 +754,51 @@ fn read_level(
         match read_hypothesis(t, &comps, h, templates, p) {
             Ok(r) => reads.push(r),
             Err(s) => *furthest = (*furthest).max(s),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::identify::jersey::templates::{ink_box, render_digit};
+
+    /// The holes of each digit of a template font rendered `height_px` tall, as a one-label
+    /// torso of its own.
+    fn holes_of(font: &ab_glyph::FontRef, digit: u8, height_px: f32) -> usize {
+        let r = render_digit(font, digit, height_px, 0.3).unwrap();
+        let labels: Vec<u32> = r.v.iter().map(|&c| u32::from(c >= 0.5)).collect();
+        let t = Torso {
+            w: r.w,
+            h: r.h,
+            top_of_box: 0.0,
+            box_h_px: r.h as f64,
+            contrast: r.clone(),
+            labels,
+            luma_diff: vec![0.0; r.w * r.h],
+        };
+        let d = DigitBox {
+            label: 1,
+            bbox: ink_box(&r, 0.5).unwrap(),
+        };
+        holes(&t, &d, &JerseyParams::default())
+    }
+
+    #[test]
+    fn holes_follow_digit_topology_across_typefaces() {
+        for f in crate::fonts::number_fonts() {
+            let font = f.font().unwrap();
+            for digit in 0..10u8 {
+                let n = holes_of(&font, digit, 40.0);
+                let expected: &[usize] = match digit {
+                    0 | 6 | 9 => &[1],
+                    8 => &[2],
+                    // An open or a closed 4; Dosis dots its zero, which is one hole all the same.
+                    4 => &[0, 1],
+                    _ => &[0],
+                };
+                assert!(expected.contains(&n), "{} digit {digit}: {n} holes", f.name);
+            }
         }
     }
 }

@@ -121,6 +121,12 @@ pub struct JerseyParams {
     /// count: a digit with a hole cannot be 1, 2, 3, 5 or 7, one with two holes is 8.
     /// Default: `0.03`.
     pub min_hole_share: f64,
+    /// Whether a lone "1" is read. A plain bar matches it, and real kits are full of bars
+    /// (stripes, sleeve edges, side panels, an arm across the back): on the real clip
+    /// `sequences/snmot060` most reads on side views were lone 1s. The number 1 is mostly a
+    /// goalkeeper's, and the role stage names goalkeepers.
+    /// Default: `false`.
+    pub read_lone_one: bool,
     /// Least margin of the best digit over the runner-up, and the margin of full confidence.
     /// Default: `0.04`.
     pub min_margin: f64,
@@ -182,6 +188,7 @@ impl Default for JerseyParams {
             template_heights_px: vec![9.0, 12.0, 16.0, 24.0],
             min_ncc: 0.66,
             min_hole_share: 0.03,
+            read_lone_one: false,
             min_margin: 0.04,
             full_margin: 0.2,
             rival_ratio: 0.8,

@@ -45,6 +45,7 @@ pub enum Stage {
     Topology,
     Margin,
     Zero,
+    LoneOne,
     Rival,
 }
 
@@ -624,6 +625,10 @@ fn read_hypothesis(
     // "0" alone and leading zeros ("07") are not jersey numbers.
     if digits.len() == 2 && value < 10 || value == 0 {
         return Err(Stage::Zero);
+    }
+    // A lone "1" is a plain bar, which stripes, sleeves, side panels and arms give everywhere.
+    if value == 1 && !p.read_lone_one {
+        return Err(Stage::LoneOne);
     }
     Ok(JerseyRead {
         number: JerseyNumber::new(value).map_err(|_| Stage::Zero)?,

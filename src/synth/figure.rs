@@ -809,4 +809,65 @@ mod tests {
             y1 - y0
         );
     }
+
+    #[test]
+    fn outlined_digits_are_ringed_by_the_outline_colour_and_every_number_font_draws() {
+        let fonts = Fonts::new();
+        let style = |outline| TextStyle {
+            colour: [1.0, 1.0, 1.0],
+            alpha: 1.0,
+            outline,
+        };
+        let mut plain = Patch::new(0, 0, 100, 100);
+        draw_text(
+            &mut plain,
+            &fonts.bold,
+            "8",
+            50.0,
+            50.0,
+            30.0,
+            1.0,
+            style(None),
+        );
+        let mut ringed = Patch::new(0, 0, 100, 100);
+        let outline = Some(([1.0, 0.0, 0.0], 0.1));
+        draw_text(
+            &mut ringed,
+            &fonts.bold,
+            "8",
+            50.0,
+            50.0,
+            30.0,
+            1.0,
+            style(outline),
+        );
+        let count = |p: &Patch, f: &dyn Fn(&[f32; 4]) -> bool| p.px.iter().filter(|q| f(q)).count();
+        let white = |q: &[f32; 4]| q[3] > 0.9 && q[1] > 0.9;
+        let red = |q: &[f32; 4]| q[3] > 0.9 && q[0] > 0.9 && q[1] < 0.1;
+        // The glyph itself is drawn as before, and a ring of outline (3 px here) surrounds it.
+        assert!(count(&ringed, &white) as f64 > 0.9 * count(&plain, &white) as f64);
+        assert!(count(&ringed, &red) > count(&plain, &white) / 2);
+        let (a, b) = (plain.extent(0.5).unwrap(), ringed.extent(0.5).unwrap());
+        assert!(b.0 <= a.0 - 2 && b.2 >= a.2 + 2, "{a:?} vs {b:?}");
+        for f in crate::fonts::number_fonts() {
+            let mut p = Patch::new(0, 0, 100, 100);
+            draw_text(
+                &mut p,
+                fonts.number(f),
+                "47",
+                50.0,
+                50.0,
+                30.0,
+                1.0,
+                style(None),
+            );
+            let (_, y0, _, y1) = p.extent(0.5).unwrap();
+            assert!(
+                ((y1 - y0) as f64 - 30.0).abs() <= 4.0,
+                "{}: {}",
+                f.name,
+                y1 - y0
+            );
+        }
+    }
 }

@@ -818,29 +818,22 @@ mod tests {
             alpha: 1.0,
             outline,
         };
-        let mut plain = Patch::new(0, 0, 100, 100);
-        draw_text(
-            &mut plain,
-            &fonts.bold,
-            "8",
-            50.0,
-            50.0,
-            30.0,
-            1.0,
-            style(None),
-        );
-        let mut ringed = Patch::new(0, 0, 100, 100);
-        let outline = Some(([1.0, 0.0, 0.0], 0.1));
-        draw_text(
-            &mut ringed,
-            &fonts.bold,
-            "8",
-            50.0,
-            50.0,
-            30.0,
-            1.0,
-            style(outline),
-        );
+        let eight = |outline| {
+            let mut p = Patch::new(0, 0, 100, 100);
+            draw_text(
+                &mut p,
+                &fonts.bold,
+                "8",
+                50.0,
+                50.0,
+                30.0,
+                1.0,
+                style(outline),
+            );
+            p
+        };
+        let plain = eight(None);
+        let ringed = eight(Some(([1.0, 0.0, 0.0], 0.1)));
         let count = |p: &Patch, f: &dyn Fn(&[f32; 4]) -> bool| p.px.iter().filter(|q| f(q)).count();
         let white = |q: &[f32; 4]| q[3] > 0.9 && q[1] > 0.9;
         let red = |q: &[f32; 4]| q[3] > 0.9 && q[0] > 0.9 && q[1] < 0.1;

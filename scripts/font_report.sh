@@ -11,22 +11,30 @@
 # jersey precision (right numbers over numbers given) and recall (right numbers over tracklets
 # whose number is annotated), and team and role accuracy of matched boxes.
 #
-# Clips are cached in $OUT/clips/FONT (rendered again only when missing); each run writes the
-# predictions anew. Not run by CI (about 30 s of rendering per clip); the figures in the README
+# Clips are cached in $OUT/clips/PRESET/FONT (rendered again only when missing or of another
+# length, not when the renderer changed: remove $OUT/clips after a renderer change); each run
+# writes the predictions anew. Not run by CI (about 30 s of rendering per clip); the figures in the README
 # name the commit they came from.
 set -euo pipefail
+# GSR=path/to/gsr measures another build (e.g. a baseline) with the same clips.
+if [ -n "${GSR:-}" ]; then GSR=$(realpath "$GSR"); fi
 cd "$(dirname "$0")/.."
 SEEDS=${SEEDS:-"1 2 3 4 5"}
 FRAMES=${FRAMES:-150}
 PRESET=${PRESET:-broadcast}
 OUT=${OUT:-target/font-report}
-# GSR=path/to/gsr measures another build (e.g. a baseline) with the same clips.
 if [ -z "${GSR:-}" ]; then
     cargo build --release --quiet
-    GSR=target/release/gsr
+    GSR=$(realpath target/release/gsr)
+fi
+fonts=$("$GSR" synth --list-number-fonts | awk '{print $1}')
+if [ -z "$fonts" ]; then
+    echo "font_report: $GSR lists no number fonts" >&2
+    exit 2
 fi
 if [ $# -eq 0 ]; then
-    set -- $($GSR synth --list-number-fonts | awk '{print $1}')
+    # shellcheck disable=SC2086 # one font name a word
+    set -- $fonts
 fi
 mkdir -p "$OUT"
 printf '%-32s %-9s %10s %7s %10s %7s %6s %6s\n' font purpose jersey prec% numbered recall% team% role%
@@ -34,7 +42,7 @@ for spec in "$@"; do
     font=${spec%+outlined}
     extra=()
     if [ "$font" != "$spec" ]; then extra=(--outlined-numbers); fi
-    purpose=$($GSR synth --list-number-fonts | awk -v f="$font" '$1 == f {print $2}')
+    purpose=$("$GSR" synth --list-number-fonts | awk -v f="$font" '$1 == f {print $2}')
     if [ -z "$purpose" ]; then
         echo "font_report: unknown font $font" >&2
         exit 2
@@ -45,8 +53,8 @@ for spec in "$@"; do
         n=0
         if [ -d "$seq_dir/img1" ]; then n=$(find "$seq_dir/img1" -name "*.jpg" | wc -l); fi
         if [ ! -f "$seq_dir/Labels-GameState.json" ] || [ "$n" -ne "$FRAMES" ]; then
-            $GSR synth --out "$clips" --frames "$FRAMES" --preset "$PRESET" --seed "$s" --seq "$s" \
-                --number-font "$font" "${extra[@]}" --quiet
+            "$GSR" synth --out "$clips" --frames "$FRAMES" --preset "$PRESET" --seed "$s" \
+                --seq "$s" --number-font "$font" ${extra[@]+"${extra[@]}"} --quiet
         fi
     done
     pred="$OUT/pred/$PRESET/$spec"
@@ -58,8 +66,8 @@ for spec in "$@"; do
     for s in $SEEDS; do
         ln -s "$(realpath "$(printf '%s/valid/SNGS-%03d' "$clips" "$s")")" "$gt/valid/"
     done
-    $GSR run "$gt/valid" --out "$pred" --oracle calibration,tracking --quiet >/dev/null
-    line=$($GSR eval-id --gt "$gt" --pred "$pred" | awk '$1 == "COMBINED"')
+    "$GSR" run "$gt/valid" --out "$pred" --oracle calibration,tracking --quiet >/dev/null
+    line=$("$GSR" eval-id --gt "$gt" --pred "$pred" | awk '$1 == "COMBINED"')
     # COMBINED matched missed team% role% right/given prec% right/numbered recall% det-rec%
     read -r _ _ _ team role given prec numbered recall _ <<<"$line"
     printf '%-32s %-9s %10s %7s %10s %7s %6s %6s\n' "$spec" "$purpose" "$given" "$prec" \

@@ -65,7 +65,7 @@ macro_rules! data_font {
 }
 
 /// Every embedded number font. The first is the renderer's default.
-pub static NUMBER_FONTS: [NumberFont; 14] = [
+static NUMBER_FONTS: [NumberFont; 14] = [
     NumberFont {
         name: "dejavu-sans-bold",
         family: "DejaVu",
@@ -196,8 +196,9 @@ pub fn number_font_names() -> String {
         .join(", ")
 }
 
-/// Height of the digit "8" over the font's pixel scale (ascent - descent), measured from its
-/// outline: the factor that turns a wanted digit height into a scale. Falls back to 0.63 (about
+/// Height of the digit "8" over the font's pixel scale (ascent - descent), measured on its
+/// outline's pixel bounds at 200 px (rounded out to whole pixels, and with the overshoot of a
+/// round digit): the factor that turns a wanted digit height into a scale. Falls back to 0.63 (about
 /// DejaVu's) when the glyph is missing.
 pub fn digit_height_of_scale(font: &FontRef) -> f32 {
     const PROBE_PX: f32 = 200.0;

@@ -106,6 +106,7 @@ pub fn draw_text(
     let outline_px = style
         .outline
         .map(|(c, w)| (c, (w * height_px).round().max(1.0) as i64));
+    let mut outlined_glyphs = Vec::new();
     for ch in text.chars() {
         let id = font.glyph_id(ch);
         let glyph = id.with_scale_and_position(scale, point(x, baseline));
@@ -126,8 +127,7 @@ pub fn draw_text(
             });
             continue;
         };
-        // Outlined: the coverage, dilated by a disc of radius r in the outline colour, then
-        // the glyph itself on top.
+        // Outlined: the coverage, kept until every glyph's ring is drawn.
         let (w, h) = (b.width() as i64 + 1, b.height() as i64 + 1);
         let mut cov = vec![0.0f32; (w * h) as usize];
         outlined.draw(|gx, gy, c| {
@@ -136,6 +136,12 @@ pub fn draw_text(
                 cov[(gy * w + gx) as usize] = c.min(1.0);
             }
         });
+        outlined_glyphs.push((oc, r, gx0, gy0, w, h, cov));
+    }
+    // The rings of all glyphs (each coverage dilated by a disc of radius r in the outline
+    // colour) under all glyphs: a ring never covers a neighbouring digit.
+    for (oc, r, gx0, gy0, w, h, cov) in &outlined_glyphs {
+        let (oc, r, gx0, gy0, w, h) = (*oc, *r, *gx0, *gy0, *w, *h);
         let (dw, dh) = (w + 2 * r, h + 2 * r);
         let mut dil = vec![0.0f32; (dw * dh) as usize];
         for y in 0..h {
@@ -161,8 +167,10 @@ pub fn draw_text(
                 patch.paint(gx0 - r + x, gy0 - r + y, oc, c * style.alpha);
             }
         }
-        for y in 0..h {
-            for x in 0..w {
+    }
+    for (_, _, gx0, gy0, w, h, cov) in &outlined_glyphs {
+        for y in 0..*h {
+            for x in 0..*w {
                 let c = cov[(y * w + x) as usize];
                 patch.paint(gx0 + x, gy0 + y, style.colour, c * style.alpha);
             }

@@ -92,9 +92,11 @@ pub struct SceneParams {
     pub max_speed_mps: f64,
     /// Largest acceleration, m/s^2.
     pub max_accel_mps2: f64,
-    /// Typeface of the shirt numbers (every preset: DejaVu Sans Bold, a template font).
+    /// Typeface of the shirt numbers.
+    /// Default (every preset): DejaVu Sans Bold, a template font.
     pub number_font: &'static NumberFont,
-    /// Two-colour numbers: an outline of an accent colour around each digit (presets: off).
+    /// Two-colour numbers: an outline of an accent colour around each digit.
+    /// Default (every preset): `false`.
     pub outlined_numbers: bool,
 }
 

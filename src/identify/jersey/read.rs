@@ -520,6 +520,10 @@ fn classify(
     let s = templates.scores(&grid, b.aspect(), p.squeeze_range);
     let mut order: [usize; 10] = std::array::from_fn(|i| i);
     order.sort_by(|&a, &b| s[b].total_cmp(&s[a]).then(a.cmp(&b)));
+    let (s1, s2) = (s[order[0]] as f64, s[order[1]] as f64);
+    if s1 < p.min_ncc {
+        return Err(Stage::Ncc);
+    }
     // Topology, which no typeface changes: a digit with a clear hole is not 1, 2, 3, 5 or 7,
     // one with two is 8. The best match breaking it is no read (a hole blur has closed says
     // nothing, so only seen holes count).
@@ -530,10 +534,6 @@ fn classify(
     };
     if !allowed {
         return Err(Stage::Topology);
-    }
-    let (s1, s2) = (s[order[0]] as f64, s[order[1]] as f64);
-    if s1 < p.min_ncc {
-        return Err(Stage::Ncc);
     }
     if s1 - s2 < p.min_margin {
         return Err(Stage::Margin);
@@ -796,9 +796,10 @@ mod tests {
             for digit in 0..10u8 {
                 let n = holes_of(&font, digit, 40.0);
                 let expected: &[usize] = match digit {
+                    // Dosis dots its zero, which leaves one hole all the same.
                     0 | 6 | 9 => &[1],
                     8 => &[2],
-                    // An open or a closed 4; Dosis dots its zero, which is one hole all the same.
+                    // An open or a closed 4.
                     4 => &[0, 1],
                     _ => &[0],
                 };

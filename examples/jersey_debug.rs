@@ -13,7 +13,7 @@ use std::time::Instant;
 use gsr::dataset::{read_frame, read_labels};
 use gsr::geom::ImageBox;
 use gsr::identify::jersey::{
-    read_number_diag, torso_occluded, vote_number, DigitTemplates, JerseyParams, JerseyRead, Stage,
+    read_number_trace, torso_occluded, vote_number, DigitTemplates, JerseyParams, JerseyRead, Stage,
 };
 use gsr::state::{JerseyNumber, Role};
 use rayon::prelude::*;
@@ -61,6 +61,7 @@ fn main() {
                 "vote_dominance" => params.vote_dominance = v,
                 "min_ncc" => params.min_ncc = v,
                 "min_margin" => params.min_margin = v,
+                "max_crossing_mismatch" => params.max_crossing_mismatch = v as usize,
                 "min_ring_shirt_share" => params.min_ring_shirt_share = v,
                 "min_flank_shirt_share" => params.min_flank_shirt_share = v,
                 "flank_width_ratio" => params.flank_width_ratio = v,
@@ -157,8 +158,31 @@ fn main() {
                         let (r, stage) = if torso_occluded(b, &all, &params) {
                             (None, None)
                         } else {
-                            match read_number_diag(&img, b, &templates, &params) {
-                                Ok(r) => (Some(r), None),
+                            match read_number_trace(&img, b, &templates, &params) {
+                                Ok((r, inks)) => {
+                                    if std::env::var_os("JERSEY_SHAPE").is_some() {
+                                        let rh = inks
+                                            .iter()
+                                            .map(|d| d.inscribed_radius_px() / d.h_px as f64)
+                                            .fold(0.0, f64::max);
+                                        let xm = inks
+                                            .iter()
+                                            .map(|d| d.crossing_mismatch)
+                                            .max()
+                                            .unwrap_or(0);
+                                        println!(
+                                            "shape {} rh {rh:.3} h {} xm {xm} n {}",
+                                            if Some(r.number) == *gt {
+                                                "right"
+                                            } else {
+                                                "wrong"
+                                            },
+                                            inks[0].h_px,
+                                            r.number
+                                        );
+                                    }
+                                    (Some(r), None)
+                                }
                                 Err(s) => (None, Some(s)),
                             }
                         };

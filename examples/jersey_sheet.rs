@@ -7,6 +7,9 @@
 //!     cargo run --release --example jersey_sheet -- mot SEQ_DIR OUT.png [STEP]
 //!     cargo run --release --example jersey_sheet -- yolo IMAGES LABELS OUT.png
 //!
+//! With `GSR_INK=1` in the environment the ink of each read digit (the pixels the reader took
+//! for the number) is painted magenta on its crop.
+//!
 //! `mot`: a MOT sequence (`img1/`, `gt/gt.txt`), every STEP-th frame (default 5) that is on
 //! disk (a ground truth may run past the frames shipped). `yolo`:
 //! frames and YOLO label files of the same stem (`class cx cy w h`, normalised), every box.
@@ -15,12 +18,14 @@ use std::path::{Path, PathBuf};
 
 use gsr::dataset::{read_frame, read_mot_rows};
 use gsr::geom::ImageBox;
-use gsr::identify::jersey::{read_number, DigitTemplates, JerseyParams, JerseyRead};
+use gsr::identify::jersey::{
+    read_number_trace, DigitInk, DigitTemplates, JerseyParams, JerseyRead,
+};
 use gsr::render::overlay::draw_label;
 use image::{imageops, Rgb, RgbImage};
 
-/// One box read: frame file, box, read.
-type Read = (PathBuf, ImageBox, JerseyRead);
+/// One box read: frame file, box, read, ink of its digits.
+type Read = (PathBuf, ImageBox, JerseyRead, Vec<DigitInk>);
 
 const CELL_H: u32 = 160;
 const COLUMNS: u32 = 12;
@@ -67,8 +72,8 @@ fn main() {
             small += 1;
             continue;
         }
-        if let Some(r) = read_number(img, b, &templates, &params) {
-            reads.push((file.clone(), *b, r));
+        if let Ok((r, ink)) = read_number_trace(img, b, &templates, &params) {
+            reads.push((file.clone(), *b, r, ink));
         }
     }
     println!(
@@ -76,16 +81,30 @@ fn main() {
         params.min_digit_height_px,
         reads.len()
     );
-    for (file, b, r) in &reads {
+    for (file, b, r, inks) in &reads {
+        let shape: Vec<String> = inks
+            .iter()
+            .map(|d| {
+                format!(
+                    "h{} x{} r/h {:.3} fill {:.2} cx {:.2}",
+                    d.h_px,
+                    d.crossing_mismatch,
+                    d.inscribed_radius_px() / d.h_px as f64,
+                    d.ink.iter().filter(|&&v| v).count() as f64 / d.ink.len() as f64,
+                    ((d.x0_px as f64 + d.w_px as f64 / 2.0) - b.x_px) / b.w_px
+                )
+            })
+            .collect();
         println!(
-            "{} {:.0} {:.0} {:.0} {:.0} read {} ({:.2})",
+            "{} {:.0} {:.0} {:.0} {:.0} read {} ({:.2}) {}",
             file.display(),
             b.x_px,
             b.y_px,
             b.w_px,
             b.h_px,
             r.number.value(),
-            r.confidence
+            r.confidence,
+            shape.join(" | ")
         );
     }
     if let Err(e) = sheet(&reads).save(&out) {
@@ -165,13 +184,31 @@ fn sheet(reads: &[Read]) -> RgbImage {
         rows * (CELL_H + label_h),
         Rgb([30, 30, 30]),
     );
+    let paint_ink = std::env::var_os("GSR_INK").is_some_and(|v| v == "1");
     let mut current: Option<(PathBuf, RgbImage)> = None;
-    for (i, (file, b, r)) in reads.iter().enumerate() {
+    for (i, (file, b, r, inks)) in reads.iter().enumerate() {
         if current.as_ref().is_none_or(|(f, _)| f != file) {
             let Ok(img) = read_frame(file) else { continue };
             current = Some((file.clone(), img));
         }
-        let Some((_, img)) = &current else { continue };
+        let Some((_, frame)) = &current else { continue };
+        let mut painted;
+        let img = if paint_ink {
+            painted = frame.clone();
+            for d in inks {
+                for y in 0..d.h_px {
+                    for x in 0..d.w_px {
+                        let (px, py) = ((d.x0_px + x) as u32, (d.y0_px + y) as u32);
+                        if d.ink[y * d.w_px + x] && px < painted.width() && py < painted.height() {
+                            painted.put_pixel(px, py, Rgb([255, 0, 255]));
+                        }
+                    }
+                }
+            }
+            &painted
+        } else {
+            frame
+        };
         let x0 = b.x_px.max(0.0) as u32;
         let y0 = b.y_px.max(0.0) as u32;
         let w = (b.w_px as u32).clamp(1, img.width().saturating_sub(x0).max(1));

@@ -18,7 +18,7 @@ mod templates;
 
 use std::collections::BTreeMap;
 
-pub use read::Stage;
+pub use read::{DigitInk, Stage};
 pub use templates::DigitTemplates;
 
 use crate::geom::ImageBox;
@@ -112,6 +112,13 @@ pub struct JerseyParams {
     /// Digit heights (pixels) the templates are rendered at.
     /// Default: `vec![9.0, 12.0, 16.0, 24.0]`.
     pub template_heights_px: Vec<f64>,
+    /// Largest radius of a disc inside a digit's ink, as a share of its height (half the
+    /// thickest stroke; [`DigitInk::inscribed_radius_px`]). Digits are strokes: 99% of the right
+    /// reads of the synthetic broadcast clips in ten typefaces, outlined ones included, are at
+    /// most 0.26; the false reads on real side views (a white shoulder panel, a sleeve, skin) are
+    /// blobs at 0.25-0.5.
+    /// Default: `0.26`.
+    pub max_stroke_radius_of_height: f64,
     /// Least normalised cross-correlation of a digit with its best template (0.62 with the
     /// DejaVu templates alone; more template fonts let noise find a closer template, and 0.66
     /// removed every wrong tracklet of the broadcast tuning-font clips at no loss of recall).
@@ -127,6 +134,10 @@ pub struct JerseyParams {
     /// goalkeeper's, and the role stage names goalkeepers.
     /// Default: `false`.
     pub read_lone_one: bool,
+    /// Most rows plus columns of the 10 x 14 grid (24 in all) on which a digit may cross a
+    /// different number of strokes than the closest template of the digit it is read as.
+    /// Default: `4`.
+    pub max_crossing_mismatch: usize,
     /// Least margin of the best digit over the runner-up, and the margin of full confidence.
     /// Default: `0.04`.
     pub min_margin: f64,
@@ -186,9 +197,11 @@ impl Default for JerseyParams {
             min_flank_shirt_share: 0.85,
             squeeze_range: (0.4, 1.3),
             template_heights_px: vec![9.0, 12.0, 16.0, 24.0],
+            max_stroke_radius_of_height: 0.26,
             min_ncc: 0.66,
             min_hole_share: 0.03,
             read_lone_one: false,
+            max_crossing_mismatch: 4,
             min_margin: 0.04,
             full_margin: 0.2,
             rival_ratio: 0.8,
@@ -218,7 +231,9 @@ pub fn read_number(
     templates: &DigitTemplates,
     params: &JerseyParams,
 ) -> Option<JerseyRead> {
-    read::read(img, image_box, templates, params).ok()
+    read::read(img, image_box, templates, params)
+        .ok()
+        .map(|r| r.0)
 }
 
 /// [`read_number`] that also tells, when nothing is read, the stage at which the furthest
@@ -230,6 +245,17 @@ pub fn read_number_diag(
     templates: &DigitTemplates,
     params: &JerseyParams,
 ) -> Result<JerseyRead, Stage> {
+    read::read(img, image_box, templates, params).map(|r| r.0)
+}
+
+/// [`read_number_diag`] that also gives the ink of each digit of the read (a looking aid).
+#[doc(hidden)]
+pub fn read_number_trace(
+    img: &image::RgbImage,
+    image_box: &ImageBox,
+    templates: &DigitTemplates,
+    params: &JerseyParams,
+) -> Result<(JerseyRead, Vec<DigitInk>), Stage> {
     read::read(img, image_box, templates, params)
 }
 

@@ -41,12 +41,85 @@ pub enum Stage {
     PairHeight,
     Polarity,
     Aspect,
+    Stroke,
     Ncc,
     Topology,
     Margin,
+    Crossings,
     Zero,
     LoneOne,
     Rival,
+}
+
+/// The ink of one digit of an accepted read, in image pixels (a measurement aid).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct DigitInk {
+    /// Top-left pixel of the digit's ink box in the image.
+    pub x0_px: usize,
+    pub y0_px: usize,
+    pub w_px: usize,
+    pub h_px: usize,
+    /// Row-major ink mask of the box.
+    pub ink: Vec<bool>,
+    /// Rows and columns of the grid whose crossings differ from the best template's.
+    pub crossing_mismatch: usize,
+}
+
+impl DigitInk {
+    /// Radius of the widest disc inside the ink (pixels, chamfer 3-4 distance to the nearest
+    /// non-ink pixel, outside the box counting as non-ink): half the thickest stroke. A digit is
+    /// drawn with strokes, so this stays a small share of its height in every typeface, while
+    /// a blob (a sleeve, a shoulder panel, a patch of skin) is as thick as it is tall.
+    pub fn inscribed_radius_px(&self) -> f64 {
+        inscribed_radius_px(self.w_px, self.h_px, |x, y| self.ink[y * self.w_px + x])
+    }
+}
+
+/// See [`DigitInk::inscribed_radius_px`]: the largest chamfer 3-4 distance (in pixels) from an
+/// ink pixel of the `w x h` box to the nearest pixel that is not ink.
+fn inscribed_radius_px(w: usize, h: usize, ink: impl Fn(usize, usize) -> bool) -> f64 {
+    if w == 0 || h == 0 {
+        return 0.0;
+    }
+    // Distances in thirds of a pixel, with a frame of non-ink around the box.
+    let (pw, ph) = (w + 2, h + 2);
+    let mut d = vec![0u32; pw * ph];
+    for y in 0..h {
+        for x in 0..w {
+            if ink(x, y) {
+                d[(y + 1) * pw + x + 1] = u32::MAX / 2;
+            }
+        }
+    }
+    for y in 1..ph - 1 {
+        for x in 1..pw - 1 {
+            let i = y * pw + x;
+            if d[i] == 0 {
+                continue;
+            }
+            let v = (d[i - 1] + 3)
+                .min(d[i - pw] + 3)
+                .min(d[i - pw - 1] + 4)
+                .min(d[i - pw + 1] + 4);
+            d[i] = d[i].min(v);
+        }
+    }
+    let mut best = 0;
+    for y in (1..ph - 1).rev() {
+        for x in (1..pw - 1).rev() {
+            let i = y * pw + x;
+            if d[i] == 0 {
+                continue;
+            }
+            let v = (d[i + 1] + 3)
+                .min(d[i + pw] + 3)
+                .min(d[i + pw + 1] + 4)
+                .min(d[i + pw - 1] + 4);
+            d[i] = d[i].min(v);
+            best = best.max(d[i]);
+        }
+    }
+    best as f64 / 3.0
 }
 
 /// A connected component of the foreground mask.
@@ -65,6 +138,8 @@ struct Torso {
     /// Row of the window's top in box-height fractions.
     top_of_box: f64,
     box_h_px: f64,
+    /// The window's top-left pixel in the image.
+    origin_px: (usize, usize),
     contrast: Raster,
     /// Component label per pixel (0 = shirt).
     labels: Vec<u32>,
@@ -254,6 +329,7 @@ fn torso(img: &RgbImage, b: &ImageBox, digit_px: f64, p: &JerseyParams) -> Resul
         h,
         top_of_box: (y0 - b.y_px) / b.h_px,
         box_h_px: b.h_px,
+        origin_px: (ox as usize, oy as usize),
         contrast,
         labels,
         luma_diff,
@@ -495,7 +571,8 @@ fn classify(
     d: &DigitBox,
     templates: &DigitTemplates,
     p: &JerseyParams,
-) -> Result<(u8, f64), Stage> {
+    lone: bool,
+) -> Result<(u8, f64, usize), Stage> {
     let b = d.bbox;
     let mut r = Raster::new(b.w(), b.h());
     for y in 0..b.h() {
@@ -540,7 +617,14 @@ fn classify(
     }
     let a = ((s1 - p.min_ncc) / (1.0 - p.min_ncc)).clamp(0.0, 1.0);
     let m = ((s1 - s2) / p.full_margin).clamp(0.0, 1.0);
-    Ok((order[0] as u8, 0.5 * (a + m)))
+    // Crossings: how many strokes each row and column of the grid cuts, which typefaces
+    // share; a lone digit's closest template of its digit must agree on most of them (a lone
+    // digit has no partner to vouch for it, and limbs, collars and sleeve edges match 4 and 7).
+    let mismatch = templates.crossing_mismatch(order[0] as u8, &grid);
+    if lone && mismatch > p.max_crossing_mismatch {
+        return Err(Stage::Crossings);
+    }
+    Ok((order[0] as u8, 0.5 * (a + m), mismatch))
 }
 
 /// Whether some component other than `own` stands beside `b` (vertically overlapping it by
@@ -584,7 +668,7 @@ fn read_hypothesis(
     digits: &[DigitBox],
     templates: &DigitTemplates,
     p: &JerseyParams,
-) -> Result<JerseyRead, Stage> {
+) -> Result<(JerseyRead, Vec<DigitInk>), Stage> {
     let u = digits
         .iter()
         .skip(1)
@@ -614,11 +698,20 @@ fn read_hypothesis(
     }
     let mut value = 0u16;
     let mut conf = 1.0f64;
+    let mut mismatches = Vec::new();
     for d in digits {
         if d.bbox.aspect() > p.max_digit_aspect {
             return Err(Stage::Aspect);
         }
-        let (digit, c) = classify(t, d, templates, p)?;
+        let b = d.bbox;
+        let radius = inscribed_radius_px(b.w(), b.h(), |x, y| {
+            t.labels[(b.y0 + y) * t.w + b.x0 + x] == d.label
+        });
+        if digits.len() == 1 && radius > p.max_stroke_radius_of_height * b.h() as f64 {
+            return Err(Stage::Stroke);
+        }
+        let (digit, c, mis) = classify(t, d, templates, p, digits.len() == 1)?;
+        mismatches.push(mis);
         value = value * 10 + digit as u16;
         conf = conf.min(c);
     }
@@ -630,10 +723,37 @@ fn read_hypothesis(
     if value == 1 && !p.read_lone_one {
         return Err(Stage::LoneOne);
     }
-    Ok(JerseyRead {
+    let read = JerseyRead {
         number: JerseyNumber::new(value).map_err(|_| Stage::Zero)?,
         confidence: conf,
-    })
+    };
+    Ok((
+        read,
+        digits
+            .iter()
+            .zip(mismatches)
+            .map(|(d, m)| DigitInk {
+                crossing_mismatch: m,
+                ..digit_ink(t, d)
+            })
+            .collect(),
+    ))
+}
+
+/// The ink of `d` in image pixels.
+fn digit_ink(t: &Torso, d: &DigitBox) -> DigitInk {
+    let b = d.bbox;
+    DigitInk {
+        x0_px: t.origin_px.0 + b.x0,
+        y0_px: t.origin_px.1 + b.y0,
+        w_px: b.w(),
+        h_px: b.h(),
+        ink: (b.y0..=b.y1)
+            .flat_map(|y| (b.x0..=b.x1).map(move |x| (x, y)))
+            .map(|(x, y)| t.labels[y * t.w + x] == d.label)
+            .collect(),
+        crossing_mismatch: 0,
+    }
 }
 
 /// See [`super::read_number`].
@@ -642,7 +762,7 @@ pub fn read(
     b: &ImageBox,
     templates: &DigitTemplates,
     p: &JerseyParams,
-) -> Result<JerseyRead, Stage> {
+) -> Result<(JerseyRead, Vec<DigitInk>), Stage> {
     if !(b.h_px.is_finite() && b.w_px.is_finite() && b.x_px.is_finite() && b.y_px.is_finite()) {
         return Err(Stage::TooSmall);
     }
@@ -652,7 +772,7 @@ pub fn read(
     }
     let mut t = torso(img, b, digit_px, p)?;
     let mut furthest = Stage::CompHeight;
-    let mut reads: Vec<JerseyRead> = Vec::new();
+    let mut reads: Vec<(JerseyRead, Vec<DigitInk>)> = Vec::new();
     for &level in &p.fg_levels {
         for (l, &c) in t.labels.iter_mut().zip(&t.contrast.v) {
             if *l != OUTSIDE {
@@ -661,20 +781,19 @@ pub fn read(
         }
         read_level(&mut t, digit_px, templates, p, &mut reads, &mut furthest);
     }
-    let best = reads
-        .iter()
-        .copied()
-        .max_by(|a, b| a.confidence.total_cmp(&b.confidence))
+    let best = (0..reads.len())
+        .max_by(|&a, &b| reads[a].0.confidence.total_cmp(&reads[b].0.confidence))
         .ok_or(furthest)?;
+    let top = reads[best].0;
     let rival = reads
         .iter()
-        .filter(|r| r.number != best.number)
-        .map(|r| r.confidence)
+        .filter(|r| r.0.number != top.number)
+        .map(|r| r.0.confidence)
         .fold(0.0, f64::max);
-    if rival >= p.rival_ratio * best.confidence {
+    if rival >= p.rival_ratio * top.confidence {
         return Err(Stage::Rival);
     }
-    Ok(best)
+    Ok(reads.swap_remove(best))
 }
 
 /// Finds and reads the hypotheses of one foreground level of `t` into `reads`; `furthest` is
@@ -684,7 +803,7 @@ fn read_level(
     digit_px: f64,
     templates: &DigitTemplates,
     p: &JerseyParams,
-    reads: &mut Vec<JerseyRead>,
+    reads: &mut Vec<(JerseyRead, Vec<DigitInk>)>,
     furthest: &mut Stage,
 ) {
     let comps = components(t);
@@ -778,6 +897,7 @@ mod tests {
             h: r.h,
             top_of_box: 0.0,
             box_h_px: r.h as f64,
+            origin_px: (0, 0),
             contrast: r.clone(),
             labels,
             luma_diff: vec![0.0; r.w * r.h],

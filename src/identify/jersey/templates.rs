@@ -130,6 +130,8 @@ pub struct Template {
     /// Ink-box width over height of the upright glyph.
     pub aspect: f64,
     pub grid: [f32; GRID_N],
+    /// Strokes crossed along each row and column of the grid ([`crossings`]).
+    pub crossings: ([u8; GRID_H], [u8; GRID_W]),
 }
 
 /// Renders `digit` with digits about `height_px` tall; the coverage raster with a one-pixel
@@ -198,6 +200,7 @@ impl DigitTemplates {
                         templates.push(Template {
                             digit,
                             aspect: b.aspect(),
+                            crossings: crossings(&grid),
                             grid,
                         });
                     }
@@ -239,6 +242,42 @@ impl DigitTemplates {
         }
         best
     }
+
+    /// Least number of grid rows plus columns on which `grid` crosses a different number of
+    /// strokes than a template of `digit` ([`crossings`]); `usize::MAX` without a template.
+    pub fn crossing_mismatch(&self, digit: u8, grid: &[f32; GRID_N]) -> usize {
+        let (rows, cols) = crossings(grid);
+        self.templates
+            .iter()
+            .filter(|t| t.digit == digit)
+            .map(|t| {
+                let r = rows.iter().zip(&t.crossings.0).filter(|(a, b)| a != b);
+                let c = cols.iter().zip(&t.crossings.1).filter(|(a, b)| a != b);
+                r.count() + c.count()
+            })
+            .min()
+            .unwrap_or(usize::MAX)
+    }
+}
+
+/// Number of ink runs (cells above the grid's mean) along each row and each column of a
+/// normalised grid: the strokes a horizontal and a vertical scan line cross, which a typeface
+/// changes little (a 0 is crossed twice across its middle, an 8 three times down its centre).
+pub fn crossings(grid: &[f32; GRID_N]) -> ([u8; GRID_H], [u8; GRID_W]) {
+    let ink = |x: usize, y: usize| grid[y * GRID_W + x] > 0.0;
+    let mut rows = [0u8; GRID_H];
+    for (y, r) in rows.iter_mut().enumerate() {
+        *r = (0..GRID_W)
+            .filter(|&x| ink(x, y) && (x == 0 || !ink(x - 1, y)))
+            .count() as u8;
+    }
+    let mut cols = [0u8; GRID_W];
+    for (x, c) in cols.iter_mut().enumerate() {
+        *c = (0..GRID_H)
+            .filter(|&y| ink(x, y) && (y == 0 || !ink(x, y - 1)))
+            .count() as u8;
+    }
+    (rows, cols)
 }
 
 #[cfg(test)]
@@ -261,6 +300,55 @@ mod tests {
         let bold: Vec<&Template> = t.templates.iter().take(10).collect();
         assert!(bold.iter().all(|t| t.aspect > 0.3 && t.aspect < 0.95));
         assert!(bold[1].aspect < bold[0].aspect);
+    }
+
+    /// The grid of `digit` of `font` rendered `height_px` tall.
+    fn grid_of(font: &FontRef, digit: u8, height_px: f32) -> [f32; GRID_N] {
+        let r = render_digit(font, digit, height_px, 0.3).unwrap();
+        to_grid(&r, &ink_box(&r, 0.5).unwrap()).unwrap()
+    }
+
+    #[test]
+    fn crossings_agree_across_typefaces_and_not_with_blobs() {
+        let p = JerseyParams::default();
+        let t = DigitTemplates::new(&p);
+        // Every digit of every embedded typeface (the tuning and report fonts are in no
+        // template) crosses its strokes like some template of its digit, at two sizes, bar one.
+        let mut worst = Vec::new();
+        for f in fonts::number_fonts() {
+            let font = f.font().unwrap();
+            for digit in 0..10u8 {
+                for h in [14.0, 30.0] {
+                    let m = t.crossing_mismatch(digit, &grid_of(&font, digit, h));
+                    if m > p.max_crossing_mismatch {
+                        worst.push(format!("{} {digit} at {h} px: {m}", f.name));
+                    }
+                }
+            }
+        }
+        // One of the 280 renders strays: Dosis ExtraBold's 4 at 14 px (6 rows and columns off;
+        // a report font, so a lone 4 in it is not read at that size).
+        assert!(worst.len() <= 1, "{worst:#?}");
+        // A filled ellipse (a sleeve, a shoulder panel) is crossed once everywhere: no
+        // template of 0, 4 or 8 agrees with it (a 7 is crossed once almost everywhere too:
+        // blobs read as 7 are the stroke check's).
+        let mut blob = Raster::new(12, 18);
+        for y in 0..18 {
+            for x in 0..12 {
+                let (dx, dy) = ((x as f32 - 5.5) / 6.0, (y as f32 - 8.5) / 9.0);
+                blob.v[y * 12 + x] = f32::from(dx * dx + dy * dy <= 1.0);
+            }
+        }
+        let g = to_grid(&blob, &ink_box(&blob, 0.5).unwrap()).unwrap();
+        for digit in [0u8, 4, 8] {
+            let m = t.crossing_mismatch(digit, &g);
+            assert!(m > p.max_crossing_mismatch, "ellipse as {digit}: {m}");
+        }
+        // Without a template of the digit nothing agrees.
+        let none = DigitTemplates {
+            templates: Vec::new(),
+        };
+        assert_eq!(none.crossing_mismatch(3, &g), usize::MAX);
     }
 
     #[test]

@@ -297,3 +297,56 @@ fn blurred_numbers_are_read_at_small_sizes() {
     // The middle level alone reads far fewer of them.
     assert!(single_right <= 12, "{single_right}");
 }
+
+/// Paints the solid silhouette of a 4 `h_px` tall centred at (`cx`, `cy`): its triangle filled
+/// and a thick stem, ink everywhere a 4 would enclose.
+fn solid_four(img: &mut RgbImage, cx: f64, cy: f64, h_px: f64, colour: [u8; 3]) {
+    let w = 0.7 * h_px;
+    let (x0, y0) = (cx - w / 2.0, cy - h_px / 2.0);
+    for y in 0..img.height() {
+        for x in 0..img.width() {
+            let (u, v) = ((x as f64 + 0.5 - x0) / w, (y as f64 + 0.5 - y0) / h_px);
+            let triangle = (0.0..=0.75).contains(&v) && u <= 1.0 && u >= 0.75 * (1.0 - v / 0.75);
+            let stem = (0.45..=0.95).contains(&u) && (0.0..=1.0).contains(&v);
+            if triangle || stem {
+                img.put_pixel(x, y, Rgb(colour));
+            }
+        }
+    }
+}
+
+#[test]
+fn a_blob_on_the_back_is_not_read_as_a_lone_digit() {
+    // A white patch of digit height on a plain shirt, shaped like a 4 with no counter (a
+    // shoulder panel or a sleeve of a side view, as on real kits): the templates match it, but
+    // it is no drawing of strokes.
+    let (p, t) = setup();
+    let (mut img, b) = athlete("", 18.0, 1.0, [40, 120, 60], [245, 245, 245]);
+    let (cx, cy) = (b.x_px + 0.5 * b.w_px, b.y_px + 0.34 * b.h_px);
+    solid_four(&mut img, cx, cy, 18.0, [245, 245, 245]);
+    assert_eq!(read_number(&img, &b, &t, &p), None);
+    // Each structural check alone refuses it, and without both it is read as a 4.
+    let lax = JerseyParams {
+        max_stroke_radius_of_height: 1.0,
+        max_crossing_mismatch: 24,
+        ..p.clone()
+    };
+    let loose = read_number(&img, &b, &t, &lax).map(|r| r.number.value());
+    assert_eq!(loose, Some(4));
+    let strokes_only = JerseyParams {
+        max_crossing_mismatch: 24,
+        ..p.clone()
+    };
+    assert_eq!(
+        read_number_diag(&img, &b, &t, &strokes_only),
+        Err(Stage::Stroke)
+    );
+    let crossings_only = JerseyParams {
+        max_stroke_radius_of_height: 1.0,
+        ..p.clone()
+    };
+    assert_eq!(
+        read_number_diag(&img, &b, &t, &crossings_only),
+        Err(Stage::Crossings)
+    );
+}

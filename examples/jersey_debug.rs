@@ -50,6 +50,11 @@ fn main() {
     if let Ok(set) = std::env::var("JERSEY_SET") {
         for kv in set.split(',').filter(|s| !s.is_empty()) {
             let (k, v) = kv.split_once('=').expect("name=value");
+            if k == "template_heights_px" {
+                params.template_heights_px =
+                    v.split('/').map(|x| x.parse().expect("number")).collect();
+                continue;
+            }
             if k == "fg_levels" {
                 params.fg_levels = v.split('/').map(|x| x.parse().expect("number")).collect();
                 continue;

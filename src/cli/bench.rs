@@ -61,6 +61,7 @@ pub fn run(a: BenchArgs) -> Result<(), Failure> {
     let mut decode = Vec::new();
     let mut total = Vec::new();
     let mut stages: [Vec<f64>; 4] = Default::default();
+    let mut evidence = Vec::new();
     for run in 1..=a.runs {
         let t = Instant::now();
         let pixels: u64 = frames
@@ -75,6 +76,7 @@ pub fn run(a: BenchArgs) -> Result<(), Failure> {
         let r = run_clip(&frames, None, &params, &|_| {}).map_err(|e| bad(e.into()))?;
         let p = t.elapsed().as_secs_f64();
         let s = r.times;
+        evidence.push(s.evidence_thread_s);
         for (k, v) in [
             s.calibration_s,
             s.detection_s,
@@ -108,8 +110,15 @@ pub fn run(a: BenchArgs) -> Result<(), Failure> {
         n as f64 / p,
         p / d
     );
+    // Kit colours and number reads are taken inside the detection pass (same decoded frame).
+    let evidence_ms = 1e3 * median(evidence) / n.max(1) as f64;
     for (name, v) in names.iter().zip(&stage_medians) {
         println!("    {name:<14} {v:8.2} s");
+        if *name == "detection" {
+            println!(
+                "      of which identification evidence {evidence_ms:.2} ms per frame (thread time: kit colours and number reads)"
+            );
+        }
     }
     let peak = peak_rss_mib();
     match peak {
@@ -126,6 +135,7 @@ pub fn run(a: BenchArgs) -> Result<(), Failure> {
             "frames_per_s": n as f64 / p,
             "ratio_to_decode": p / d,
             "stages_s": names.iter().zip(&stage_medians).map(|(k, v)| (k.to_string(), serde_json::json!(v))).collect::<serde_json::Map<_, _>>(),
+            "evidence_ms_per_frame": evidence_ms,
             "peak_rss_mib": peak,
         });
         let text = serde_json::to_string_pretty(&v).map_err(|e| Failure::Internal(e.into()))?;

@@ -24,6 +24,8 @@ pub struct DetectedFrame {
     pub detections: Vec<AthleteDetection>,
     /// What each detection shows for identification (same order; empty when not observed).
     pub evidence: Vec<DetectionEvidence>,
+    /// Thread time spent taking `evidence` (kit colours, number reads), seconds.
+    pub evidence_s: f64,
 }
 
 /// Detects the athletes of every frame of a calibrated clip (`clip` must be the calibration of
@@ -144,6 +146,7 @@ pub fn detect_files_with(
                     Err(_) => (Vec::new(), None),
                 },
             };
+            let t_evidence = std::time::Instant::now();
             let evidence = observer
                 .map(|o| {
                     let boxes: Vec<ImageBox> = detections.iter().map(|d| d.image_box).collect();
@@ -153,6 +156,7 @@ pub fn detect_files_with(
                     }
                 })
                 .unwrap_or_default();
+            let evidence_s = t_evidence.elapsed().as_secs_f64();
             progress(done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1);
             Ok(DetectedFrame {
                 width: img.width(),
@@ -160,6 +164,7 @@ pub fn detect_files_with(
                 camera: camera.clone(),
                 detections,
                 evidence,
+                evidence_s,
             })
         })
         .collect()

@@ -61,6 +61,9 @@ pub struct StageTimes {
     pub detection_s: f64,
     pub tracking_s: f64,
     pub identification_s: f64,
+    /// Thread time of the identification evidence (kit colours and number reads of every
+    /// detection), summed over frames: part of `detection_s`'s work, spread over its threads.
+    pub evidence_thread_s: f64,
 }
 
 /// The result of one clip.
@@ -223,7 +226,9 @@ pub fn run_clip(
                 .map(|((f, dets), cam)| {
                     let img = read_frame(f)?;
                     let boxes: Vec<ImageBox> = dets.iter().map(|d| d.1.image_box).collect();
+                    let t = Instant::now();
                     let evidence = observer.observe(&img, &boxes);
+                    let evidence_s = t.elapsed().as_secs_f64();
                     step();
                     Ok(DetectedFrame {
                         width: img.width(),
@@ -231,6 +236,7 @@ pub fn run_clip(
                         camera: cam.clone(),
                         detections: dets.iter().map(|d| d.1.clone()).collect(),
                         evidence,
+                        evidence_s,
                     })
                 })
                 .collect::<Result<_, DatasetError>>()?;
@@ -314,6 +320,7 @@ pub fn run_clip(
             detection_s: (t2 - t1).as_secs_f64(),
             tracking_s: (t3 - t2).as_secs_f64(),
             identification_s: (t4 - t3).as_secs_f64(),
+            evidence_thread_s: detected.iter().map(|d| d.evidence_s).sum(),
         },
     })
 }

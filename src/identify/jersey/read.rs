@@ -61,7 +61,8 @@ pub struct DigitInk {
     pub h_px: usize,
     /// Row-major ink mask of the box.
     pub ink: Vec<bool>,
-    /// Rows and columns of the grid whose crossings differ from the best template's.
+    /// Rows and columns of the grid on which the digit crosses another number of strokes than
+    /// the closest template of the digit read ([`DigitTemplates::crossing_mismatch`]).
     pub crossing_mismatch: usize,
 }
 

@@ -244,7 +244,8 @@ impl DigitTemplates {
     }
 
     /// Least number of grid rows plus columns on which `grid` crosses a different number of
-    /// strokes than a template of `digit` ([`crossings`]); `usize::MAX` without a template.
+    /// strokes than a template of `digit` (strokes crossed along each row and column);
+    /// `usize::MAX` without a template.
     pub fn crossing_mismatch(&self, digit: u8, grid: &[f32; GRID_N]) -> usize {
         let (rows, cols) = crossings(grid);
         self.templates

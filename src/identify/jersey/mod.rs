@@ -112,8 +112,9 @@ pub struct JerseyParams {
     /// Digit heights (pixels) the templates are rendered at.
     /// Default: `vec![9.0, 12.0, 16.0, 24.0]`.
     pub template_heights_px: Vec<f64>,
-    /// Largest radius of a disc inside a digit's ink, as a share of its height (half the
-    /// thickest stroke; [`DigitInk::inscribed_radius_px`]). Digits are strokes: 99% of the right
+    /// Largest radius of a disc inside a lone digit's ink, as a share of its height (half the
+    /// thickest stroke; [`DigitInk::inscribed_radius_px`]; the digits of a two-digit read have
+    /// their pair layout to vouch for them and are not checked). Digits are strokes: 99% of the right
     /// reads of the synthetic broadcast clips in ten typefaces, outlined ones included, are at
     /// most 0.26; the false reads on real side views (a white shoulder panel, a sleeve, skin) are
     /// blobs at 0.25-0.5.
@@ -134,8 +135,9 @@ pub struct JerseyParams {
     /// goalkeeper's, and the role stage names goalkeepers.
     /// Default: `false`.
     pub read_lone_one: bool,
-    /// Most rows plus columns of the 10 x 14 grid (24 in all) on which a digit may cross a
-    /// different number of strokes than the closest template of the digit it is read as.
+    /// Most rows plus columns of the 10 x 14 grid (24 in all) on which a lone digit may cross a
+    /// different number of strokes than the closest template of the digit it is read as (not
+    /// checked on two-digit reads).
     /// Default: `4`.
     pub max_crossing_mismatch: usize,
     /// Least margin of the best digit over the runner-up, and the margin of full confidence.

@@ -16,7 +16,7 @@
 
 use std::path::{Path, PathBuf};
 
-use gsr::dataset::{read_frame, read_mot_rows};
+use gsr::dataset::{list_frames, read_frame, read_mot_rows, read_yolo_labels};
 use gsr::geom::ImageBox;
 use gsr::identify::jersey::{
     read_number_trace, DigitInk, DigitTemplates, JerseyParams, JerseyRead,
@@ -134,41 +134,28 @@ fn mot_boxes(seq: &Path, step: u32) -> Vec<(PathBuf, ImageBox)> {
     out
 }
 
-/// Every labelled box of YOLO label files, in pixels of their frames.
+/// Every labelled box of YOLO label files, in pixels of their frames (a frame without a label
+/// file is skipped; an unreadable one is reported and skipped).
 fn yolo_boxes(images: &Path, labels: &Path) -> Vec<(PathBuf, ImageBox)> {
-    let mut files: Vec<PathBuf> = std::fs::read_dir(images)
-        .map(|d| d.flatten().map(|e| e.path()).collect())
-        .unwrap_or_default();
-    files.sort();
+    let files = list_frames(images).unwrap_or_else(|e| {
+        eprintln!("{e}");
+        std::process::exit(2);
+    });
     let mut out = Vec::new();
     for f in files {
         let Some(stem) = f.file_stem().and_then(|s| s.to_str()) else {
             continue;
         };
-        let Ok(text) = std::fs::read_to_string(labels.join(format!("{stem}.txt"))) else {
+        let label = labels.join(format!("{stem}.txt"));
+        if !label.is_file() {
             continue;
-        };
-        let Ok((w, h)) = image::image_dimensions(&f) else {
-            continue;
-        };
-        for line in text.lines() {
-            let v: Vec<f64> = line
-                .split_whitespace()
-                .filter_map(|s| s.parse().ok())
-                .collect();
-            if v.len() < 5 {
-                continue;
-            }
-            let (bw, bh) = (v[3] * w as f64, v[4] * h as f64);
-            out.push((
-                f.clone(),
-                ImageBox::new(
-                    v[1] * w as f64 - bw / 2.0,
-                    v[2] * h as f64 - bh / 2.0,
-                    bw,
-                    bh,
-                ),
-            ));
+        }
+        let boxes = image::image_dimensions(&f)
+            .map_err(|e| format!("{}: {e}", f.display()))
+            .and_then(|(w, h)| read_yolo_labels(&label, w, h).map_err(|e| e.to_string()));
+        match boxes {
+            Ok(boxes) => out.extend(boxes.into_iter().map(|b| (f.clone(), b.image_box))),
+            Err(e) => eprintln!("{e}"),
         }
     }
     out

@@ -233,7 +233,7 @@ pub fn read_number(
     templates: &DigitTemplates,
     params: &JerseyParams,
 ) -> Option<JerseyRead> {
-    read::read(img, image_box, templates, params)
+    read::read(img, image_box, templates, params, false)
         .ok()
         .map(|r| r.0)
 }
@@ -247,7 +247,7 @@ pub fn read_number_diag(
     templates: &DigitTemplates,
     params: &JerseyParams,
 ) -> Result<JerseyRead, Stage> {
-    read::read(img, image_box, templates, params).map(|r| r.0)
+    read::read(img, image_box, templates, params, false).map(|r| r.0)
 }
 
 /// [`read_number_diag`] that also gives the ink of each digit of the read (a looking aid).
@@ -258,7 +258,7 @@ pub fn read_number_trace(
     templates: &DigitTemplates,
     params: &JerseyParams,
 ) -> Result<(JerseyRead, Vec<DigitInk>), Stage> {
-    read::read(img, image_box, templates, params)
+    read::read(img, image_box, templates, params, true)
 }
 
 /// Whether the torso window of `image_box` is partly hidden by one of `others` standing in front

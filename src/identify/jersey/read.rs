@@ -13,7 +13,7 @@
 
 use image::RgbImage;
 
-use super::templates::{to_grid, DigitTemplates, PixBox, Raster};
+use super::templates::{to_grid, DigitTemplates, PixBox, Raster, GRID_N};
 use super::{JerseyParams, JerseyRead};
 use crate::geom::ImageBox;
 use crate::state::JerseyNumber;
@@ -573,28 +573,9 @@ fn classify(
     templates: &DigitTemplates,
     p: &JerseyParams,
     lone: bool,
-) -> Result<(u8, f64, usize), Stage> {
+) -> Result<(u8, f64), Stage> {
     let b = d.bbox;
-    let mut r = Raster::new(b.w(), b.h());
-    for y in 0..b.h() {
-        for x in 0..b.w() {
-            let i = (b.y0 + y) * t.w + b.x0 + x;
-            let l = t.labels[i];
-            // Foreground of another component is not part of this digit.
-            r.v[y * r.w + x] = if l != 0 && l != d.label {
-                0.0
-            } else {
-                t.contrast.v[i]
-            };
-        }
-    }
-    let full = PixBox {
-        x0: 0,
-        y0: 0,
-        x1: b.w() - 1,
-        y1: b.h() - 1,
-    };
-    let grid = to_grid(&r, &full).ok_or(Stage::Ncc)?;
+    let grid = digit_grid(t, d).ok_or(Stage::Ncc)?;
     let s = templates.scores(&grid, b.aspect(), p.squeeze_range);
     let mut order: [usize; 10] = std::array::from_fn(|i| i);
     order.sort_by(|&a, &b| s[b].total_cmp(&s[a]).then(a.cmp(&b)));
@@ -621,11 +602,36 @@ fn classify(
     // Crossings: how many strokes each row and column of the grid cuts, which typefaces
     // share; a lone digit's closest template of its digit must agree on most of them (a lone
     // digit has no partner to vouch for it, and limbs, collars and sleeve edges match 4 and 7).
-    let mismatch = templates.crossing_mismatch(order[0] as u8, &grid);
-    if lone && mismatch > p.max_crossing_mismatch {
+    if lone && templates.crossing_mismatch(order[0] as u8, &grid) > p.max_crossing_mismatch {
         return Err(Stage::Crossings);
     }
-    Ok((order[0] as u8, 0.5 * (a + m), mismatch))
+    Ok((order[0] as u8, 0.5 * (a + m)))
+}
+
+/// The contrast of digit `d`'s ink box on the template grid (foreground of other components
+/// left out); None when the box is flat.
+fn digit_grid(t: &Torso, d: &DigitBox) -> Option<[f32; GRID_N]> {
+    let b = d.bbox;
+    let mut r = Raster::new(b.w(), b.h());
+    for y in 0..b.h() {
+        for x in 0..b.w() {
+            let i = (b.y0 + y) * t.w + b.x0 + x;
+            let l = t.labels[i];
+            // Foreground of another component is not part of this digit.
+            r.v[y * r.w + x] = if l != 0 && l != d.label {
+                0.0
+            } else {
+                t.contrast.v[i]
+            };
+        }
+    }
+    let full = PixBox {
+        x0: 0,
+        y0: 0,
+        x1: b.w() - 1,
+        y1: b.h() - 1,
+    };
+    to_grid(&r, &full)
 }
 
 /// Whether some component other than `own` stands beside `b` (vertically overlapping it by
@@ -669,6 +675,7 @@ fn read_hypothesis(
     digits: &[DigitBox],
     templates: &DigitTemplates,
     p: &JerseyParams,
+    trace: bool,
 ) -> Result<(JerseyRead, Vec<DigitInk>), Stage> {
     let u = digits
         .iter()
@@ -699,20 +706,20 @@ fn read_hypothesis(
     }
     let mut value = 0u16;
     let mut conf = 1.0f64;
-    let mut mismatches = Vec::new();
+    let lone = digits.len() == 1;
     for d in digits {
         if d.bbox.aspect() > p.max_digit_aspect {
             return Err(Stage::Aspect);
         }
         let b = d.bbox;
-        let radius = inscribed_radius_px(b.w(), b.h(), |x, y| {
-            t.labels[(b.y0 + y) * t.w + b.x0 + x] == d.label
-        });
-        if digits.len() == 1 && radius > p.max_stroke_radius_of_height * b.h() as f64 {
+        if lone
+            && inscribed_radius_px(b.w(), b.h(), |x, y| {
+                t.labels[(b.y0 + y) * t.w + b.x0 + x] == d.label
+            }) > p.max_stroke_radius_of_height * b.h() as f64
+        {
             return Err(Stage::Stroke);
         }
-        let (digit, c, mis) = classify(t, d, templates, p, digits.len() == 1)?;
-        mismatches.push(mis);
+        let (digit, c) = classify(t, d, templates, p, lone)?;
         value = value * 10 + digit as u16;
         conf = conf.min(c);
     }
@@ -728,41 +735,50 @@ fn read_hypothesis(
         number: JerseyNumber::new(value).map_err(|_| Stage::Zero)?,
         confidence: conf,
     };
-    Ok((
-        read,
-        digits
-            .iter()
-            .zip(mismatches)
-            .map(|(d, m)| DigitInk {
-                crossing_mismatch: m,
-                ..digit_ink(t, d)
-            })
-            .collect(),
-    ))
+    let inks = if trace {
+        digit_inks(t, digits, value, templates)
+    } else {
+        Vec::new()
+    };
+    Ok((read, inks))
 }
 
-/// The ink of `d` in image pixels.
-fn digit_ink(t: &Torso, d: &DigitBox) -> DigitInk {
-    let b = d.bbox;
-    DigitInk {
-        x0_px: t.origin_px.0 + b.x0,
-        y0_px: t.origin_px.1 + b.y0,
-        w_px: b.w(),
-        h_px: b.h(),
-        ink: (b.y0..=b.y1)
-            .flat_map(|y| (b.x0..=b.x1).map(move |x| (x, y)))
-            .map(|(x, y)| t.labels[y * t.w + x] == d.label)
-            .collect(),
-        crossing_mismatch: 0,
-    }
+/// The ink of each of `digits` (read as `value`) in image pixels, with its crossing mismatch.
+fn digit_inks(
+    t: &Torso,
+    digits: &[DigitBox],
+    value: u16,
+    templates: &DigitTemplates,
+) -> Vec<DigitInk> {
+    let values = [value / 10, value % 10];
+    digits
+        .iter()
+        .zip(&values[2 - digits.len()..])
+        .map(|(d, &digit)| {
+            let b = d.bbox;
+            DigitInk {
+                x0_px: t.origin_px.0 + b.x0,
+                y0_px: t.origin_px.1 + b.y0,
+                w_px: b.w(),
+                h_px: b.h(),
+                ink: (b.y0..=b.y1)
+                    .flat_map(|y| (b.x0..=b.x1).map(move |x| (x, y)))
+                    .map(|(x, y)| t.labels[y * t.w + x] == d.label)
+                    .collect(),
+                crossing_mismatch: digit_grid(t, d)
+                    .map_or(usize::MAX, |g| templates.crossing_mismatch(digit as u8, &g)),
+            }
+        })
+        .collect()
 }
 
-/// See [`super::read_number`].
+/// See [`super::read_number`]; with `trace`, also the ink of the read's digits (else empty).
 pub fn read(
     img: &RgbImage,
     b: &ImageBox,
     templates: &DigitTemplates,
     p: &JerseyParams,
+    trace: bool,
 ) -> Result<(JerseyRead, Vec<DigitInk>), Stage> {
     if !(b.h_px.is_finite() && b.w_px.is_finite() && b.x_px.is_finite() && b.y_px.is_finite()) {
         return Err(Stage::TooSmall);
@@ -780,7 +796,15 @@ pub fn read(
                 *l = if c as f64 >= level { UNLABELLED } else { 0 };
             }
         }
-        read_level(&mut t, digit_px, templates, p, &mut reads, &mut furthest);
+        read_level(
+            &mut t,
+            digit_px,
+            templates,
+            p,
+            trace,
+            &mut reads,
+            &mut furthest,
+        );
     }
     let best = (0..reads.len())
         .max_by(|&a, &b| reads[a].0.confidence.total_cmp(&reads[b].0.confidence))
@@ -804,6 +828,7 @@ fn read_level(
     digit_px: f64,
     templates: &DigitTemplates,
     p: &JerseyParams,
+    trace: bool,
     reads: &mut Vec<(JerseyRead, Vec<DigitInk>)>,
     furthest: &mut Stage,
 ) {
@@ -876,7 +901,7 @@ fn read_level(
         }
     }
     for h in &hyps {
-        match read_hypothesis(t, &comps, h, templates, p) {
+        match read_hypothesis(t, &comps, h, templates, p, trace) {
             Ok(r) => reads.push(r),
             Err(s) => *furthest = (*furthest).max(s),
         }

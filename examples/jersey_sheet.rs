@@ -55,6 +55,8 @@ fn main() {
     let templates = DigitTemplates::new(&params);
     let mut reads: Vec<Read> = Vec::new();
     let (mut tried, mut small) = (0usize, 0usize);
+    // Unread boxes by the furthest stage their best hypothesis reached.
+    let mut stages: std::collections::BTreeMap<String, usize> = Default::default();
     let mut current: Option<(PathBuf, RgbImage)> = None;
     for (file, b) in &boxes {
         if current.as_ref().is_none_or(|(f, _)| f != file) {
@@ -72,8 +74,9 @@ fn main() {
             small += 1;
             continue;
         }
-        if let Ok((r, ink)) = read_number_trace(img, b, &templates, &params) {
-            reads.push((file.clone(), *b, r, ink));
+        match read_number_trace(img, b, &templates, &params) {
+            Ok((r, ink)) => reads.push((file.clone(), *b, r, ink)),
+            Err(s) => *stages.entry(format!("{s:?}")).or_default() += 1,
         }
     }
     println!(
@@ -81,6 +84,8 @@ fn main() {
         params.min_digit_height_px,
         reads.len()
     );
+    let unread: Vec<String> = stages.iter().map(|(k, n)| format!("{k} {n}")).collect();
+    println!("unread boxes by furthest stage: {}", unread.join(", "));
     for (file, b, r, inks) in &reads {
         let shape: Vec<String> = inks
             .iter()

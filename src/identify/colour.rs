@@ -152,6 +152,57 @@ pub struct KitSampler {
 /// Mean sRGB of the grass beside a box, left and right (None: too little grass on that side).
 type LocalGrass = [Option<[f32; 3]>; 2];
 
+/// Pixels of whole channel values (0..=255) as three channel arrays padded to whole lanes, for
+/// mean-shift steps: the sums of a step are whole numbers below 2^24, so exact in any order,
+/// and are taken branch-free in eight lanes, which the compiler vectorises.
+pub(crate) struct Channels {
+    c: [Vec<f32>; 3],
+}
+
+const LANES: usize = 8;
+
+impl Channels {
+    pub(crate) fn new(pixels: impl ExactSizeIterator<Item = [f32; 3]>) -> Channels {
+        let n = pixels.len();
+        let padded = n.div_ceil(LANES) * LANES;
+        let mut c = [(); 3].map(|_| Vec::with_capacity(padded));
+        for p in pixels {
+            for k in 0..3 {
+                c[k].push(p[k]);
+            }
+        }
+        // Padding pixels lie far outside any radius.
+        c.iter_mut().for_each(|v| v.resize(padded, -1.0e6));
+        Channels { c }
+    }
+
+    /// Channel sums and count of the pixels within `radius2` (squared distance) of `centre`.
+    pub(crate) fn sums_within(&self, centre: [f32; 3], radius2: f32) -> ([f32; 3], usize) {
+        let mut acc = [[0.0f32; LANES]; 4];
+        let [r, g, b] = &self.c;
+        for ((rs, gs), bs) in r
+            .chunks_exact(LANES)
+            .zip(g.chunks_exact(LANES))
+            .zip(b.chunks_exact(LANES))
+        {
+            for k in 0..LANES {
+                let (d0, d1, d2) = (rs[k] - centre[0], gs[k] - centre[1], bs[k] - centre[2]);
+                let inside = if d0 * d0 + d1 * d1 + d2 * d2 <= radius2 {
+                    1.0
+                } else {
+                    0.0
+                };
+                acc[0][k] += inside * rs[k];
+                acc[1][k] += inside * gs[k];
+                acc[2][k] += inside * bs[k];
+                acc[3][k] += inside;
+            }
+        }
+        let total = |i: usize| acc[i].iter().sum::<f32>();
+        ([total(0), total(1), total(2)], total(3) as usize)
+    }
+}
+
 fn lut_index(p: [u8; 3]) -> usize {
     ((p[0] as usize >> 3) << 10) | ((p[1] as usize >> 3) << 5) | (p[2] as usize >> 3)
 }
@@ -266,20 +317,36 @@ impl KitSampler {
         for p in &used {
             hist[(bin(p[0]) * LEVELS + bin(p[1])) * LEVELS + bin(p[2])] += 1;
         }
+        // The 3x3x3 neighbourhood sum of every bin, as three separable passes (one per axis)
+        // over the histogram.
+        let idx = |r: usize, g: usize, b: usize| (r * LEVELS + g) * LEVELS + b;
+        let pass = |src: &[u32; LEVELS * LEVELS * LEVELS], axis: usize| {
+            let mut dst = [0u32; LEVELS * LEVELS * LEVELS];
+            for r in 0..LEVELS {
+                for g in 0..LEVELS {
+                    for b in 0..LEVELS {
+                        let c = [r, g, b];
+                        let lo = c[axis].saturating_sub(1);
+                        let hi = (c[axis] + 1).min(LEVELS - 1);
+                        let mut s = 0;
+                        for v in lo..=hi {
+                            let mut q = c;
+                            q[axis] = v;
+                            s += src[idx(q[0], q[1], q[2])];
+                        }
+                        dst[idx(r, g, b)] = s;
+                    }
+                }
+            }
+            dst
+        };
+        let hood = pass(&pass(&pass(&hist, 2), 1), 0);
         let mut best = (0u32, 0usize, 0usize, 0usize);
         for r in 0..LEVELS {
             for g in 0..LEVELS {
                 for b in 0..LEVELS {
-                    let mut s = 0;
-                    for dr in r.saturating_sub(1)..=(r + 1).min(LEVELS - 1) {
-                        for dg in g.saturating_sub(1)..=(g + 1).min(LEVELS - 1) {
-                            for db in b.saturating_sub(1)..=(b + 1).min(LEVELS - 1) {
-                                s += hist[(dr * LEVELS + dg) * LEVELS + db];
-                            }
-                        }
-                    }
                     // The bin itself breaks ties between neighbourhoods.
-                    let s = 4 * s + hist[(r * LEVELS + g) * LEVELS + b];
+                    let s = 4 * hood[idx(r, g, b)] + hist[idx(r, g, b)];
                     if s > best.0 {
                         best = (s, r, g, b);
                     }
@@ -290,18 +357,10 @@ impl KitSampler {
         let mut centre = [centre_of(best.1), centre_of(best.2), centre_of(best.3)];
         let radius2 = self.params.mode_radius_srgb * self.params.mode_radius_srgb;
         let mut members = 0;
+        let channels = Channels::new(used.iter().map(|p| p.map(f32::from)));
         for _ in 0..3 {
-            let mut sum = [0f32; 3];
-            members = 0;
-            for p in &used {
-                let d2: f32 = (0..3).map(|k| (p[k] as f32 - centre[k]).powi(2)).sum();
-                if d2 <= radius2 {
-                    for k in 0..3 {
-                        sum[k] += p[k] as f32;
-                    }
-                    members += 1;
-                }
-            }
+            let sum;
+            (sum, members) = channels.sums_within(centre, radius2);
             if members == 0 {
                 return None;
             }
@@ -506,5 +565,29 @@ mod tests {
         assert!(sampler
             .sample(&fig, &ImageBox::new(500.0, 500.0, 40.0, 120.0))
             .is_none());
+    }
+
+    #[test]
+    fn lane_sums_are_the_plain_sums() {
+        let mut r = crate::rng::Rng::new(11);
+        for n in [0usize, 1, 7, 8, 9, 100, 1001] {
+            let px: Vec<[f32; 3]> = (0..n)
+                .map(|_| [0; 3].map(|_| r.range(0.0, 255.0).round() as f32))
+                .collect();
+            let ch = Channels::new(px.iter().copied());
+            for _ in 0..5 {
+                let c = [0; 3].map(|_| r.range(0.0, 255.0) as f32);
+                let r2 = r.range(100.0, 20000.0) as f32;
+                let (mut s, mut m) = ([0f32; 3], 0usize);
+                for p in &px {
+                    let d: f32 = (0..3).map(|k| (p[k] - c[k]).powi(2)).sum();
+                    if d <= r2 {
+                        (0..3).for_each(|k| s[k] += p[k]);
+                        m += 1;
+                    }
+                }
+                assert_eq!(ch.sums_within(c, r2), (s, m), "{n} pixels");
+            }
+        }
     }
 }

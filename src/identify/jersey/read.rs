@@ -16,6 +16,7 @@ use image::RgbImage;
 use super::templates::{to_grid, DigitTemplates, PixBox, Raster, GRID_N};
 use super::{JerseyParams, JerseyRead};
 use crate::geom::ImageBox;
+use crate::identify::colour::Channels;
 use crate::state::JerseyNumber;
 
 /// Label of foreground not yet labelled.
@@ -159,17 +160,22 @@ fn luma(p: [f32; 3]) -> f32 {
 }
 
 fn dist(a: [f32; 3], b: [f32; 3]) -> f32 {
+    dist2(a, b).sqrt()
+}
+
+fn dist2(a: [f32; 3], b: [f32; 3]) -> f32 {
     let (d0, d1, d2) = (a[0] - b[0], a[1] - b[1], a[2] - b[2]);
-    (d0 * d0 + d1 * d1 + d2 * d2).sqrt()
+    d0 * d0 + d1 * d1 + d2 * d2
 }
 
 /// Dominant colour of `px`: the fullest 4-bit-per-channel bin, refined by two mean-shift steps
-/// of radius `radius`; with the share of pixels within the radius.
+/// of radius `radius`; with the share of pixels within the radius. `px` holds whole channel
+/// values in 0..=255 (as taken from the image), as [`Channels`] needs.
 fn dominant_colour(px: &[[f32; 3]], radius: f32) -> Option<([f32; 3], f64)> {
     if px.is_empty() {
         return None;
     }
-    let mut bins = vec![0u16; 4096];
+    let mut bins = [0u16; 4096];
     let key = |p: &[f32; 3]| {
         let q = |v: f32| (v.clamp(0.0, 255.0) as usize) >> 4;
         (q(p[0]) << 8) | (q(p[1]) << 4) | q(p[2])
@@ -178,11 +184,13 @@ fn dominant_colour(px: &[[f32; 3]], radius: f32) -> Option<([f32; 3], f64)> {
         let k = key(p);
         bins[k] = bins[k].saturating_add(1);
     }
+    let channels = Channels::new(px.iter().copied());
     // The fullest bins seed a mean shift each (a colour split over bin borders is still
     // found whole); the seed gathering the most pixels wins.
     let mut order: Vec<usize> = (0..bins.len()).filter(|&i| bins[i] > 0).collect();
     order.sort_by_key(|&i| (std::cmp::Reverse(bins[i]), i));
     let mut best: Option<([f32; 3], f64)> = None;
+    let radius2 = radius * radius;
     for &mode in order.iter().take(4) {
         let mut c = [
             ((mode >> 8) * 16 + 8) as f32,
@@ -191,17 +199,11 @@ fn dominant_colour(px: &[[f32; 3]], radius: f32) -> Option<([f32; 3], f64)> {
         ];
         let mut share = 0.0;
         for _ in 0..2 {
-            let (mut s, mut n) = ([0.0f32; 3], 0usize);
-            for p in px {
-                if dist(*p, c) <= radius {
-                    (0..3).for_each(|i| s[i] += p[i]);
-                    n += 1;
-                }
-            }
+            let (sum, n) = channels.sums_within(c, radius2);
             if n == 0 {
                 break;
             }
-            c = s.map(|v| v / n as f32);
+            c = sum.map(|v| v / n as f32);
             share = n as f64 / px.len() as f64;
         }
         if best.is_none_or(|b| share > b.1) {
@@ -261,11 +263,14 @@ fn torso(img: &RgbImage, b: &ImageBox, digit_px: f64, p: &JerseyParams) -> Resul
     let (ox, oy) = (x0 as u32, y0 as u32);
     let (w, h) = ((x1 - x0) as usize, (y1 - y0) as usize);
     let mut px = Vec::with_capacity(w * h);
+    let (raw, stride) = (img.as_raw(), 3 * img.width() as usize);
     for y in 0..h {
-        for x in 0..w {
-            let q = img.get_pixel(ox + x as u32, oy + y as u32).0;
-            px.push([q[0] as f32, q[1] as f32, q[2] as f32]);
-        }
+        let start = (oy as usize + y) * stride + 3 * ox as usize;
+        px.extend(
+            raw[start..start + 3 * w]
+                .chunks_exact(3)
+                .map(|q| [q[0] as f32, q[1] as f32, q[2] as f32]),
+        );
     }
     // Shirt colour from the central part of the window.
     let bx0 = (b.x_px - x0).max(0.0);
@@ -304,6 +309,7 @@ fn torso(img: &RgbImage, b: &ImageBox, digit_px: f64, p: &JerseyParams) -> Resul
         return Err(Stage::LowContrast);
     }
     let perp_max = (p.perp_tolerance * len2.sqrt()).max(p.min_perp_tolerance_rgb);
+    let perp_max2 = perp_max * perp_max;
     // Each pixel on the shirt -> number axis: its position t (0 shirt, 1 number) and its
     // distance from the axis; pixels far from it (grass, skin, shorts) are outside.
     let mut contrast = Raster::new(w, h);
@@ -314,9 +320,9 @@ fn torso(img: &RgbImage, b: &ImageBox, digit_px: f64, p: &JerseyParams) -> Resul
         let dq = [q[0] - shirt[0], q[1] - shirt[1], q[2] - shirt[2]];
         let along = (dq[0] * axis[0] + dq[1] * axis[1] + dq[2] * axis[2]) / len2;
         let d2 = dq.iter().map(|v| v * v).sum::<f32>();
-        let perp = (d2 - along * along * len2).max(0.0).sqrt();
+        let perp2 = (d2 - along * along * len2).max(0.0);
         luma_diff[i] = luma(*q) - shirt_luma;
-        if perp > perp_max {
+        if perp2 > perp_max2 {
             labels[i] = OUTSIDE;
         } else {
             contrast.v[i] = along.clamp(0.0, 1.0);
@@ -338,55 +344,87 @@ fn torso(img: &RgbImage, b: &ImageBox, digit_px: f64, p: &JerseyParams) -> Resul
     Ok(t)
 }
 
-/// Labels the 8-connected foreground components of `t` (1, 2, ...).
+/// Labels the 8-connected foreground components of `t` (1, 2, ...), numbered in the raster
+/// order of their first pixel. Runs of foreground pixels row by row, joined (union-find) to the
+/// runs of the row above that touch them diagonally or directly.
 fn components(t: &mut Torso) -> Vec<Comp> {
     let (w, h) = (t.w, t.h);
-    let mut comps = Vec::new();
-    let mut stack = Vec::new();
-    for start in 0..w * h {
-        if t.labels[start] != UNLABELLED {
-            continue;
-        }
-        let label = comps.len() as u32 + 1;
-        t.labels[start] = label;
-        stack.push(start);
-        let (sx, sy) = (start % w, start / w);
-        let mut c = Comp {
-            label,
-            bbox: PixBox {
-                x0: sx,
-                y0: sy,
-                x1: sx,
-                y1: sy,
-            },
-            count: 0,
-            touches_border: false,
-        };
-        while let Some(i) = stack.pop() {
-            let (x, y) = (i % w, i / w);
-            c.count += 1;
-            c.bbox.x0 = c.bbox.x0.min(x);
-            c.bbox.x1 = c.bbox.x1.max(x);
-            c.bbox.y0 = c.bbox.y0.min(y);
-            c.bbox.y1 = c.bbox.y1.max(y);
-            if x == 0 || y == 0 || x == w - 1 || y == h - 1 {
-                c.touches_border = true;
-            }
-            for dy in -1i64..=1 {
-                for dx in -1i64..=1 {
-                    let (nx, ny) = (x as i64 + dx, y as i64 + dy);
-                    if nx < 0 || ny < 0 || nx >= w as i64 || ny >= h as i64 {
-                        continue;
-                    }
-                    let j = ny as usize * w + nx as usize;
-                    if t.labels[j] == UNLABELLED {
-                        t.labels[j] = label;
-                        stack.push(j);
-                    }
+    // (row, first column, last column) of every run, in raster order.
+    let mut runs: Vec<(usize, usize, usize)> = Vec::new();
+    let mut row_start: Vec<usize> = Vec::with_capacity(h + 1);
+    for y in 0..h {
+        row_start.push(runs.len());
+        let row = &t.labels[y * w..(y + 1) * w];
+        let mut x = 0;
+        while x < w {
+            if row[x] == UNLABELLED {
+                let first = x;
+                while x < w && row[x] == UNLABELLED {
+                    x += 1;
                 }
+                runs.push((y, first, x - 1));
+            } else {
+                x += 1;
             }
         }
-        comps.push(c);
+    }
+    row_start.push(runs.len());
+    let mut parent: Vec<usize> = (0..runs.len()).collect();
+    fn find(parent: &mut [usize], mut i: usize) -> usize {
+        while parent[i] != i {
+            parent[i] = parent[parent[i]];
+            i = parent[i];
+        }
+        i
+    }
+    for y in 1..h {
+        let (above, here) = (
+            row_start[y - 1]..row_start[y],
+            row_start[y]..row_start[y + 1],
+        );
+        let mut j = above.start;
+        for i in here {
+            let (_, a0, a1) = runs[i];
+            // Runs above ending left of a0 - 1 touch no later run of this row either.
+            while j < above.end && runs[j].2 + 1 < a0 {
+                j += 1;
+            }
+            let mut k = j;
+            while k < above.end && runs[k].1 <= a1 + 1 {
+                let (ri, rk) = (find(&mut parent, i), find(&mut parent, k));
+                if ri != rk {
+                    parent[ri.max(rk)] = ri.min(rk);
+                }
+                k += 1;
+            }
+        }
+    }
+    let mut label_of_root = vec![0u32; runs.len()];
+    let mut comps: Vec<Comp> = Vec::new();
+    for (i, &(y, x0, x1)) in runs.iter().enumerate() {
+        let root = find(&mut parent, i);
+        if label_of_root[root] == 0 {
+            comps.push(Comp {
+                label: comps.len() as u32 + 1,
+                bbox: PixBox {
+                    x0,
+                    y0: y,
+                    x1,
+                    y1: y,
+                },
+                count: 0,
+                touches_border: false,
+            });
+            label_of_root[root] = comps.len() as u32;
+        }
+        let label = label_of_root[root];
+        let c = &mut comps[label as usize - 1];
+        c.count += x1 - x0 + 1;
+        c.bbox.x0 = c.bbox.x0.min(x0);
+        c.bbox.x1 = c.bbox.x1.max(x1);
+        c.bbox.y1 = c.bbox.y1.max(y);
+        c.touches_border |= y == 0 || y == h - 1 || x0 == 0 || x1 == w - 1;
+        t.labels[y * w + x0..=y * w + x1].fill(label);
     }
     comps
 }
@@ -792,9 +830,9 @@ pub fn read(
     let mut reads: Vec<(JerseyRead, Vec<DigitInk>)> = Vec::new();
     for &level in &p.fg_levels {
         for (l, &c) in t.labels.iter_mut().zip(&t.contrast.v) {
-            if *l != OUTSIDE {
-                *l = if c as f64 >= level { UNLABELLED } else { 0 };
-            }
+            // Branch-free (the compiler selects): outside stays outside.
+            let fg = if c as f64 >= level { UNLABELLED } else { 0 };
+            *l = if *l == OUTSIDE { OUTSIDE } else { fg };
         }
         read_level(
             &mut t,
@@ -951,6 +989,106 @@ mod tests {
                 };
                 assert!(expected.contains(&n), "{} digit {digit}: {n} holes", f.name);
             }
+        }
+    }
+
+    /// The labelling by a plain 8-connected flood fill from each unlabelled pixel in raster
+    /// order: what the run labelling must reproduce exactly.
+    fn flood_fill(labels: &mut [u32], w: usize, h: usize) -> Vec<(u32, PixBox, usize, bool)> {
+        let mut out = Vec::new();
+        for start in 0..w * h {
+            if labels[start] != UNLABELLED {
+                continue;
+            }
+            let label = out.len() as u32 + 1;
+            labels[start] = label;
+            let mut stack = vec![start];
+            let (mut b, mut n, mut border) = (
+                PixBox {
+                    x0: start % w,
+                    y0: start / w,
+                    x1: start % w,
+                    y1: start / w,
+                },
+                0,
+                false,
+            );
+            while let Some(i) = stack.pop() {
+                let (x, y) = (i % w, i / w);
+                n += 1;
+                b = b.union(&PixBox { x0: x, y0: y, x1: x, y1: y });
+                border |= x == 0 || y == 0 || x == w - 1 || y == h - 1;
+                for ny in y.saturating_sub(1)..=(y + 1).min(h - 1) {
+                    for nx in x.saturating_sub(1)..=(x + 1).min(w - 1) {
+                        if labels[ny * w + nx] == UNLABELLED {
+                            labels[ny * w + nx] = label;
+                            stack.push(ny * w + nx);
+                        }
+                    }
+                }
+            }
+            out.push((label, b, n, border));
+        }
+        out
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
+        /// Run labelling gives the flood fill's labels, numbering, boxes, counts and border
+        /// flags on random masks (foreground, background and outside pixels).
+        #[test]
+        fn run_labelling_is_the_flood_fill(
+            w in 1usize..24,
+            h in 1usize..24,
+            cells in proptest::collection::vec(0u8..5, 24 * 24),
+        ) {
+            let labels: Vec<u32> = cells[..w * h]
+                .iter()
+                .map(|&c| match c {
+                    0 | 1 => UNLABELLED,
+                    2 => OUTSIDE,
+                    _ => 0,
+                })
+                .collect();
+            let mut expected = labels.clone();
+            let want = flood_fill(&mut expected, w, h);
+            let mut t = Torso {
+                w,
+                h,
+                top_of_box: 0.0,
+                box_h_px: h as f64,
+                origin_px: (0, 0),
+                contrast: Raster::new(w, h),
+                labels,
+                luma_diff: vec![0.0; w * h],
+            };
+            let got: Vec<(u32, PixBox, usize, bool)> = components(&mut t)
+                .iter()
+                .map(|c| (c.label, c.bbox, c.count, c.touches_border))
+                .collect();
+            proptest::prop_assert_eq!(got, want);
+            proptest::prop_assert_eq!(t.labels, expected);
+        }
+
+        /// The dominant colour of a shirt with a number and noise: near the shirt colour, with
+        /// the shirt's share of the pixels.
+        #[test]
+        fn dominant_colour_finds_the_shirt(seed in 0u64..1000) {
+            let mut r = crate::rng::Rng::new(seed);
+            let shirt = [r.range(30.0, 220.0), r.range(30.0, 220.0), r.range(30.0, 220.0)];
+            let px: Vec<[f32; 3]> = (0..600)
+                .map(|i| {
+                    if i % 4 == 0 {
+                        [250.0, 250.0, 250.0].map(|v: f64| (v - r.range(0.0, 5.0)).round() as f32)
+                    } else {
+                        shirt.map(|v| (v + r.range(-8.0, 8.0)).round() as f32)
+                    }
+                })
+                .collect();
+            let (c, share) = dominant_colour(&px, 40.0).unwrap();
+            let far = (0..3).map(|k| (c[k] as f64 - shirt[k]).abs()).fold(0.0, f64::max);
+            proptest::prop_assert!(far < 3.0, "{c:?} vs {shirt:?}");
+            proptest::prop_assert!((0.74..=1.0).contains(&share), "share {share}");
         }
     }
 }

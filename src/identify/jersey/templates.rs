@@ -41,18 +41,6 @@ impl Raster {
     pub fn at(&self, x: usize, y: usize) -> f32 {
         self.v[y * self.w + x]
     }
-
-    /// Bilinear sample at a pixel-centre coordinate, clamped to the raster.
-    fn bilinear(&self, x: f32, y: f32) -> f32 {
-        let x = x.clamp(0.0, (self.w - 1) as f32);
-        let y = y.clamp(0.0, (self.h - 1) as f32);
-        let (x0, y0) = (x.floor() as usize, y.floor() as usize);
-        let (x1, y1) = ((x0 + 1).min(self.w - 1), (y0 + 1).min(self.h - 1));
-        let (fx, fy) = (x - x0 as f32, y - y0 as f32);
-        let top = self.at(x0, y0) * (1.0 - fx) + self.at(x1, y0) * fx;
-        let bot = self.at(x0, y1) * (1.0 - fx) + self.at(x1, y1) * fx;
-        top * (1.0 - fy) + bot * fy
-    }
 }
 
 /// An inclusive pixel box `[x0, x1] x [y0, y1]`.
@@ -89,17 +77,30 @@ impl PixBox {
 pub fn to_grid(r: &Raster, b: &PixBox) -> Option<[f32; GRID_N]> {
     const SUB: usize = 3;
     let (bw, bh) = (b.w() as f32, b.h() as f32);
+    // The sub-sample positions of each grid column and row, with their bilinear neighbours
+    // and weights (the same for every cell of the column or row).
+    let taps = |n: usize, origin: usize, len: f32, size: usize| -> Vec<(usize, usize, f32)> {
+        (0..n)
+            .flat_map(|g| (0..SUB).map(move |s| (g, s)))
+            .map(|(g, s)| {
+                let f = (g as f32 + (s as f32 + 0.5) / SUB as f32) / n as f32;
+                let v = (origin as f32 - 0.5 + f * len).clamp(0.0, (size - 1) as f32);
+                let v0 = v.floor() as usize;
+                (v0, (v0 + 1).min(size - 1), v - v0 as f32)
+            })
+            .collect()
+    };
+    let xs = taps(GRID_W, b.x0, bw, r.w);
+    let ys = taps(GRID_H, b.y0, bh, r.h);
     let mut g = [0.0f32; GRID_N];
     for gy in 0..GRID_H {
         for gx in 0..GRID_W {
             let mut acc = 0.0;
-            for sy in 0..SUB {
-                let fy = (gy as f32 + (sy as f32 + 0.5) / SUB as f32) / GRID_H as f32;
-                let y = b.y0 as f32 - 0.5 + fy * bh;
-                for sx in 0..SUB {
-                    let fx = (gx as f32 + (sx as f32 + 0.5) / SUB as f32) / GRID_W as f32;
-                    let x = b.x0 as f32 - 0.5 + fx * bw;
-                    acc += r.bilinear(x, y);
+            for &(y0, y1, fy) in &ys[gy * SUB..(gy + 1) * SUB] {
+                for &(x0, x1, fx) in &xs[gx * SUB..(gx + 1) * SUB] {
+                    let top = r.at(x0, y0) * (1.0 - fx) + r.at(x1, y0) * fx;
+                    let bot = r.at(x0, y1) * (1.0 - fx) + r.at(x1, y1) * fx;
+                    acc += top * (1.0 - fy) + bot * fy;
                 }
             }
             g[gy * GRID_W + gx] = acc / (SUB * SUB) as f32;
@@ -234,7 +235,7 @@ impl DigitTemplates {
             if s < squeeze_range.0 || s > squeeze_range.1 {
                 continue;
             }
-            let ncc: f32 = grid.iter().zip(t.grid.iter()).map(|(a, b)| a * b).sum();
+            let ncc = dot(grid, &t.grid);
             let d = t.digit as usize;
             if ncc > best[d] {
                 best[d] = ncc;
@@ -259,6 +260,24 @@ impl DigitTemplates {
             .min()
             .unwrap_or(usize::MAX)
     }
+}
+
+/// Dot product of two grids, accumulated in eight lanes (which the compiler vectorises).
+fn dot(a: &[f32; GRID_N], b: &[f32; GRID_N]) -> f32 {
+    let mut lanes = [0f32; 8];
+    let (ca, cb) = (a.chunks_exact(8), b.chunks_exact(8));
+    let tail: f32 = ca
+        .remainder()
+        .iter()
+        .zip(cb.remainder())
+        .map(|(x, y)| x * y)
+        .sum();
+    for (x, y) in ca.zip(cb) {
+        for k in 0..8 {
+            lanes[k] += x[k] * y[k];
+        }
+    }
+    lanes.iter().sum::<f32>() + tail
 }
 
 /// Number of ink runs (cells above the grid's mean) along each row and each column of a

@@ -1,0 +1,63 @@
+//! Speed of the identification evidence (what `gsr bench` reports as "of which identification
+//! evidence"): the kit colours and the number read of every athlete box of one rendered
+//! 1920x1080 broadcast frame (ground-truth boxes, so detection is outside the timed loop), the
+//! whole frame through `Observer::observe`, and the two parts alone (kit sampling of every box,
+//! number reading of every box).
+
+use criterion::{criterion_group, criterion_main, Criterion};
+
+use gsr::dataset::{read_labels, LABELS_FILE};
+use gsr::field::{GrassModel, GrassParams};
+use gsr::geom::ImageBox;
+use gsr::identify::colour::KitSampler;
+use gsr::identify::jersey::{read_number, DigitTemplates};
+use gsr::identify::IdentifyParams;
+use gsr::pipeline::identification::Observer;
+use gsr::state::Role;
+use gsr::synth::clip::{synth_clip, SynthParams};
+
+fn bench_identify(c: &mut Criterion) {
+    let dir = tempfile::tempdir().expect("temp dir");
+    let p = SynthParams {
+        frames: 1,
+        seed: 5,
+        ..SynthParams::default()
+    };
+    synth_clip(dir.path(), &p, &|_| {}).expect("render");
+    let seq = dir.path().join("valid/SNGS-001");
+    let img = image::open(seq.join("img1/000001.jpg"))
+        .expect("frame")
+        .to_rgb8();
+    let labels = read_labels(&seq.join(LABELS_FILE)).expect("labels");
+    let boxes: Vec<ImageBox> = labels
+        .persons
+        .iter()
+        .filter(|p| p.attributes.role != Role::Ball)
+        .filter_map(|p| p.bbox_image.as_ref().map(|b| b.to_box()))
+        .collect();
+    let grass = GrassModel::fit(&[&img], &GrassParams::default()).expect("grass");
+    let params = IdentifyParams::default();
+    let observer = Observer::new(Some(&grass), &params);
+    let sampler = KitSampler::new(&grass, params.kit.clone());
+    let templates = DigitTemplates::new(&params.jersey);
+    let mut g = c.benchmark_group(format!("identify_evidence_{}_boxes", boxes.len()));
+    g.sample_size(30);
+    g.bench_function("observe_frame", |b| {
+        b.iter(|| observer.observe(&img, &boxes))
+    });
+    g.bench_function("kit_samples", |b| {
+        b.iter(|| boxes.iter().filter_map(|x| sampler.sample(&img, x)).count())
+    });
+    g.bench_function("number_reads", |b| {
+        b.iter(|| {
+            boxes
+                .iter()
+                .filter_map(|x| read_number(&img, x, &templates, &params.jersey))
+                .count()
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, bench_identify);
+criterion_main!(benches);

@@ -1016,7 +1016,12 @@ mod tests {
             while let Some(i) = stack.pop() {
                 let (x, y) = (i % w, i / w);
                 n += 1;
-                b = b.union(&PixBox { x0: x, y0: y, x1: x, y1: y });
+                b = b.union(&PixBox {
+                    x0: x,
+                    y0: y,
+                    x1: x,
+                    y1: y,
+                });
                 border |= x == 0 || y == 0 || x == w - 1 || y == h - 1;
                 for ny in y.saturating_sub(1)..=(y + 1).min(h - 1) {
                     for nx in x.saturating_sub(1)..=(x + 1).min(w - 1) {

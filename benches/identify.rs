@@ -7,6 +7,7 @@
 //! `gsr bench` times the evidence on.
 
 use criterion::{criterion_group, criterion_main, Criterion};
+use image::RgbImage;
 
 use gsr::dataset::{read_labels, read_mot_rows, LABELS_FILE};
 use gsr::field::{GrassModel, GrassParams};
@@ -37,28 +38,8 @@ fn bench_identify(c: &mut Criterion) {
         .filter(|p| p.attributes.role != Role::Ball)
         .filter_map(|p| p.bbox_image.as_ref().map(|b| b.to_box()))
         .collect();
-    let grass = GrassModel::fit(&[&img], &GrassParams::default()).expect("grass");
     let params = IdentifyParams::default();
-    let observer = Observer::new(Some(&grass), &params);
-    let sampler = KitSampler::new(&grass, params.kit.clone());
-    let templates = DigitTemplates::new(&params.jersey);
-    let mut g = c.benchmark_group(format!("identify_evidence_{}_boxes", boxes.len()));
-    g.sample_size(30);
-    g.bench_function("observe_frame", |b| {
-        b.iter(|| observer.observe(&img, &boxes))
-    });
-    g.bench_function("kit_samples", |b| {
-        b.iter(|| boxes.iter().filter_map(|x| sampler.sample(&img, x)).count())
-    });
-    g.bench_function("number_reads", |b| {
-        b.iter(|| {
-            boxes
-                .iter()
-                .filter_map(|x| read_number(&img, x, &templates, &params.jersey))
-                .count()
-        })
-    });
-    g.finish();
+    bench_frame(c, "identify_evidence", &img, &boxes, &params);
     bench_real(c, &params);
 }
 
@@ -73,29 +54,44 @@ fn bench_real(c: &mut Criterion, params: &IdentifyParams) {
         eprintln!("no snmot060 beside the checkout: real-frame bench skipped");
         return;
     };
-    let img = img.to_rgb8();
     let boxes: Vec<ImageBox> = rows
         .iter()
         .filter(|r| r.frame == 1)
         .map(|r| r.bbox.to_box())
         .collect();
-    let grass = GrassModel::fit(&[&img], &GrassParams::default()).expect("grass");
+    bench_frame(
+        c,
+        "identify_evidence_snmot060",
+        &img.to_rgb8(),
+        &boxes,
+        params,
+    );
+}
+
+/// One group `{name}_{boxes}_boxes`: the whole frame's evidence, then its kit samples and its
+/// number reads alone, against the frame's own grass model.
+fn bench_frame(
+    c: &mut Criterion,
+    name: &str,
+    img: &RgbImage,
+    boxes: &[ImageBox],
+    params: &IdentifyParams,
+) {
+    let grass = GrassModel::fit(&[img], &GrassParams::default()).expect("grass");
     let observer = Observer::new(Some(&grass), params);
-    let mut g = c.benchmark_group(format!("identify_evidence_snmot060_{}_boxes", boxes.len()));
-    g.sample_size(30);
-    g.bench_function("observe_frame", |b| {
-        b.iter(|| observer.observe(&img, &boxes))
-    });
     let sampler = KitSampler::new(&grass, params.kit.clone());
     let templates = DigitTemplates::new(&params.jersey);
+    let mut g = c.benchmark_group(format!("{name}_{}_boxes", boxes.len()));
+    g.sample_size(30);
+    g.bench_function("observe_frame", |b| b.iter(|| observer.observe(img, boxes)));
     g.bench_function("kit_samples", |b| {
-        b.iter(|| boxes.iter().filter_map(|x| sampler.sample(&img, x)).count())
+        b.iter(|| boxes.iter().filter_map(|x| sampler.sample(img, x)).count())
     });
     g.bench_function("number_reads", |b| {
         b.iter(|| {
             boxes
                 .iter()
-                .filter_map(|x| read_number(&img, x, &templates, &params.jersey))
+                .filter_map(|x| read_number(img, x, &templates, &params.jersey))
                 .count()
         })
     });

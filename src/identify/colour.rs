@@ -153,8 +153,11 @@ pub struct KitSampler {
 type LocalGrass = [Option<[f32; 3]>; 2];
 
 /// Pixels of whole channel values (0..=255) as three channel arrays padded to whole lanes, for
-/// mean-shift steps: the sums of a step are whole numbers below 2^24, so exact in any order,
-/// and are taken branch-free in eight lanes, which the compiler vectorises.
+/// mean-shift steps. The sums of a step are whole numbers, exact in f32 in any order while they
+/// stay below 2^24, that is for fewer than 65 793 pixels (kit windows hold at most 41 x 41
+/// samples; a number reader's torso window reaches that only for boxes of about 400 x 1000 px,
+/// where sums in any order round); they are taken branch-free in eight lanes, which the
+/// compiler vectorises.
 pub(crate) struct Channels {
     c: [Vec<f32>; 3],
 }
@@ -176,8 +179,14 @@ impl Channels {
         Channels { c }
     }
 
-    /// Channel sums and count of the pixels within `radius2` (squared distance) of `centre`.
-    pub(crate) fn sums_within(&self, centre: [f32; 3], radius2: f32) -> ([f32; 3], usize) {
+    /// Channel sums and count of the pixels whose squared distance `d2` from `centre` passes
+    /// `inside(d2)` (the caller's exact rule: `d2 <= r * r`, or `d2.sqrt() <= r`, which differ
+    /// at rounding boundaries).
+    pub(crate) fn sums_within(
+        &self,
+        centre: [f32; 3],
+        inside: impl Fn(f32) -> bool,
+    ) -> ([f32; 3], usize) {
         let mut acc = [[0.0f32; LANES]; 4];
         let [r, g, b] = &self.c;
         for ((rs, gs), bs) in r
@@ -187,15 +196,15 @@ impl Channels {
         {
             for k in 0..LANES {
                 let (d0, d1, d2) = (rs[k] - centre[0], gs[k] - centre[1], bs[k] - centre[2]);
-                let inside = if d0 * d0 + d1 * d1 + d2 * d2 <= radius2 {
+                let w = if inside(d0 * d0 + d1 * d1 + d2 * d2) {
                     1.0
                 } else {
                     0.0
                 };
-                acc[0][k] += inside * rs[k];
-                acc[1][k] += inside * gs[k];
-                acc[2][k] += inside * bs[k];
-                acc[3][k] += inside;
+                acc[0][k] += w * rs[k];
+                acc[1][k] += w * gs[k];
+                acc[2][k] += w * bs[k];
+                acc[3][k] += w;
             }
         }
         let total = |i: usize| acc[i].iter().sum::<f32>();
@@ -360,7 +369,7 @@ impl KitSampler {
         let channels = Channels::new(used.iter().map(|p| p.map(f32::from)));
         for _ in 0..3 {
             let sum;
-            (sum, members) = channels.sums_within(centre, radius2);
+            (sum, members) = channels.sums_within(centre, |d2| d2 <= radius2);
             if members == 0 {
                 return None;
             }
@@ -586,7 +595,18 @@ mod tests {
                         m += 1;
                     }
                 }
-                assert_eq!(ch.sums_within(c, r2), (s, m), "{n} pixels");
+                assert_eq!(ch.sums_within(c, |d| d <= r2), (s, m), "{n} pixels");
+                // The root rule, as the number reader's shirt colour uses it.
+                let r = r2.sqrt();
+                let (mut s, mut m) = ([0f32; 3], 0usize);
+                for p in &px {
+                    let (d0, d1, d2) = (p[0] - c[0], p[1] - c[1], p[2] - c[2]);
+                    if (d0 * d0 + d1 * d1 + d2 * d2).sqrt() <= r {
+                        (0..3).for_each(|k| s[k] += p[k]);
+                        m += 1;
+                    }
+                }
+                assert_eq!(ch.sums_within(c, |d| d.sqrt() <= r), (s, m), "{n} pixels");
             }
         }
     }

@@ -160,12 +160,8 @@ fn luma(p: [f32; 3]) -> f32 {
 }
 
 fn dist(a: [f32; 3], b: [f32; 3]) -> f32 {
-    dist2(a, b).sqrt()
-}
-
-fn dist2(a: [f32; 3], b: [f32; 3]) -> f32 {
     let (d0, d1, d2) = (a[0] - b[0], a[1] - b[1], a[2] - b[2]);
-    d0 * d0 + d1 * d1 + d2 * d2
+    (d0 * d0 + d1 * d1 + d2 * d2).sqrt()
 }
 
 /// Dominant colour of `px`: the fullest 4-bit-per-channel bin, refined by two mean-shift steps
@@ -190,7 +186,6 @@ fn dominant_colour(px: &[[f32; 3]], radius: f32) -> Option<([f32; 3], f64)> {
     let mut order: Vec<usize> = (0..bins.len()).filter(|&i| bins[i] > 0).collect();
     order.sort_by_key(|&i| (std::cmp::Reverse(bins[i]), i));
     let mut best: Option<([f32; 3], f64)> = None;
-    let radius2 = radius * radius;
     for &mode in order.iter().take(4) {
         let mut c = [
             ((mode >> 8) * 16 + 8) as f32,
@@ -199,7 +194,7 @@ fn dominant_colour(px: &[[f32; 3]], radius: f32) -> Option<([f32; 3], f64)> {
         ];
         let mut share = 0.0;
         for _ in 0..2 {
-            let (sum, n) = channels.sums_within(c, radius2);
+            let (sum, n) = channels.sums_within(c, |d2| d2.sqrt() <= radius);
             if n == 0 {
                 break;
             }
@@ -309,7 +304,6 @@ fn torso(img: &RgbImage, b: &ImageBox, digit_px: f64, p: &JerseyParams) -> Resul
         return Err(Stage::LowContrast);
     }
     let perp_max = (p.perp_tolerance * len2.sqrt()).max(p.min_perp_tolerance_rgb);
-    let perp_max2 = perp_max * perp_max;
     // Each pixel on the shirt -> number axis: its position t (0 shirt, 1 number) and its
     // distance from the axis; pixels far from it (grass, skin, shorts) are outside.
     let mut contrast = Raster::new(w, h);
@@ -320,9 +314,9 @@ fn torso(img: &RgbImage, b: &ImageBox, digit_px: f64, p: &JerseyParams) -> Resul
         let dq = [q[0] - shirt[0], q[1] - shirt[1], q[2] - shirt[2]];
         let along = (dq[0] * axis[0] + dq[1] * axis[1] + dq[2] * axis[2]) / len2;
         let d2 = dq.iter().map(|v| v * v).sum::<f32>();
-        let perp2 = (d2 - along * along * len2).max(0.0);
+        let perp = (d2 - along * along * len2).max(0.0).sqrt();
         luma_diff[i] = luma(*q) - shirt_luma;
-        if perp2 > perp_max2 {
+        if perp > perp_max {
             labels[i] = OUTSIDE;
         } else {
             contrast.v[i] = along.clamp(0.0, 1.0);

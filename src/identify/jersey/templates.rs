@@ -235,7 +235,7 @@ impl DigitTemplates {
             if s < squeeze_range.0 || s > squeeze_range.1 {
                 continue;
             }
-            let ncc = dot(grid, &t.grid);
+            let ncc: f32 = grid.iter().zip(t.grid.iter()).map(|(a, b)| a * b).sum();
             let d = t.digit as usize;
             if ncc > best[d] {
                 best[d] = ncc;
@@ -260,24 +260,6 @@ impl DigitTemplates {
             .min()
             .unwrap_or(usize::MAX)
     }
-}
-
-/// Dot product of two grids, accumulated in eight lanes (which the compiler vectorises).
-fn dot(a: &[f32; GRID_N], b: &[f32; GRID_N]) -> f32 {
-    let mut lanes = [0f32; 8];
-    let (ca, cb) = (a.chunks_exact(8), b.chunks_exact(8));
-    let tail: f32 = ca
-        .remainder()
-        .iter()
-        .zip(cb.remainder())
-        .map(|(x, y)| x * y)
-        .sum();
-    for (x, y) in ca.zip(cb) {
-        for k in 0..8 {
-            lanes[k] += x[k] * y[k];
-        }
-    }
-    lanes.iter().sum::<f32>() + tail
 }
 
 /// Number of ink runs (cells above the grid's mean) along each row and each column of a

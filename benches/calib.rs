@@ -6,9 +6,10 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 
+mod common;
+
 use gsr::calib::{calibrate_evidence, CalibParams, CameraParams, FrameEvidence, FreeParams, Model};
 use gsr::field::{GrassModel, GrassParams};
-use gsr::synth::clip::{synth_clip, SynthParams};
 
 /// Two consecutive frames' evidence and the first frame's camera.
 struct Pair<'a> {
@@ -47,19 +48,8 @@ impl Pair<'_> {
 }
 
 fn bench_calib(c: &mut Criterion) {
-    let dir = tempfile::tempdir().expect("temp dir");
-    let p = SynthParams {
-        frames: 2,
-        seed: 5,
-        ..SynthParams::default()
-    };
-    synth_clip(dir.path(), &p, &|_| {}).expect("render");
-    let frame = |n: u32| {
-        image::open(dir.path().join(format!("valid/SNGS-001/img1/{n:06}.jpg")))
-            .expect("frame")
-            .to_rgb8()
-    };
-    let (a, b) = (frame(1), frame(2));
+    let (_dir, seq) = common::broadcast_clip(2);
+    let (a, b) = (common::frame(&seq, 1), common::frame(&seq, 2));
     let grass = GrassModel::fit(&[&a], &GrassParams::default()).expect("grass");
     let params = CalibParams::default();
     let (ev_a, ev_b) = (

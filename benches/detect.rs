@@ -6,26 +6,15 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 
+mod common;
+
 use gsr::dataset::{read_labels, LABELS_FILE};
 use gsr::detect::{ClipDetector, DetectParams};
 use gsr::field::{GrassModel, GrassParams};
-use gsr::synth::clip::{synth_clip, SynthParams};
 
 fn bench_detect(c: &mut Criterion) {
-    let dir = tempfile::tempdir().expect("temp dir");
-    let p = SynthParams {
-        frames: 2,
-        seed: 5,
-        ..SynthParams::default()
-    };
-    synth_clip(dir.path(), &p, &|_| {}).expect("render");
-    let seq = dir.path().join("valid/SNGS-001");
-    let img = image::open(seq.join("img1/000001.jpg"))
-        .expect("frame")
-        .to_rgb8();
-    let img2 = image::open(seq.join("img1/000002.jpg"))
-        .expect("frame")
-        .to_rgb8();
+    let (_dir, seq) = common::broadcast_clip(2);
+    let (img, img2) = (common::frame(&seq, 1), common::frame(&seq, 2));
     let labels = read_labels(&seq.join(LABELS_FILE)).expect("labels");
     let cam = labels.cameras[0].parameters.clone();
     let cam2 = labels.cameras[1].parameters.clone();

@@ -3,20 +3,13 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 
+mod common;
+
 use gsr::field::{analyse_frame, FieldParams, GrassModel, GrassParams};
-use gsr::synth::clip::{synth_clip, SynthParams};
 
 fn bench_field(c: &mut Criterion) {
-    let dir = tempfile::tempdir().expect("temp dir");
-    let p = SynthParams {
-        frames: 1,
-        seed: 5,
-        ..SynthParams::default()
-    };
-    synth_clip(dir.path(), &p, &|_| {}).expect("render");
-    let img = image::open(dir.path().join("valid/SNGS-001/img1/000001.jpg"))
-        .expect("frame")
-        .to_rgb8();
+    let (_dir, seq) = common::broadcast_clip(1);
+    let img = common::frame(&seq, 1);
     let grass = GrassModel::fit(&[&img], &GrassParams::default()).expect("grass");
     let fp = FieldParams::default();
     let mut g = c.benchmark_group("field_1920x1080");

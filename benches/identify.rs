@@ -7,6 +7,8 @@
 //! `gsr bench` times the evidence on.
 
 use criterion::{criterion_group, criterion_main, Criterion};
+
+mod common;
 use image::RgbImage;
 
 use gsr::dataset::{read_labels, read_mot_rows, LABELS_FILE};
@@ -17,20 +19,10 @@ use gsr::identify::jersey::{read_number, DigitTemplates};
 use gsr::identify::IdentifyParams;
 use gsr::pipeline::identification::Observer;
 use gsr::state::Role;
-use gsr::synth::clip::{synth_clip, SynthParams};
 
 fn bench_identify(c: &mut Criterion) {
-    let dir = tempfile::tempdir().expect("temp dir");
-    let p = SynthParams {
-        frames: 1,
-        seed: 5,
-        ..SynthParams::default()
-    };
-    synth_clip(dir.path(), &p, &|_| {}).expect("render");
-    let seq = dir.path().join("valid/SNGS-001");
-    let img = image::open(seq.join("img1/000001.jpg"))
-        .expect("frame")
-        .to_rgb8();
+    let (_dir, seq) = common::broadcast_clip(1);
+    let img = common::frame(&seq, 1);
     let labels = read_labels(&seq.join(LABELS_FILE)).expect("labels");
     let boxes: Vec<ImageBox> = labels
         .persons

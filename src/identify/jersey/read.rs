@@ -274,10 +274,10 @@ fn torso(img: &RgbImage, b: &ImageBox, digit_px: f64, p: &JerseyParams) -> Resul
         ((bx0 + 0.75 * b.w_px).ceil() as usize).clamp(1, w),
     );
     let cy = (h / 8, (6 * h) / 8);
-    let central: Vec<[f32; 3]> = (cy.0..cy.1)
-        .flat_map(|y| (cx.0..cx.1).map(move |x| (x, y)))
-        .map(|(x, y)| px[y * w + x])
+    let central_at: Vec<usize> = (cy.0..cy.1)
+        .flat_map(|y| (cx.0..cx.1).map(move |x| y * w + x))
         .collect();
+    let central: Vec<[f32; 3]> = central_at.iter().map(|&i| px[i]).collect();
     let (shirt, share) = dominant_colour(&central, p.shirt_radius_rgb).ok_or(Stage::NoShirt)?;
     if share < p.min_shirt_share {
         return Err(Stage::NoShirt);
@@ -285,10 +285,10 @@ fn torso(img: &RgbImage, b: &ImageBox, digit_px: f64, p: &JerseyParams) -> Resul
     // Number colour: the dominant colour of the central pixels that are not shirt.
     let d_shirt: Vec<f32> = px.iter().map(|q| dist(*q, shirt)).collect();
     let threshold = otsu(&d_shirt).max(p.min_contrast_rgb);
-    let strong: Vec<[f32; 3]> = central
+    let strong: Vec<[f32; 3]> = central_at
         .iter()
-        .filter(|q| dist(**q, shirt) >= threshold)
-        .copied()
+        .filter(|&&i| d_shirt[i] >= threshold)
+        .map(|&i| px[i])
         .collect();
     if strong.len() < p.min_number_px {
         return Err(Stage::FewStrong);

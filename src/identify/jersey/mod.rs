@@ -153,10 +153,13 @@ pub struct JerseyParams {
     /// Default: `0.05`.
     pub max_occluded_share: f64,
     /// Vote: least number of reads, least summed confidence of the winner, least summed
-    /// confidence per observation of the tracklet.
-    /// Default: `2`.
+    /// confidence per observation of the tracklet. The defaults ask a tracklet for the evidence
+    /// a single still is given its number on (`still_min_confidence`): one read of 0.8 or
+    /// several that add up to it, so a tracklet is never held to a stricter rule than one of
+    /// its frames alone.
+    /// Default: `1`.
     pub min_vote_reads: usize,
-    /// Default: `1.0`.
+    /// Default: `0.8`.
     pub min_vote_total: f64,
     /// Default: `0.0`.
     pub min_vote_per_observation: f64,
@@ -208,8 +211,8 @@ impl Default for JerseyParams {
             full_margin: 0.2,
             rival_ratio: 0.8,
             max_occluded_share: 0.05,
-            min_vote_reads: 2,
-            min_vote_total: 1.0,
+            min_vote_reads: 1,
+            min_vote_total: 0.8,
             min_vote_per_observation: 0.0,
             vote_dominance: 3.0,
             still_min_confidence: 0.8,

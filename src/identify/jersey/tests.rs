@@ -206,7 +206,19 @@ fn read(n: u16, c: f64) -> JerseyRead {
 fn vote_needs_enough_consistent_reads() {
     let p = JerseyParams::default();
     assert_eq!(vote_number(&[], 100, &p), None);
-    assert_eq!(vote_number(&[read(7, 0.9)], 100, &p), None);
+    // One clear read is as good as a still's (still_min_confidence); a weak one is not.
+    assert_eq!(
+        vote_number(&[read(7, 0.9)], 100, &p),
+        Some(JerseyNumber::new(7).unwrap())
+    );
+    assert_eq!(vote_number(&[read(7, 0.7)], 100, &p), None);
+    // Two weak reads that add up to a clear one.
+    assert_eq!(
+        vote_number(&[read(7, 0.45), read(7, 0.4)], 100, &p),
+        Some(JerseyNumber::new(7).unwrap())
+    );
+    // A clear read against a rival is not enough.
+    assert_eq!(vote_number(&[read(7, 0.9), read(1, 0.4)], 100, &p), None);
     let agree = [read(23, 0.8), read(23, 0.7), read(23, 0.9)];
     assert_eq!(
         vote_number(&agree, 100, &p),
@@ -228,7 +240,7 @@ fn vote_needs_enough_consistent_reads() {
         Some(JerseyNumber::new(14).unwrap())
     );
     // Too little confidence in total.
-    assert_eq!(vote_number(&[read(9, 0.2), read(9, 0.2)], 100, &p), None);
+    assert_eq!(vote_number(&[read(9, 0.3), read(9, 0.3)], 100, &p), None);
 }
 
 /// A 3x3 box blur of `img`, `times` times (motion blur and JPEG soften digit edges).

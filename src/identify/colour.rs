@@ -323,8 +323,14 @@ impl KitSampler {
         const LEVELS: usize = 8;
         let bin = |c: u8| (c as usize * LEVELS) / 256;
         let mut hist = [0u32; LEVELS * LEVELS * LEVELS];
+        // Per bin also the channel sums of its pixels, for the seed's centroid below.
+        let mut bin_sums = [[0u32; 3]; LEVELS * LEVELS * LEVELS];
         for p in &used {
-            hist[(bin(p[0]) * LEVELS + bin(p[1])) * LEVELS + bin(p[2])] += 1;
+            let k = (bin(p[0]) * LEVELS + bin(p[1])) * LEVELS + bin(p[2]);
+            hist[k] += 1;
+            for c in 0..3 {
+                bin_sums[k][c] += p[c] as u32;
+            }
         }
         // The 3x3x3 neighbourhood sum of every bin, as three separable passes (one per axis)
         // over the histogram.
@@ -362,8 +368,27 @@ impl KitSampler {
                 }
             }
         }
-        let centre_of = |k: usize| ((k as f32 + 0.5) * 256.0 / LEVELS as f32).min(255.0);
-        let mut centre = [centre_of(best.1), centre_of(best.2), centre_of(best.3)];
+        // The mean shift starts at the centroid of the pixels of the densest neighbourhood, not
+        // at its middle bin's centre: a shirt whose colours straddle bin borders (a blurred
+        // yellow or black one) can lie further than the radius from that centre, and a shift
+        // starting there would gather too few pixels and give no sample at all.
+        let mut seed_sum = [0u32; 3];
+        let mut seed_n = 0u32;
+        for r in best.1.saturating_sub(1)..=(best.1 + 1).min(LEVELS - 1) {
+            for g in best.2.saturating_sub(1)..=(best.2 + 1).min(LEVELS - 1) {
+                for b in best.3.saturating_sub(1)..=(best.3 + 1).min(LEVELS - 1) {
+                    let k = idx(r, g, b);
+                    seed_n += hist[k];
+                    for c in 0..3 {
+                        seed_sum[c] += bin_sums[k][c];
+                    }
+                }
+            }
+        }
+        if seed_n == 0 {
+            return None;
+        }
+        let mut centre = seed_sum.map(|v| v as f32 / seed_n as f32);
         let radius2 = self.params.mode_radius_srgb * self.params.mode_radius_srgb;
         let mut members = 0;
         let channels = Channels::new(used.iter().map(|p| p.map(f32::from)));
@@ -548,6 +573,30 @@ mod tests {
         let raw = delta_e(&linear_to_lab(d.shirt_linear), &lab);
         let fixed = delta_e(&linear_to_lab(d.shirt_linear.map(|c| c * gain)), &lab);
         assert!(raw > 10.0 && fixed < 3.0, "raw {raw} fixed {fixed}");
+    }
+
+    /// A shirt whose pixels straddle the corner of eight histogram bins (a grey of 190-194 in
+    /// every channel, bins 32 wide with centres 27.7 away from the corner, beyond the mode
+    /// radius of 24) is found whole: the shift starts from the pixels' centroid, not from the
+    /// middle bin's centre (which would gather none of them and give no sample).
+    #[test]
+    fn a_shirt_on_a_bin_corner_is_found() {
+        let sampler = KitSampler::new(&grass(), KitParams::default());
+        let pixels: Vec<[u8; 3]> = (0..60u32)
+            .map(|i| {
+                let v = |k: u32| (190 + (i * (k + 3) + k) % 5) as u8;
+                [v(0), v(1), v(2)]
+            })
+            .collect();
+        let (linear, n) = sampler.mode(&pixels, 12).expect("a mode");
+        assert_eq!(n, 60);
+        let want = linear_to_lab([192, 192, 192].map(srgb_to_linear));
+        let lab = linear_to_lab(linear);
+        assert!(delta_e(&lab, &want) < 1.5, "{lab:?} vs {want:?}");
+        // The same with a second, smaller colour: the larger one is the mode.
+        let mut two = pixels.clone();
+        two.extend((0..20).map(|i| [30 + i % 3, 40, 200]));
+        assert_eq!(sampler.mode(&two, 12).map(|m| m.1), Some(60));
     }
 
     #[test]

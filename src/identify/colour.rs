@@ -371,7 +371,10 @@ impl KitSampler {
         // The mean shift starts at the centroid of the pixels of the densest neighbourhood, not
         // at its middle bin's centre: a shirt whose colours straddle bin borders (a blurred
         // yellow or black one) can lie further than the radius from that centre, and a shift
-        // starting there would gather too few pixels and give no sample at all.
+        // starting there would gather too few pixels and give no sample at all. (Two tones 48-96
+        // apart in one neighbourhood can put the centroid between them, away from both: a
+        // fallback from the fullest bin's centroid, tried, found 2 more referees and 3 more
+        // keepers on dfl/boxes but cost the held-out matches 6 boxes, so it is not used.)
         let mut seed_sum = [0u32; 3];
         let mut seed_n = 0u32;
         for r in best.1.saturating_sub(1)..=(best.1 + 1).min(LEVELS - 1) {
@@ -575,28 +578,25 @@ mod tests {
         assert!(raw > 10.0 && fixed < 3.0, "raw {raw} fixed {fixed}");
     }
 
-    /// A shirt whose pixels straddle the corner of eight histogram bins (a grey of 190-194 in
-    /// every channel, bins 32 wide with centres 27.7 away from the corner, beyond the mode
-    /// radius of 24) is found whole: the shift starts from the pixels' centroid, not from the
-    /// middle bin's centre (which would gather none of them and give no sample).
+    /// A shirt whose pixels straddle the corner of eight histogram bins (every colour of
+    /// 190-194 in each channel: bins 32 wide, whose centres lie 27.7 from the corner at 192,
+    /// beyond the mode radius of 24) is found whole: the shift starts from the pixels'
+    /// centroid, not from a bin's centre (which would gather none of them and give no sample).
     #[test]
     fn a_shirt_on_a_bin_corner_is_found() {
         let sampler = KitSampler::new(&grass(), KitParams::default());
-        let pixels: Vec<[u8; 3]> = (0..60u32)
-            .map(|i| {
-                let v = |k: u32| (190 + (i * (k + 3) + k) % 5) as u8;
-                [v(0), v(1), v(2)]
-            })
+        let pixels: Vec<[u8; 3]> = (190..195u8)
+            .flat_map(|r| (190..195u8).flat_map(move |g| (190..195u8).map(move |b| [r, g, b])))
             .collect();
         let (linear, n) = sampler.mode(&pixels, 12).expect("a mode");
-        assert_eq!(n, 60);
+        assert_eq!(n, 125);
         let want = linear_to_lab([192, 192, 192].map(srgb_to_linear));
         let lab = linear_to_lab(linear);
         assert!(delta_e(&lab, &want) < 1.5, "{lab:?} vs {want:?}");
         // The same with a second, smaller colour: the larger one is the mode.
         let mut two = pixels.clone();
         two.extend((0..20).map(|i| [30 + i % 3, 40, 200]));
-        assert_eq!(sampler.mode(&two, 12).map(|m| m.1), Some(60));
+        assert_eq!(sampler.mode(&two, 12).map(|m| m.1), Some(125));
     }
 
     #[test]

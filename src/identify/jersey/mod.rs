@@ -155,8 +155,9 @@ pub struct JerseyParams {
     /// Vote: least number of reads, least summed confidence of the winner, least summed
     /// confidence per observation of the tracklet. The defaults ask a tracklet for the evidence
     /// a single still is given its number on (`still_min_confidence`): one read of 0.8 or
-    /// several that add up to it, so a tracklet is never held to a stricter rule than one of
-    /// its frames alone.
+    /// several that add up to it, so a tracklet whose reads agree is never held to a stricter
+    /// rule than one of its frames alone (reads of other numbers still count against the
+    /// winner, `vote_dominance`).
     /// Default: `1`.
     pub min_vote_reads: usize,
     /// Default: `0.8`.

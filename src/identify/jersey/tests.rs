@@ -212,6 +212,12 @@ fn vote_needs_enough_consistent_reads() {
         Some(JerseyNumber::new(7).unwrap())
     );
     assert_eq!(vote_number(&[read(7, 0.7)], 100, &p), None);
+    // Exactly a still's confidence is enough, as for a still; the two defaults are one rule.
+    assert_eq!(
+        vote_number(&[read(7, 0.8)], 100, &p),
+        Some(JerseyNumber::new(7).unwrap())
+    );
+    assert_eq!(p.min_vote_total, p.still_min_confidence);
     // Two weak reads that add up to a clear one.
     assert_eq!(
         vote_number(&[read(7, 0.45), read(7, 0.4)], 100, &p),

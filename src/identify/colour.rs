@@ -375,13 +375,14 @@ impl KitSampler {
         // apart in one neighbourhood can put the centroid between them, away from both: a
         // fallback from the fullest bin's centroid, tried, found 2 more referees and 3 more
         // keepers on dfl/boxes but cost the held-out matches 6 boxes, so it is not used.)
+        // Its pixel count is the neighbourhood sum already taken; its channel sums over the same
+        // 3x3x3 bins (the bounds of `pass`).
+        let seed_n = hood[idx(best.1, best.2, best.3)];
         let mut seed_sum = [0u32; 3];
-        let mut seed_n = 0u32;
         for r in best.1.saturating_sub(1)..=(best.1 + 1).min(LEVELS - 1) {
             for g in best.2.saturating_sub(1)..=(best.2 + 1).min(LEVELS - 1) {
                 for b in best.3.saturating_sub(1)..=(best.3 + 1).min(LEVELS - 1) {
                     let k = idx(r, g, b);
-                    seed_n += hist[k];
                     for c in 0..3 {
                         seed_sum[c] += bin_sums[k][c];
                     }

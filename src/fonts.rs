@@ -65,7 +65,7 @@ macro_rules! data_font {
 }
 
 /// Every embedded number font. The first is the renderer's default.
-static NUMBER_FONTS: [NumberFont; 14] = [
+static NUMBER_FONTS: [NumberFont; 16] = [
     NumberFont {
         name: "dejavu-sans-bold",
         family: "DejaVu",
@@ -164,6 +164,20 @@ static NUMBER_FONTS: [NumberFont; 14] = [
         purpose: FontPurpose::Report,
         bytes: data_font!("Quicksand-Bold.ttf"),
     },
+    NumberFont {
+        name: "jura-bold",
+        family: "Jura",
+        look: "square technical sans, bold",
+        purpose: FontPurpose::Report,
+        bytes: data_font!("Jura-Bold.otf"),
+    },
+    NumberFont {
+        name: "inter-extrabold",
+        family: "Inter",
+        look: "neo-grotesque sans, extra bold",
+        purpose: FontPurpose::Report,
+        bytes: data_font!("Inter-ExtraBold.otf"),
+    },
 ];
 
 /// Every embedded number font, the renderer's default first.
@@ -231,7 +245,7 @@ mod tests {
     #[test]
     fn names_are_unique_and_no_family_is_in_two_groups() {
         let all: Vec<_> = number_fonts().collect();
-        assert_eq!(all.len(), 14);
+        assert_eq!(all.len(), 16);
         for (i, a) in all.iter().enumerate() {
             for b in &all[i + 1..] {
                 assert_ne!(a.name, b.name);

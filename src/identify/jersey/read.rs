@@ -608,7 +608,16 @@ fn classify(
 ) -> Result<(u8, f64), Stage> {
     let b = d.bbox;
     let grid = digit_grid(t, d).ok_or(Stage::Ncc)?;
-    let s = templates.scores(&grid, b.aspect(), p.squeeze_range);
+    let mut s = templates.scores(&grid, b.aspect(), p.squeeze_range);
+    // A 3 and a 5 share their lower bowl and top stroke; between the two a 5 comes down its
+    // left side and a 3 does not, in every typeface (flat-topped 3s included, which the
+    // templates of round-topped ones can score as 5s). The one the ink contradicts is no
+    // candidate: the best of the others is read, held to the same margin.
+    for d in [3u8, 5] {
+        if !templates.upper_band_agrees(d, &grid) {
+            s[d as usize] = -1.0;
+        }
+    }
     let mut order: [usize; 10] = std::array::from_fn(|i| i);
     order.sort_by(|&a, &b| s[b].total_cmp(&s[a]).then(a.cmp(&b)));
     let (s1, s2) = (s[order[0]] as f64, s[order[1]] as f64);

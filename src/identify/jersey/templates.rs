@@ -174,10 +174,36 @@ pub fn ink_box(r: &Raster, level: f32) -> Option<PixBox> {
     b
 }
 
+/// Grid rows (of `GRID_H`) between a 3's or a 5's top stroke and its middle, where the two
+/// digits differ in every typeface: a 5 comes down its left side there, a 3 (round-topped or
+/// flat-topped) its right side or its diagonal. Rows 3-4, 21-36% of the digit's height: on
+/// the tuning fonts' clips they part the in-frame reads of 3 and 5 best (row 5 lets a flat
+/// 3's diagonal reach the middle; row 2 holds bold top strokes).
+const UPPER_BAND_ROWS: std::ops::Range<usize> = 3..5;
+
+/// Where the ink of a normalised grid's upper band lies across the digit: the ink-weighted
+/// mean column (cells above the grid's mean, weighted by their excess), 0 at the left edge,
+/// 1 at the right; None without ink there.
+pub fn upper_band_centre(grid: &[f32; GRID_N]) -> Option<f32> {
+    let (mut sum, mut wsum) = (0.0f32, 0.0f32);
+    for y in UPPER_BAND_ROWS {
+        for x in 0..GRID_W {
+            let w = grid[y * GRID_W + x].max(0.0);
+            sum += w * (x as f32 + 0.5) / GRID_W as f32;
+            wsum += w;
+        }
+    }
+    (wsum > 1e-6).then(|| sum / wsum)
+}
+
 /// Digit templates over fonts and render heights, built once per clip.
 #[derive(Debug, Clone)]
 pub struct DigitTemplates {
     pub(crate) templates: Vec<Template>,
+    /// The split of [`upper_band_centre`] between 5s (left of it) and 3s (right of it):
+    /// midway between the template 5s' largest and the template 3s' smallest value (None
+    /// when the templates do not separate them).
+    three_five_split: Option<f32>,
 }
 
 impl DigitTemplates {
@@ -208,7 +234,38 @@ impl DigitTemplates {
                 }
             }
         }
-        DigitTemplates { templates }
+        let band = |digit: u8| {
+            templates
+                .iter()
+                .filter(move |t: &&Template| t.digit == digit)
+                .filter_map(|t| upper_band_centre(&t.grid))
+        };
+        let fives = band(5).fold(f32::NEG_INFINITY, f32::max);
+        let threes = band(3).fold(f32::INFINITY, f32::min);
+        let three_five_split = (fives < threes).then_some(0.5 * (fives + threes));
+        DigitTemplates {
+            templates,
+            three_five_split,
+        }
+    }
+
+    /// Whether `grid`, read as `digit`, has the upper half of that digit if it is a 3 or a 5
+    /// (see [`upper_band_centre`]); true for other digits, and when the templates give no
+    /// split.
+    pub fn upper_band_agrees(&self, digit: u8, grid: &[f32; GRID_N]) -> bool {
+        let (Some(split), Some(c)) = (self.three_five_split, upper_band_centre(grid)) else {
+            return true;
+        };
+        match digit {
+            3 => c >= split,
+            5 => c <= split,
+            _ => true,
+        }
+    }
+
+    /// The split of [`DigitTemplates::upper_band_agrees`] (a measurement aid).
+    pub fn three_five_split(&self) -> Option<f32> {
+        self.three_five_split
     }
 
     /// Number of templates.
@@ -311,6 +368,80 @@ mod tests {
     }
 
     #[test]
+    fn the_upper_band_tells_threes_from_fives_in_every_typeface() {
+        let t = DigitTemplates::new(&JerseyParams::default());
+        let split = t
+            .three_five_split()
+            .expect("the templates separate 3 from 5");
+        assert!(split > 0.3 && split < 0.6, "{split}");
+        // Every embedded typeface, round-topped and flat-topped 3s alike (Comfortaa,
+        // Quicksand and Inter draw a flat top and a diagonal), at two sizes.
+        for f in fonts::number_fonts() {
+            let font = f.font().unwrap();
+            for h in [14.0, 30.0] {
+                let (three, five) = (grid_of(&font, 3, h), grid_of(&font, 5, h));
+                let name = format!("{} at {h} px", f.name);
+                assert!(t.upper_band_agrees(3, &three), "3 of {name}");
+                assert!(!t.upper_band_agrees(5, &three), "3 of {name} passes as 5");
+                assert!(t.upper_band_agrees(5, &five), "5 of {name}");
+                assert!(!t.upper_band_agrees(3, &five), "5 of {name} passes as 3");
+                for other in [0u8, 1, 2, 4, 6, 7, 8, 9] {
+                    assert!(t.upper_band_agrees(other, &three), "{name}: {other}");
+                }
+            }
+        }
+        // A flat-topped 3 drawn by hand (top bar, diagonal to the middle, lower bowl): a 3,
+        // not a 5; the same with a left stem instead of the diagonal: a 5.
+        let draw = |stem_left: bool| {
+            let (w, h) = (12usize, 18usize);
+            let mut r = Raster::new(w, h);
+            let mut ink = |x: usize, y: usize| r.v[y * w + x] = 1.0;
+            for x in 1..11 {
+                for y in 1..3 {
+                    ink(x, y); // top bar
+                }
+            }
+            for y in 3..8 {
+                if stem_left {
+                    for x in 1..3 {
+                        ink(x, y);
+                    }
+                } else {
+                    let x = 10 - (y - 3);
+                    ink(x, y);
+                    ink(x - 1, y);
+                }
+            }
+            for y in 8..17 {
+                let dy = (y as f32 - 12.0) / 4.5;
+                for x in 0..w {
+                    let dx = (x as f32 - 5.5) / 5.5;
+                    let d = dx * dx + dy * dy;
+                    // The right half of a ring (a bowl open on the left), its ends at the
+                    // left.
+                    if (0.45..=1.0).contains(&d) && (x >= 5 || y == 8 || y >= 15) {
+                        ink(x, y);
+                    }
+                }
+                for x in 3..6 {
+                    ink(x, 8);
+                }
+            }
+            to_grid(&r, &ink_box(&r, 0.5).unwrap()).unwrap()
+        };
+        let (flat_three, five) = (draw(false), draw(true));
+        assert!(t.upper_band_agrees(3, &flat_three) && !t.upper_band_agrees(5, &flat_three));
+        assert!(t.upper_band_agrees(5, &five) && !t.upper_band_agrees(3, &five));
+        // Without templates there is no split and nothing is ruled out.
+        let none = DigitTemplates {
+            templates: Vec::new(),
+            three_five_split: None,
+        };
+        assert!(none.upper_band_agrees(5, &flat_three));
+        assert_eq!(upper_band_centre(&[0.0; GRID_N]), None);
+    }
+
+    #[test]
     fn crossings_agree_across_typefaces_and_not_with_blobs() {
         let p = JerseyParams::default();
         let t = DigitTemplates::new(&p);
@@ -328,9 +459,10 @@ mod tests {
                 }
             }
         }
-        // One of the 280 renders strays: Dosis ExtraBold's 4 at 14 px (6 rows and columns off;
-        // a report font, so a lone 4 in it is not read at that size).
-        assert!(worst.len() <= 1, "{worst:#?}");
+        // Two of the 320 renders stray, both in report fonts (a lone digit of theirs is not
+        // read at that size): Dosis ExtraBold's 4 at 14 px (6 rows and columns off) and Jura
+        // Bold's 6 at 14 px (5 off: its thin top stroke).
+        assert!(worst.len() <= 2, "{worst:#?}");
         // A filled ellipse (a sleeve, a shoulder panel) is crossed once everywhere: no
         // template of 0, 4 or 8 agrees with it (a 7 is crossed once almost everywhere too:
         // blobs read as 7 are the stroke check's).
@@ -349,6 +481,7 @@ mod tests {
         // Without a template of the digit nothing agrees.
         let none = DigitTemplates {
             templates: Vec::new(),
+            three_five_split: None,
         };
         assert_eq!(none.crossing_mismatch(3, &g), usize::MAX);
     }

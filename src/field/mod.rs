@@ -16,10 +16,12 @@
 
 mod grass;
 pub(crate) mod mask;
+mod overlay;
 mod ridge;
 mod segments;
 
 pub use grass::{rgb_to_hsv, GrassModel, GrassParams};
+pub use overlay::{OverlayMask, OverlayParams};
 
 use crate::geom::ImagePoint;
 

@@ -21,12 +21,28 @@ use team::{KitDescriptor, TeamParams};
 use crate::state::{Attributes, Role, Team};
 
 /// Settings of every identification step.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone)]
 pub struct IdentifyParams {
     pub kit: KitParams,
     pub team: TeamParams,
     pub role: RoleParams,
     pub jersey: JerseyParams,
+    /// A box more than this share under the clip's broadcast graphics
+    /// ([`crate::field::OverlayMask`]) gives no kit colour and no number.
+    /// Default: `0.2`.
+    pub max_overlay_share: f64,
+}
+
+impl Default for IdentifyParams {
+    fn default() -> Self {
+        IdentifyParams {
+            kit: KitParams::default(),
+            team: TeamParams::default(),
+            role: RoleParams::default(),
+            jersey: JerseyParams::default(),
+            max_overlay_share: 0.2,
+        }
+    }
 }
 
 /// What one tracklet's detections showed.
@@ -153,7 +169,54 @@ pub fn identify_tracklets(
         .iter()
         .map(|t| TrackletPlace::of(&t.places, &p.role))
         .collect();
-    let clusters = team::cluster_teams(&kits, &weights, &p.team);
+    // Staff, photographers and ball boys stand beyond the lines: their kits must not compete
+    // with the teams' (a steward seen in every frame outweighs a team half hidden in a crowd).
+    // They are left out of the split and named as odd kits are (referee when they dress as
+    // the referees, else other).
+    let off_pitch: Vec<bool> = places
+        .iter()
+        .map(|pl| pl.is_some_and(|pl| pl.outside_share >= p.role.other_outside_share))
+        .collect();
+    let split = |left_out: &[bool]| {
+        let team_kits: Vec<Option<KitDescriptor>> = kits
+            .iter()
+            .zip(left_out)
+            .map(|(k, &out)| if out { None } else { *k })
+            .collect();
+        team::cluster_teams(&team_kits, &weights, &p.team).map(|mut c| {
+            for (i, k) in kits.iter().enumerate() {
+                if let (true, Some(k)) = (left_out[i], k) {
+                    c.distances[i] = c
+                        .centres
+                        .map(|t| team::kit_distance(k, &t, p.team.shorts_weight));
+                }
+            }
+            c
+        })
+    };
+    let mut left_out = off_pitch.clone();
+    let mut clusters = split(&left_out);
+    // A "team" most of whose tracklets walk a touchline (at least two) is the officials'
+    // colour, found as a team because the other team is barely seen (hidden in a crowd or
+    // under the broadcast graphics): split again without them.
+    if let Some(c) = &clusters {
+        for t in 0..2 {
+            let members: Vec<usize> = (0..kits.len()).filter(|&i| c.team[i] == Some(t)).collect();
+            let walkers = members
+                .iter()
+                .filter(|&&i| {
+                    places[i].is_some_and(|pl| pl.touchline_share >= p.role.assistant_share)
+                })
+                .count();
+            if walkers >= 2 && 2 * walkers >= members.len() {
+                for &i in &members {
+                    left_out[i] = true;
+                }
+                clusters = split(&left_out);
+                break;
+            }
+        }
+    }
     // Roles: team members are players; outlier kits are named by role::assign_outlier_roles.
     let mut roles = vec![Role::Player; tracklets.len()];
     let mut team_index: Vec<Option<usize>> = vec![None; tracklets.len()];
@@ -163,11 +226,17 @@ pub fn identify_tracklets(
             .collect();
         let out_kits: Vec<KitDescriptor> = outliers.iter().map(|&i| kits[i].unwrap()).collect();
         let out_places: Vec<Option<TrackletPlace>> = outliers.iter().map(|&i| places[i]).collect();
-        let out_roles = role::assign_outlier_roles(&out_kits, &out_places, &p.role);
+        let out_odd: Vec<f32> = outliers
+            .iter()
+            .map(|&i| c.distances[i][0].min(c.distances[i][1]))
+            .collect();
+        let out_roles = role::assign_outlier_roles(&out_kits, &out_places, Some(&out_odd), &p.role);
         team_index.clone_from(&c.team);
         for (&i, r) in outliers.iter().zip(out_roles) {
             match r {
                 Some(r) => roles[i] = r,
+                // Beyond the lines and no referee: staff.
+                None if off_pitch[i] => roles[i] = Role::Other,
                 // Not an odd kit after all: the nearer team.
                 None => {
                     let d = c.distances[i];
@@ -272,6 +341,85 @@ mod tests {
             reads: Vec::new(),
             observations: 1,
         }
+    }
+
+    /// A tracklet of `n` detections in frames `first..first + n`, kit `rgb` (spread by the
+    /// frame), walking from `from` by `step` metres a frame.
+    fn tracklet(
+        rgb: [u8; 3],
+        n: u32,
+        first: u32,
+        from: [f64; 2],
+        step: [f64; 2],
+    ) -> TrackletEvidence {
+        let frames = first..first + n;
+        TrackletEvidence {
+            kits: frames
+                .clone()
+                .map(|f| KitSample {
+                    shirt_linear: rgb.map(|v| srgb_to_linear(v.saturating_add((f % 5) as u8))),
+                    shorts_linear: None,
+                    grass_luminance: Some(0.2),
+                    shirt_pixels: 40,
+                })
+                .collect(),
+            places: frames
+                .clone()
+                .map(|f| {
+                    let t = (f - first) as f64;
+                    (f, [from[0] + step[0] * t, from[1] + step[1] * t])
+                })
+                .collect(),
+            image_x: frames.clone().map(|f| (f, 500.0)).collect(),
+            reads: Vec::new(),
+            observations: n as usize,
+        }
+    }
+
+    #[test]
+    fn officials_and_staff_seen_long_are_no_team_beside_a_team_barely_seen() {
+        let (blue, sky, yellow, grey) =
+            ([30, 60, 200], [120, 180, 230], [230, 220, 30], [60, 60, 60]);
+        let mut t = Vec::new();
+        // Blue: six players seen long, at the left of the right half... the team seen most.
+        for i in 0..6 {
+            t.push(tracklet(
+                blue,
+                60,
+                0,
+                [10.0 + 3.0 * i as f64, -10.0 + 4.0 * i as f64],
+                [0.05, 0.0],
+            ));
+        }
+        // Sky blue: two players seen briefly, deeper (defending the right goal).
+        t.push(tracklet(sky, 6, 0, [30.0, 0.0], [0.05, 0.0]));
+        t.push(tracklet(sky, 5, 20, [32.0, 5.0], [0.05, 0.0]));
+        // Yellow officials seen throughout: the referee in open play, two assistants on the
+        // touchlines (barely moving in a short clip).
+        t.push(tracklet(yellow, 60, 0, [15.0, 8.0], [0.1, 0.0]));
+        t.push(tracklet(yellow, 60, 0, [20.0, 34.5], [0.01, 0.0]));
+        t.push(tracklet(yellow, 60, 0, [-20.0, -34.5], [0.01, 0.0]));
+        // A steward beyond the near touchline, seen in every frame.
+        t.push(tracklet(grey, 80, 0, [5.0, 37.5], [0.0, 0.0]));
+        let attrs = identify_tracklets(&t, None, &IdentifyParams::default());
+        for (i, a) in attrs.iter().enumerate().take(6) {
+            assert_eq!(
+                (a.role, a.team),
+                (Role::Player, Some(Team::Left)),
+                "blue {i}"
+            );
+        }
+        for (i, a) in attrs.iter().enumerate().skip(6).take(2) {
+            assert_eq!(
+                (a.role, a.team),
+                (Role::Player, Some(Team::Right)),
+                "sky {i}"
+            );
+        }
+        for (i, a) in attrs.iter().enumerate().skip(8).take(3) {
+            assert_eq!((a.role, a.team), (Role::Referee, None), "official {i}");
+        }
+        assert_eq!((attrs[11].role, attrs[11].team), (Role::Other, None));
     }
 
     #[test]

@@ -284,17 +284,24 @@ fn colour_groups(kits: &[KitDescriptor], p: &RoleParams) -> Vec<usize> {
 /// among players), then the largest (most tracklets, then most samples); the others get None:
 /// not an odd kit after all, but team members whose colour came out wrong (they rejoin the
 /// nearer team).
+///
+/// `odd_delta_e[i]`, when given, is how far kit i lies from the nearer team kit: referees wear
+/// a colour apart from both teams, so after a full referee team, a group whose median kit is
+/// at least [`StillRoleParams::referee_delta_e`] from the teams comes before one closer to a
+/// team (team members whose shirts came out shaded or mixed with a neighbour's form a group
+/// beside their team's colour, and can outnumber a lone referee).
 pub fn assign_outlier_roles(
     kits: &[KitDescriptor],
     places: &[Option<TrackletPlace>],
+    odd_delta_e: Option<&[f32]>,
     p: &RoleParams,
 ) -> Vec<Option<Role>> {
     let groups = colour_groups(kits, p);
     let roles = first_roles(&groups, places, p);
-    // (walks a touchline, referees in open play, tracklets, samples) of each referee-like
-    // group; the first two make a full referee team.
-    let mut size: std::collections::BTreeMap<usize, (bool, bool, usize, usize)> =
-        Default::default();
+    // (walks a touchline, referees in open play, tracklets, samples, distances from the
+    // teams) of each referee-like group; the first two make a full referee team.
+    type GroupSize = (bool, bool, usize, usize, Vec<f32>);
+    let mut size: std::collections::BTreeMap<usize, GroupSize> = Default::default();
     for (i, r) in roles.iter().enumerate() {
         if *r == Some(Role::Referee) {
             let e = size.entry(groups[i]).or_default();
@@ -303,11 +310,20 @@ pub fn assign_outlier_roles(
             e.1 |= pl.is_some_and(|pl| pl.is_main_referee_like(p) && !pl.is_assistant_like(p));
             e.2 += 1;
             e.3 += kits[i].samples;
+            if let Some(d) = odd_delta_e.and_then(|d| d.get(i)) {
+                e.4.push(*d);
+            }
         }
     }
+    let apart = |d: &[f32]| {
+        let mut d = d.to_vec();
+        d.sort_by(f32::total_cmp);
+        d.get(d.len() / 2)
+            .is_some_and(|m| *m >= p.still.referee_delta_e)
+    };
     let main = size
         .iter()
-        .max_by_key(|(g, s)| (s.0 && s.1, s.2, s.3, std::cmp::Reverse(**g)))
+        .max_by_key(|(g, s)| (s.0 && s.1, apart(&s.4), s.2, s.3, std::cmp::Reverse(**g)))
         .map(|(g, _)| *g);
     roles
         .into_iter()
@@ -425,7 +441,7 @@ mod tests {
             place(&walk(-30.0, -8.0, 34.8)),
             place(&walk(-3.0, 3.0, 37.0)),
         ];
-        let roles = assign_outlier_roles(&kits, &places, &RoleParams::default());
+        let roles = assign_outlier_roles(&kits, &places, None, &RoleParams::default());
         assert_eq!(
             roles,
             [
@@ -441,6 +457,32 @@ mod tests {
     }
 
     #[test]
+    fn the_referee_is_the_kit_apart_from_the_teams_not_the_larger_group_beside_one() {
+        // Three team members whose shirts came out dark (8-12 delta E from their team) make
+        // one colour group in open play, outnumbering the lone referee in orange.
+        let kits = [
+            kit(18.0, 22.0, -43.0),
+            kit(17.0, 21.0, -42.0),
+            kit(15.0, 19.0, -38.0),
+            kit(42.0, 41.0, 38.0),
+        ];
+        let places = [
+            place(&walk(-20.0, -10.0, 5.0)),
+            place(&walk(-15.0, -5.0, -8.0)),
+            place(&walk(-25.0, -12.0, 10.0)),
+            place(&walk(-30.0, -20.0, 9.0)),
+        ];
+        let odd = [8.0, 9.0, 12.0, 80.0];
+        let p = RoleParams::default();
+        let roles = assign_outlier_roles(&kits, &places, Some(&odd), &p);
+        assert_eq!(roles, [None, None, None, Some(Role::Referee)]);
+        // Without the distances the larger group is taken for the referees.
+        let roles = assign_outlier_roles(&kits, &places, None, &p);
+        assert_eq!(roles[3], None);
+        assert!(roles[..3].iter().all(|r| *r == Some(Role::Referee)));
+    }
+
+    #[test]
     fn a_referee_in_the_box_is_not_a_keeper_when_his_colour_is_the_referees() {
         let kits = [
             kit(8.0, 0.0, 0.0),
@@ -452,7 +494,7 @@ mod tests {
             place(&walk(10.0, 40.0, -34.5)), // assistant: same kit
             place(&walk(50.0, 51.0, 0.0)),   // keeper
         ];
-        let roles = assign_outlier_roles(&kits, &places, &RoleParams::default());
+        let roles = assign_outlier_roles(&kits, &places, None, &RoleParams::default());
         assert_eq!(
             roles,
             [Role::Referee, Role::Referee, Role::Goalkeeper].map(Some)
@@ -475,7 +517,7 @@ mod tests {
             place(&walk(-40.0, -10.0, 34.5)),
             place(&walk(0.0, 10.0, 10.0)),
         ];
-        let roles = assign_outlier_roles(&kits, &places, &RoleParams::default());
+        let roles = assign_outlier_roles(&kits, &places, None, &RoleParams::default());
         assert_eq!(
             roles,
             vec![
@@ -504,7 +546,7 @@ mod tests {
             place(&walk(-15.0, -10.0, 17.0)),
             place(&walk(-20.0, -17.0, 4.0)),
         ];
-        let roles = assign_outlier_roles(&kits, &places, &RoleParams::default());
+        let roles = assign_outlier_roles(&kits, &places, None, &RoleParams::default());
         assert_eq!(
             roles,
             vec![Some(Role::Referee), Some(Role::Referee), None, None]
@@ -523,7 +565,7 @@ mod tests {
             place(&walk(-45.0, -40.0, 5.0)),
             place(&later),
         ];
-        let roles = assign_outlier_roles(&kits, &places, &RoleParams::default());
+        let roles = assign_outlier_roles(&kits, &places, None, &RoleParams::default());
         assert_eq!(
             roles,
             vec![Some(Role::Goalkeeper), None, Some(Role::Goalkeeper)]

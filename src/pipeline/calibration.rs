@@ -8,7 +8,9 @@ use rayon::prelude::*;
 
 use crate::calib::{calibrate_clip, CalibParams, FrameCalib, FrameEvidence};
 use crate::dataset::{read_frame, DatasetError};
-use crate::field::{analyse_frame, FieldParams, GrassModel, GrassParams};
+use crate::field::{
+    analyse_frame, FieldParams, GrassModel, GrassParams, OverlayMask, OverlayParams,
+};
 use crate::geom::Camera;
 
 /// The stored size of each frame (header reads only), naming a frame that cannot be read.
@@ -265,12 +267,25 @@ pub fn fit_clip_grass(
     frames: &[PathBuf],
     display_aspect: Option<f64>,
 ) -> Result<Option<GrassModel>, DatasetError> {
+    fit_clip_backdrop(frames, display_aspect).map(|b| b.0)
+}
+
+/// [`fit_clip_grass`] with the clip's broadcast graphics ([`OverlayMask`]) from the same
+/// frames.
+pub fn fit_clip_backdrop(
+    frames: &[PathBuf],
+    display_aspect: Option<f64>,
+) -> Result<(Option<GrassModel>, Option<OverlayMask>), DatasetError> {
     let samples = grass_samples(frames, display_aspect, FieldParams::default().work_width_px)?;
     if samples.is_empty() {
-        return Ok(None);
+        return Ok((None, None));
     }
     let refs: Vec<&image::RgbImage> = samples.iter().collect();
-    Ok(GrassModel::fit(&refs, &GrassParams::default()).ok())
+    let grass = GrassModel::fit(&refs, &GrassParams::default()).ok();
+    let overlay = grass
+        .as_ref()
+        .and_then(|g| OverlayMask::fit(&refs, g, &OverlayParams::default()));
+    Ok((grass, overlay))
 }
 
 /// A calibrated clip: its frames and the grass model fitted on it (None for independent
@@ -279,6 +294,9 @@ pub fn fit_clip_grass(
 pub struct CalibratedClip {
     pub frames: Vec<CalibratedFrame>,
     pub grass: Option<GrassModel>,
+    /// The clip's broadcast graphics, from the grass model's sample frames (None: none found,
+    /// or the picture did not move enough to tell).
+    pub overlay: Option<OverlayMask>,
 }
 
 /// Calibrates the frames of one clip (in order). `progress(n)` is called with the number of
@@ -300,8 +318,11 @@ pub fn calibrate_clip_files(
     options: FrameOptions,
     progress: &(dyn Fn(u64) + Sync),
 ) -> Result<CalibratedClip, DatasetError> {
-    let clip =
-        |frames: Vec<CalibratedFrame>, grass: Option<GrassModel>| CalibratedClip { frames, grass };
+    let clip = |frames: Vec<CalibratedFrame>, grass: Option<GrassModel>| CalibratedClip {
+        frames,
+        grass,
+        overlay: None,
+    };
     if frames.is_empty() {
         return Ok(clip(Vec::new(), None));
     }
@@ -377,6 +398,7 @@ pub fn calibrate_clip_files(
                 .map(|f| clip(f, None));
         }
     };
+    let overlay = OverlayMask::fit(&refs, &grass, &OverlayParams::default());
     drop(refs);
     drop(samples);
     let done = std::sync::atomic::AtomicU64::new(0);
@@ -433,7 +455,10 @@ pub fn calibrate_clip_files(
             display_aspect: aspect,
         })
         .collect();
-    Ok(clip(frames, Some(grass)))
+    Ok(CalibratedClip {
+        overlay,
+        ..clip(frames, Some(grass))
+    })
 }
 
 #[cfg(test)]

@@ -51,7 +51,7 @@ pub fn detect_and_observe_files(
     identify: &crate::identify::IdentifyParams,
     progress: &(dyn Fn(u64) + Sync),
 ) -> Result<Vec<DetectedFrame>, DatasetError> {
-    let observer = Observer::new(clip.grass.as_ref(), identify);
+    let observer = Observer::new(clip.grass.as_ref(), identify).with_overlay(clip.overlay.as_ref());
     detect_clip(frames, clip, params, Some(&observer), progress)
 }
 

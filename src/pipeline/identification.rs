@@ -5,7 +5,7 @@
 use image::RgbImage;
 
 use crate::detect::{AthleteDetection, DetectParams};
-use crate::field::GrassModel;
+use crate::field::{GrassModel, OverlayMask};
 use crate::geom::ImageBox;
 use crate::identify::colour::{KitSample, KitSampler};
 use crate::identify::jersey::{read_number, torso_occluded, DigitTemplates, JerseyRead};
@@ -25,6 +25,7 @@ pub struct Observer {
     sampler: Option<KitSampler>,
     templates: DigitTemplates,
     params: IdentifyParams,
+    overlay: Option<OverlayMask>,
 }
 
 impl Observer {
@@ -34,11 +35,21 @@ impl Observer {
             sampler: grass.map(|g| KitSampler::new(g, params.kit.clone())),
             templates: DigitTemplates::new(&params.jersey),
             params: params.clone(),
+            overlay: None,
         }
     }
 
+    /// This observer taking no evidence from boxes that the clip's broadcast graphics cover
+    /// by more than [`IdentifyParams::max_overlay_share`]: under a score bug a box shows the
+    /// graphic's colours (and maybe its digits), not the athlete's kit.
+    pub fn with_overlay(mut self, overlay: Option<&OverlayMask>) -> Observer {
+        self.overlay = overlay.cloned();
+        self
+    }
+
     /// The evidence of each box of one frame, in order. A box whose torso is hidden by a box
-    /// in front of it is not read (its number would be the front athlete's).
+    /// in front of it is not read (its number would be the front athlete's); a box cut by the
+    /// image's top edge, or under the clip's broadcast graphics, gives no evidence at all.
     pub fn observe(&self, img: &RgbImage, boxes: &[ImageBox]) -> Vec<DetectionEvidence> {
         self.observe_using(self.sampler.as_ref(), img, boxes)
     }
@@ -64,6 +75,14 @@ impl Observer {
         boxes
             .iter()
             .map(|b| {
+                let under_graphics = self.overlay.as_ref().is_some_and(|m| {
+                    m.covered_share(b, img.width(), img.height()) > self.params.max_overlay_share
+                });
+                // A box cut by the image's top edge shows legs where the shirt rows should be.
+                let cut_at_top = b.y_px < 1.0;
+                if under_graphics || cut_at_top {
+                    return DetectionEvidence::default();
+                }
                 // `torso_occluded` skips the box itself among all the frame's boxes.
                 let hidden = torso_occluded(b, boxes, &self.params.jersey);
                 DetectionEvidence {

@@ -7,7 +7,7 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 
-use super::calibration::{calibrate_clip_files, fit_clip_grass, FrameOptions};
+use super::calibration::{calibrate_clip_files, fit_clip_backdrop, FrameOptions};
 use super::detection::{detect_files_with, track_frames_sourced, DetectedFrame};
 use super::identification::{identify_tracks, DetectionEvidence, Observer, SourcedTrack};
 use super::oracle::{apply_attribute_oracles, track_attributes, GroundTruth, Oracles};
@@ -163,56 +163,63 @@ pub fn run_clip(
     let n = frames.len() as u64;
     // 1. Calibration (and the clip's grass model).
     let t0 = Instant::now();
-    let (cameras, aspects, grass, uncalibrated, unusable) = match gt.filter(|_| o.calibration) {
-        Some(g) => {
-            progress(n);
-            // Frames without an annotated camera still get the display aspect asked for.
-            let aspects = match p
-                .frames
-                .display_aspect
-                .filter(|a| a.is_finite() && *a > 0.0)
-            {
-                Some(a) if !frames.is_empty() => {
-                    let (w, h) = super::calibration::clip_frame_size(frames)?;
-                    let pa = super::calibration::pixel_aspect_of(Some(a), w, h);
-                    Some(vec![pa; frames.len()])
-                }
-                _ => None,
-            };
-            (
-                g.cameras(),
-                aspects,
-                fit_clip_grass(frames, p.frames.display_aspect)?,
-                Vec::new(),
-                std::collections::BTreeSet::new(),
-            )
-        }
-        None => {
-            let clip = calibrate_clip_files(frames, &p.calib, p.frames, progress)?;
-            let cams = clip.frames.iter().map(|f| f.camera()).collect();
-            let aspects: Vec<f64> = clip.frames.iter().map(|f| f.pixel_aspect()).collect();
-            let why = clip
-                .frames
-                .iter()
-                .enumerate()
-                .filter_map(|(i, f)| match &f.calib.status {
-                    FrameStatus::Rejected { reason } => Some((i as u32 + 1, reason.clone())),
+    let (cameras, aspects, (grass, overlay), uncalibrated, unusable) =
+        match gt.filter(|_| o.calibration) {
+            Some(g) => {
+                progress(n);
+                // Frames without an annotated camera still get the display aspect asked for.
+                let aspects = match p
+                    .frames
+                    .display_aspect
+                    .filter(|a| a.is_finite() && *a > 0.0)
+                {
+                    Some(a) if !frames.is_empty() => {
+                        let (w, h) = super::calibration::clip_frame_size(frames)?;
+                        let pa = super::calibration::pixel_aspect_of(Some(a), w, h);
+                        Some(vec![pa; frames.len()])
+                    }
                     _ => None,
-                })
-                .collect();
-            let unusable = clip
-                .frames
-                .iter()
-                .enumerate()
-                .filter(|(_, f)| f.unusable.is_some())
-                .map(|(i, _)| i as u32 + 1)
-                .collect();
-            (cams, Some(aspects), clip.grass, why, unusable)
-        }
-    };
+                };
+                (
+                    g.cameras(),
+                    aspects,
+                    fit_clip_backdrop(frames, p.frames.display_aspect)?,
+                    Vec::new(),
+                    std::collections::BTreeSet::new(),
+                )
+            }
+            None => {
+                let clip = calibrate_clip_files(frames, &p.calib, p.frames, progress)?;
+                let cams = clip.frames.iter().map(|f| f.camera()).collect();
+                let aspects: Vec<f64> = clip.frames.iter().map(|f| f.pixel_aspect()).collect();
+                let why = clip
+                    .frames
+                    .iter()
+                    .enumerate()
+                    .filter_map(|(i, f)| match &f.calib.status {
+                        FrameStatus::Rejected { reason } => Some((i as u32 + 1, reason.clone())),
+                        _ => None,
+                    })
+                    .collect();
+                let unusable = clip
+                    .frames
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, f)| f.unusable.is_some())
+                    .map(|(i, _)| i as u32 + 1)
+                    .collect();
+                (
+                    cams,
+                    Some(aspects),
+                    (clip.grass, clip.overlay),
+                    why,
+                    unusable,
+                )
+            }
+        };
     let t1 = Instant::now();
     // 2. Detection with the identification evidence.
-    let observer = Observer::new(grass.as_ref(), &p.identify);
+    let observer = Observer::new(grass.as_ref(), &p.identify).with_overlay(overlay.as_ref());
     let done = std::sync::atomic::AtomicU64::new(0);
     let step = || progress(n + done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1);
     let (detected, gt_ids): (Vec<DetectedFrame>, Option<GtIds>) = match gt.filter(|_| o.gt_boxes())

@@ -78,7 +78,8 @@ pub struct SceneParams {
     pub hard_kits_p: f64,
     /// Probability of staff ("other") near the touchline.
     pub staff_p: f64,
-    /// Fraction of the players pulled into the penalty box at a set piece moment.
+    /// Fraction of the players pulled into the penalty box at a set piece moment (both teams
+    /// mixed there, the defending one goal-side).
     pub crowding: f64,
     /// JPEG quality range.
     pub jpeg_quality: (u8, u8),
@@ -917,12 +918,23 @@ impl Scene {
                 let shift_x = ball.x_m * 0.55;
                 let x = base_x * 0.7 + shift_x + dir * 4.0;
                 let y = sy * 0.8 + ball.y_m * 0.35;
-                // Set piece: many players crowd the box the ball is near.
+                // Set piece: players crowd the box the ball is near, both teams mixed, as at
+                // a corner: the defending team with more of its players (1.5 times the share,
+                // at most 0.9: nearly all of them) and goal-side of the attackers, as
+                // defenders mark (defenders 4.5-9.9 m from the goal line, attackers 7.5-12.9
+                // m); the attackers keep the rest back.
                 if crowd > 0.0 {
                     let goal_x: f64 = if ball.x_m >= 0.0 { 52.5 } else { -52.5 };
                     let k = ((a.track_id * 2654435761) % 100) as f64 / 100.0;
-                    if k < crowd {
-                        let bx = goal_x - goal_x.signum() * (6.0 + 9.0 * k);
+                    let defends = (goal_x < 0.0) == (team == 0);
+                    let share = if defends {
+                        (1.5 * crowd).min(0.9)
+                    } else {
+                        crowd
+                    };
+                    if k < share {
+                        let depth = if defends { 4.5 } else { 7.5 };
+                        let bx = goal_x - goal_x.signum() * (depth + 5.4 * k / share);
                         let by = (k * 37.0 % 1.0 - 0.5) * 30.0;
                         return (bx, by);
                     }
@@ -945,6 +957,52 @@ impl Scene {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn at_the_hard_set_piece_defenders_stand_goal_side_of_the_attackers() {
+        let p = SceneParams::preset(Preset::Hard);
+        let mut crowded = 0;
+        for seed in 1..=5 {
+            let a = Scene::simulate(&mut Rng::new(seed), &p, 300, 25.0);
+            // Per goal and team, over the frames with at least 5 players of each team in that
+            // penalty area: their mean distance from the goal line.
+            for side in [-1.0f64, 1.0] {
+                let mut depth = [(0.0, 0usize); 2];
+                for poses in &a.poses {
+                    let mut frame = [(0.0, 0usize); 2];
+                    for (i, q) in poses.iter().enumerate() {
+                        let ag = &a.agents[i];
+                        let d = 52.5 - q.x_m * side;
+                        if ag.role == Role::Player && d < 16.5 && q.y_m.abs() < 20.16 {
+                            let t = ag.team_index.unwrap();
+                            frame[t].0 += d;
+                            frame[t].1 += 1;
+                        }
+                    }
+                    if frame.iter().all(|f| f.1 >= 5) {
+                        crowded += 1;
+                        for t in 0..2 {
+                            depth[t].0 += frame[t].0;
+                            depth[t].1 += frame[t].1;
+                        }
+                    }
+                }
+                if depth.iter().all(|d| d.1 > 0) {
+                    // Team 0 defends the left goal (x < 0).
+                    let defender = usize::from(side > 0.0);
+                    let mean = |t: usize| depth[t].0 / depth[t].1 as f64;
+                    assert!(
+                        mean(defender) + 1.0 < mean(1 - defender),
+                        "seed {seed}: defenders {} m, attackers {} m from the goal line",
+                        mean(defender),
+                        mean(1 - defender)
+                    );
+                }
+            }
+        }
+        // The crowd moment happens.
+        assert!(crowded > 50, "{crowded} crowded frames");
+    }
 
     #[test]
     fn a_corner_crowds_the_penalty_area_with_marked_attackers() {

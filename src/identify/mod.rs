@@ -196,9 +196,10 @@ pub fn identify_tracklets(
     };
     let mut left_out = off_pitch.clone();
     let mut clusters = split(&left_out);
-    // A "team" most of whose tracklets walk a touchline (at least two) is the officials'
-    // colour, found as a team because the other team is barely seen (hidden in a crowd or
-    // under the broadcast graphics): split again without them.
+    // A "team" of at most four tracklets (a referee, two assistants, a fourth official), at
+    // least two and half of them standing on a touchline, is the officials' colour, found as
+    // a team because the other team is barely seen (hidden in a crowd or under the broadcast
+    // graphics): split again without them.
     if let Some(c) = &clusters {
         for t in 0..2 {
             let members: Vec<usize> = (0..kits.len()).filter(|&i| c.team[i] == Some(t)).collect();
@@ -208,7 +209,7 @@ pub fn identify_tracklets(
                     places[i].is_some_and(|pl| pl.touchline_share >= p.role.assistant_share)
                 })
                 .count();
-            if walkers >= 2 && 2 * walkers >= members.len() {
+            if members.len() <= 4 && walkers >= 2 && 2 * walkers >= members.len() {
                 for &i in &members {
                     left_out[i] = true;
                 }
@@ -420,6 +421,37 @@ mod tests {
             assert_eq!((a.role, a.team), (Role::Referee, None), "official {i}");
         }
         assert_eq!((attrs[11].role, attrs[11].team), (Role::Other, None));
+    }
+
+    #[test]
+    fn a_team_at_a_throw_in_is_still_a_team() {
+        let (red, white, black) = ([200, 30, 40], [235, 235, 235], [20, 20, 20]);
+        let mut t = Vec::new();
+        // At a throw-in half of the red players stand by the near touchline.
+        for i in 0..6 {
+            let y = if i < 3 { 33.5 } else { 20.0 };
+            t.push(tracklet(
+                red,
+                40,
+                0,
+                [-20.0 + 2.0 * i as f64, y],
+                [0.02, 0.0],
+            ));
+            t.push(tracklet(
+                white,
+                40,
+                0,
+                [-10.0 + 2.0 * i as f64, 25.0],
+                [0.02, 0.0],
+            ));
+        }
+        t.push(tracklet(black, 40, 0, [-12.0, 10.0], [0.1, 0.0]));
+        let attrs = identify_tracklets(&t, None, &IdentifyParams::default());
+        for (i, a) in attrs.iter().enumerate().take(12) {
+            let want = if i % 2 == 0 { Team::Left } else { Team::Right };
+            assert_eq!((a.role, a.team), (Role::Player, Some(want)), "athlete {i}");
+        }
+        assert_eq!(attrs[12].role, Role::Referee);
     }
 
     #[test]

@@ -315,16 +315,17 @@ pub fn assign_outlier_roles(
             }
         }
     }
-    let apart = |d: &[f32]| {
-        let mut d = d.to_vec();
-        d.sort_by(f32::total_cmp);
-        d.get(d.len() / 2)
-            .is_some_and(|m| *m >= p.still.referee_delta_e)
-    };
     let main = size
-        .iter()
-        .max_by_key(|(g, s)| (s.0 && s.1, apart(&s.4), s.2, s.3, std::cmp::Reverse(**g)))
-        .map(|(g, _)| *g);
+        .into_iter()
+        .map(|(g, mut s)| {
+            s.4.sort_by(f32::total_cmp);
+            let apart =
+                s.4.get(s.4.len() / 2)
+                    .is_some_and(|m| *m >= p.still.referee_delta_e);
+            ((s.0 && s.1, apart, s.2, s.3, std::cmp::Reverse(g)), g)
+        })
+        .max_by_key(|(key, _)| *key)
+        .map(|(_, g)| g);
     roles
         .into_iter()
         .enumerate()

@@ -262,16 +262,8 @@ fn grass_samples(
 }
 
 /// The grass model of a clip from nine frames spread over it, as [`calibrate_clip_files`]
-/// fits it (None: no grass in them, or no frames).
-pub fn fit_clip_grass(
-    frames: &[PathBuf],
-    display_aspect: Option<f64>,
-) -> Result<Option<GrassModel>, DatasetError> {
-    fit_clip_backdrop(frames, display_aspect).map(|b| b.0)
-}
-
-/// [`fit_clip_grass`] with the clip's broadcast graphics ([`OverlayMask`]) from the same
-/// frames.
+/// fits it, and the clip's broadcast graphics ([`OverlayMask`]) from the same frames (None:
+/// no grass in them, or no frames; no graphics found).
 pub fn fit_clip_backdrop(
     frames: &[PathBuf],
     display_aspect: Option<f64>,

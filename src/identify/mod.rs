@@ -4,8 +4,8 @@
 //! [`jersey::read_number`] tries to read the back number. Per tracklet, the kit is the median
 //! colour over its detections after the shadow gain ([`colour`]); [`team::cluster_teams`] splits
 //! the kits into two teams and outliers; [`role::assign_outlier_roles`] names the outliers
-//! (goalkeeper, referee, other) from where they spend the clip; [`team::left_team`] gives the
-//! team sides from the teams' mean pitch x; [`jersey::vote_number`] turns the reads of a player
+//! (goalkeeper, referee, other) from where they spend the clip; [`team::left_team_goal_side`] gives the
+//! team sides from who stands goal-side of whom; [`jersey::vote_number`] turns the reads of a player
 //! tracklet into a number or null. Goalkeepers take the side of the goal they stand in.
 
 pub mod colour;
@@ -19,6 +19,10 @@ use role::{RoleParams, TrackletPlace};
 use team::{KitDescriptor, TeamParams};
 
 use crate::state::{Attributes, Role, Team};
+
+/// A match has at most this many officials in view (referee, two assistants, fourth official):
+/// a kit group of more tracklets is a team.
+const MAX_OFFICIALS: usize = 4;
 
 /// Settings of every identification step.
 #[derive(Debug, Clone)]
@@ -152,7 +156,7 @@ pub fn identify_still(athletes: &[TrackletEvidence], p: &IdentifyParams) -> Vec<
         })
         .collect();
     let keeper_x: Vec<Option<f64>> = places.iter().map(|q| q.map(|q| q[0])).collect();
-    with_sides(athletes, &roles, &team_index, &keeper_x)
+    with_sides(athletes, &roles, &team_index, &keeper_x, &p.team)
 }
 
 /// The attributes of every tracklet of one clip (same order as `tracklets`). `roles`, when
@@ -209,12 +213,39 @@ pub fn identify_tracklets(
                     places[i].is_some_and(|pl| pl.touchline_share >= p.role.assistant_share)
                 })
                 .count();
-            if members.len() <= 4 && walkers >= 2 && 2 * walkers >= members.len() {
+            if members.len() <= MAX_OFFICIALS && walkers >= 2 && 2 * walkers >= members.len() {
                 for &i in &members {
                     left_out[i] = true;
                 }
                 clusters = split(&left_out);
                 break;
+            }
+        }
+    }
+    // A "team" of at most four tracklets while five or more others share a kit outside both
+    // teams: the few are the officials (or staff) seen long, the many a team seen briefly
+    // (a team shown only at a set piece late in the clip weighs less than a referee seen in
+    // every frame). Split again without the few, and keep that split when its new team holds
+    // none of the other team's tracklets and more tracklets than the few.
+    if let Some(c) = &clusters {
+        let members = |c: &team::TeamClusters, t: usize| -> Vec<usize> {
+            (0..kits.len()).filter(|&i| c.team[i] == Some(t)).collect()
+        };
+        let sizes = [members(c, 0).len(), members(c, 1).len()];
+        let few = usize::from(sizes[1] < sizes[0]);
+        if sizes[few] <= MAX_OFFICIALS {
+            let mut trial = left_out.clone();
+            for &i in &members(c, few) {
+                trial[i] = true;
+            }
+            if let Some(n) = split(&trial) {
+                let kept = members(c, 1 - few);
+                let held = |t: usize| kept.iter().filter(|&&i| n.team[i] == Some(t)).count();
+                let fresh_team = usize::from(held(1) < held(0));
+                let fresh = members(&n, fresh_team).len();
+                if held(fresh_team) == 0 && fresh > MAX_OFFICIALS && fresh > sizes[few] {
+                    clusters = Some(n);
+                }
             }
         }
     }
@@ -258,7 +289,7 @@ pub fn identify_tracklets(
         }
     }
     let keeper_x: Vec<Option<f64>> = places.iter().map(|pl| pl.map(|pl| pl.median_x_m)).collect();
-    let mut attrs = with_sides(tracklets, &roles, &team_index, &keeper_x);
+    let mut attrs = with_sides(tracklets, &roles, &team_index, &keeper_x, &p.team);
     for (a, t) in attrs.iter_mut().zip(tracklets) {
         if a.role == Role::Player {
             a.jersey = jersey::vote_number(&t.reads, t.observations, &p.jersey);
@@ -278,32 +309,43 @@ fn kit_descriptors(tracklets: &[TrackletEvidence]) -> Vec<Option<KitDescriptor>>
 }
 
 /// Role and team side of each tracklet (no number): a player of team index k is on the side
-/// of that team, the team whose players stand at smaller pitch x defending the left goal; a
-/// goalkeeper on the side of the goal he stands in (`keeper_x[i]`, pitch x; x > 0 is the right
-/// side, as in role.rs).
+/// of that team, the team defending the left goal found by who stands goal-side of whom
+/// ([`team::left_team_goal_side`]; the teams' mean pitch x when no frame shows both teams;
+/// their image x in a clip without any camera); a goalkeeper on the side of the goal he stands
+/// in (`keeper_x[i]`, pitch x; x > 0 is the right side, as in role.rs).
 fn with_sides(
     tracklets: &[TrackletEvidence],
     roles: &[Role],
     team_index: &[Option<usize>],
     keeper_x: &[Option<f64>],
+    p: &TeamParams,
 ) -> Vec<Attributes> {
-    let side_points = |pos: &dyn Fn(&TrackletEvidence) -> Vec<(u32, f64)>| {
+    let players = || {
         tracklets
             .iter()
             .enumerate()
             .filter(|(i, _)| roles[*i] == Role::Player)
             .filter_map(|(i, t)| team_index[i].map(|k| (k, t)))
-            .flat_map(|(k, t)| pos(t).into_iter().map(move |(f, x)| (f, k, x)))
-            .collect::<Vec<(u32, usize, f64)>>()
     };
-    let pitch_points = side_points(&|t| t.places.iter().map(|(f, q)| (*f, q[0])).collect());
-    let left = if pitch_points.is_empty() {
+    let pitch_places: Vec<(u32, usize, [f64; 2])> = players()
+        .flat_map(|(k, t)| t.places.iter().map(move |(f, q)| (*f, k, *q)))
+        .collect();
+    let left = if pitch_places.is_empty() {
         // No camera anywhere in the clip: the team seen further left in the image is called
         // left (right only for a main camera's view; such a clip has no pitch positions, so
         // this names the split of overlays, never a scored prediction).
-        team::left_team(&side_points(&|t| t.image_x.clone()))
+        let image_points: Vec<(u32, usize, f64)> = players()
+            .flat_map(|(k, t)| t.image_x.iter().map(move |(f, x)| (*f, k, *x)))
+            .collect();
+        team::left_team(&image_points)
     } else {
-        team::left_team(&pitch_points)
+        team::left_team_goal_side(&pitch_places, p.side_pair_radius_m).or_else(|| {
+            let pitch_x: Vec<(u32, usize, f64)> = pitch_places
+                .iter()
+                .map(|(f, k, q)| (*f, *k, q[0]))
+                .collect();
+            team::left_team(&pitch_x)
+        })
     };
     (0..tracklets.len())
         .map(|i| {
@@ -421,6 +463,31 @@ mod tests {
             assert_eq!((a.role, a.team), (Role::Referee, None), "official {i}");
         }
         assert_eq!((attrs[11].role, attrs[11].team), (Role::Other, None));
+    }
+
+    #[test]
+    fn a_team_shown_only_at_the_end_is_a_team_not_the_officials_seen_throughout() {
+        let (blue, grey, black) = ([40, 110, 210], [150, 150, 160], [20, 20, 24]);
+        let mut t = Vec::new();
+        // Blue attack the left goal, seen throughout; grey defend it, seen only in the last 30
+        // frames, goal-side of the blue players there.
+        for i in 0..6 {
+            let y = -10.0 + 4.0 * i as f64;
+            t.push(tracklet(blue, 150, 0, [-38.0, y], [0.0, 0.0]));
+            t.push(tracklet(grey, 30, 120, [-43.0, y + 1.0], [0.0, 0.0]));
+        }
+        // The referee and the fourth official in black, seen in every frame: more kit samples
+        // than the grey team, but only two of them.
+        t.push(tracklet(black, 150, 0, [-25.0, 8.0], [0.05, 0.0]));
+        t.push(tracklet(black, 150, 0, [0.0, -30.0], [0.0, 0.0]));
+        let attrs = identify_tracklets(&t, None, &IdentifyParams::default());
+        for (i, a) in attrs.iter().enumerate().take(12) {
+            let want = if i % 2 == 0 { Team::Right } else { Team::Left };
+            assert_eq!((a.role, a.team), (Role::Player, Some(want)), "athlete {i}");
+        }
+        for a in &attrs[12..] {
+            assert_eq!((a.role, a.team), (Role::Referee, None));
+        }
     }
 
     #[test]

@@ -319,17 +319,36 @@ pub fn assign_outlier_roles(
         .into_iter()
         .map(|(g, mut s)| {
             s.4.sort_by(f32::total_cmp);
-            let apart =
-                s.4.get(s.4.len() / 2)
-                    .is_some_and(|m| *m >= p.still.referee_delta_e);
-            ((s.0 && s.1, apart, s.2, s.3, std::cmp::Reverse(g)), g)
+            let odd = s.4.get(s.4.len() / 2).copied().unwrap_or(0.0);
+            let apart = odd >= p.still.referee_delta_e;
+            // Kit distances in hundredths of delta E: a total order for the key.
+            let odd_rank = (odd * 100.0).round() as i64;
+            (
+                (s.0 && s.1, apart, s.2, odd_rank, s.3, std::cmp::Reverse(g)),
+                g,
+            )
         })
         .max_by_key(|(key, _)| *key)
         .map(|(_, g)| g);
+    // A referee-like kit of another group that lies nearer a referee of the main group than
+    // either team's kit is a referee seen in other light (a shadow, a far camera): the
+    // referees' kit, not a team member's.
+    let main_referees: Vec<usize> = (0..kits.len())
+        .filter(|&j| Some(groups[j]) == main && roles[j] == Some(Role::Referee))
+        .collect();
+    let nearer_the_referees = |i: usize| {
+        odd_delta_e.and_then(|d| d.get(i)).is_some_and(|d| {
+            main_referees
+                .iter()
+                .any(|&j| kit_distance(&kits[i], &kits[j], p.shorts_weight) < *d)
+        })
+    };
     roles
         .into_iter()
         .enumerate()
-        .map(|(i, r)| r.filter(|r| *r != Role::Referee || Some(groups[i]) == main))
+        .map(|(i, r)| {
+            r.filter(|r| *r != Role::Referee || Some(groups[i]) == main || nearer_the_referees(i))
+        })
         .collect()
 }
 
@@ -481,6 +500,28 @@ mod tests {
         let roles = assign_outlier_roles(&kits, &places, None, &p);
         assert_eq!(roles[3], None);
         assert!(roles[..3].iter().all(|r| *r == Some(Role::Referee)));
+    }
+
+    #[test]
+    fn a_referee_in_the_shade_is_a_referee_and_a_shaded_player_seen_longer_is_not() {
+        // The referee in yellow; a second official in the same yellow under a stadium shadow
+        // (16 delta E darker: another colour group); a team member whose shirt came out dark
+        // throughout, 30 delta E from his team and seen longer than the referee.
+        let player = KitDescriptor {
+            samples: 150,
+            ..kit(26.0, 10.0, -36.0)
+        };
+        let kits = [kit(73.0, -1.0, 72.0), kit(62.0, -3.5, 61.0), player];
+        let places = [
+            place(&walk(-30.0, -25.0, 6.0)),
+            place(&walk(-33.0, -30.0, -12.0)),
+            place(&walk(-8.0, -2.0, 5.0)),
+        ];
+        let odd = [86.0, 72.0, 30.0];
+        let p = RoleParams::default();
+        assert!(kit_distance(&kits[0], &kits[1], p.shorts_weight) > p.group_distance_delta_e);
+        let roles = assign_outlier_roles(&kits, &places, Some(&odd), &p);
+        assert_eq!(roles, [Some(Role::Referee), Some(Role::Referee), None]);
     }
 
     #[test]

@@ -8,8 +8,9 @@
 //! handful of odd kits cannot pull a centre (an exhaustive, deterministic start instead of
 //! random restarts: a clip has tens of tracklets). Lloyd steps on the points within the radius
 //! refine the centres. A tracklet farther than the outlier distance from both centres is an
-//! outlier kit. The side: per frame, the mean pitch x of each team's athletes; the team with the
-//! smaller x in most frames (median of the per-frame difference) defends the left goal.
+//! outlier kit. The side: who stands goal-side of whom ([`left_team_goal_side`]): in every local
+//! pair of opponents the player of the team defending the left goal tends to stand at the
+//! smaller pitch x (without pitch positions: the teams' mean image x per frame).
 
 use super::colour::delta_e;
 
@@ -38,6 +39,10 @@ pub struct TeamParams {
     /// shirts, leaving the other team as outliers, can then explain the samples best. When no
     /// pair is that far apart, every pair is tried.
     pub min_start_separation_delta_e: f32,
+    /// Pairs of opponents vote on the team sides with a weight falling off over this distance
+    /// ([`left_team_goal_side`]), metres; default 7 (a marker's reach: beyond it two players
+    /// stand in different parts of the play and their order says little).
+    pub side_pair_radius_m: f64,
 }
 
 impl Default for TeamParams {
@@ -50,6 +55,7 @@ impl Default for TeamParams {
             min_samples_for_outlier: 5,
             refine_steps: 10,
             min_start_separation_delta_e: 0.0,
+            side_pair_radius_m: 7.0,
         }
     }
 }
@@ -278,6 +284,43 @@ pub fn left_team(points: &[(u32, usize, f64)]) -> Option<usize> {
     Some(if d <= 0.0 { 0 } else { 1 })
 }
 
+/// Which team index (0 or 1) defends the left goal, from `(frame, team, pitch position)` of the
+/// teams' athletes, by who stands goal-side of whom: an athlete marks the opponent next to him
+/// from the side of his own goal, and the attacker waits in front of the defender, so in every
+/// local pair of opponents the player of the team defending the left goal tends to stand at
+/// the smaller pitch x, at both ends of the pitch and in midfield. Every pair of opponents in
+/// one frame votes `clamp((x1 - x0) / 2 m, -1, 1)` (for team 0 standing left) weighted by
+/// `exp(-d^2 / (2 r^2))` of their distance `d`, `r` = `pair_radius_m`. Unlike the teams' mean
+/// x, a team seen only through one midfielder while the other crowds a penalty box does not
+/// flip the sides. None when no frame shows both teams or the votes cancel out.
+pub fn left_team_goal_side(points: &[(u32, usize, [f64; 2])], pair_radius_m: f64) -> Option<usize> {
+    use std::collections::BTreeMap;
+    let mut by_frame: BTreeMap<u32, [Vec<[f64; 2]>; 2]> = BTreeMap::new();
+    for &(f, t, q) in points {
+        if t > 1 || !q[0].is_finite() || !q[1].is_finite() {
+            continue;
+        }
+        by_frame.entry(f).or_default()[t].push(q);
+    }
+    let two_r2 = 2.0 * pair_radius_m * pair_radius_m;
+    let mut vote = 0.0;
+    for [a, b] in by_frame.values() {
+        for p in a {
+            for q in b {
+                let d2 = (p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2);
+                vote += (-d2 / two_r2).exp() * ((q[0] - p[0]) / 2.0).clamp(-1.0, 1.0);
+            }
+        }
+    }
+    if vote > 0.0 {
+        Some(0)
+    } else if vote < 0.0 {
+        Some(1)
+    } else {
+        None
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -360,6 +403,33 @@ mod tests {
         .is_none());
     }
 
+    /// Team 0 defends the left goal: two defenders goal-side in its box in the first frames,
+    /// then only a midfielder far up the pitch; team 1's four attackers stay in the box.
+    fn crowded_box() -> Vec<(u32, usize, [f64; 2])> {
+        let mut pts = Vec::new();
+        for f in 1..=20 {
+            pts.push((f, 0, [-24.0, 5.0]));
+            if f <= 5 {
+                pts.push((f, 0, [-46.0, 3.0]));
+                pts.push((f, 0, [-46.0, -3.0]));
+            }
+            for y in [-6.0, -2.0, 2.0, 6.0] {
+                pts.push((f, 1, [-41.0, y]));
+            }
+        }
+        pts
+    }
+
+    #[test]
+    fn a_team_seen_through_one_midfielder_beside_a_crowded_box_keeps_its_side() {
+        let pts = crowded_box();
+        let x: Vec<(u32, usize, f64)> = pts.iter().map(|(f, t, q)| (*f, *t, q[0])).collect();
+        // The mean x says team 1 (most frames show the midfielder right of the attackers).
+        assert_eq!(left_team(&x), Some(1));
+        assert_eq!(left_team_goal_side(&pts, 7.0), Some(0));
+        assert_eq!(left_team_goal_side(&pts[..1], 7.0), None);
+    }
+
     #[test]
     fn left_team_from_the_median_frame() {
         // Team 1 is left of team 0 in most frames; one frame with a wild value does not flip it.
@@ -393,6 +463,27 @@ mod tests {
                     prop_assert_eq!(same_a, same_b);
                 }
             }
+        }
+
+        /// The goal-side vote is antisymmetric: mirrored along the halfway line, or with the
+        /// team labels swapped, the other team defends the left goal; rotating the pitch half
+        /// a turn about the centre spot does both and changes nothing.
+        #[test]
+        fn goal_side_mirrors_and_relabels(
+            pts in proptest::collection::vec(
+                (1u32..6, 0usize..2, -52.5f64..52.5, -34.0f64..34.0), 2..30),
+            radius in 2.0f64..20.0,
+        ) {
+            let pts: Vec<(u32, usize, [f64; 2])> =
+                pts.into_iter().map(|(f, t, x, y)| (f, t, [x, y])).collect();
+            let mirrored: Vec<_> = pts.iter().map(|(f, t, q)| (*f, *t, [-q[0], q[1]])).collect();
+            let swapped: Vec<_> = pts.iter().map(|(f, t, q)| (*f, 1 - *t, *q)).collect();
+            let turned: Vec<_> = pts.iter().map(|(f, t, q)| (*f, 1 - *t, [-q[0], -q[1]])).collect();
+            let a = left_team_goal_side(&pts, radius);
+            let other = a.map(|t| 1 - t);
+            prop_assert_eq!(left_team_goal_side(&mirrored, radius), other);
+            prop_assert_eq!(left_team_goal_side(&swapped, radius), other);
+            prop_assert_eq!(left_team_goal_side(&turned, radius), a);
         }
     }
 }

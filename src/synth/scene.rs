@@ -76,6 +76,11 @@ pub struct SceneParams {
     pub shadow_strength: (f64, f64),
     /// Probability that the two outfield kits are a hard pair (close hues, or white vs light grey).
     pub hard_kits_p: f64,
+    /// The referees' shirt is kept apart from both teams' shirts, as the laws of the game
+    /// require (hard: on; easy and broadcast: off, so that their clips and the figures
+    /// measured on them stay as they were: one broadcast clip in twenty dresses its referees
+    /// in a team's black).
+    pub referee_apart_from_teams: bool,
     /// Probability of staff ("other") near the touchline.
     pub staff_p: f64,
     /// Fraction of the players pulled into the penalty box at a set piece moment (both teams
@@ -114,6 +119,7 @@ impl SceneParams {
                 shadow_p: 0.0,
                 shadow_strength: (0.0, 0.0),
                 hard_kits_p: 0.0,
+                referee_apart_from_teams: false,
                 staff_p: 0.0,
                 crowding: 0.0,
                 jpeg_quality: (90, 95),
@@ -135,6 +141,7 @@ impl SceneParams {
                 shadow_p: 0.4,
                 shadow_strength: (0.15, 0.35),
                 hard_kits_p: 0.25,
+                referee_apart_from_teams: false,
                 staff_p: 0.5,
                 crowding: 0.0,
                 jpeg_quality: (70, 95),
@@ -156,6 +163,7 @@ impl SceneParams {
                 shadow_p: 0.9,
                 shadow_strength: (0.3, 0.5),
                 hard_kits_p: 0.8,
+                referee_apart_from_teams: true,
                 staff_p: 0.8,
                 crowding: 0.6,
                 jpeg_quality: (70, 85),
@@ -209,6 +217,16 @@ const PALETTE: [(u8, u8, u8); 14] = [
     (230, 90, 150),  // pink
     (80, 80, 90),    // dark grey
 ];
+
+/// Euclidean distance of two colours in sRGB (0..1 per channel).
+fn rgb_distance(a: &Rgb, b: &Rgb) -> f32 {
+    (0..3).map(|k| (a[k] - b[k]).powi(2)).sum::<f32>().sqrt()
+}
+
+/// The referees' shirt is at least this far from both teams' shirts in sRGB (0..1): close
+/// kits stay (black beside dark grey, 0.40), the same kit does not (black beside black, or
+/// dark navy beside black, 0.18).
+const MIN_REFEREE_SHIRT_DISTANCE: f32 = 0.2;
 
 /// Hard pairs: indices into PALETTE with close colours.
 const HARD_PAIRS: [(usize, usize); 5] = [(0, 1), (2, 3), (4, 5), (5, 6), (9, 13)];
@@ -324,12 +342,26 @@ impl Kits {
                 number_outline,
             }
         };
-        let referee_shirt = *r.pick(&[
+        // The referees wear a shirt unlike both teams' (the laws of the game): a draw too
+        // close to a team's shirt takes the first option that is not (no further draw, so
+        // the clips of every other match stay as they were).
+        let referee_choices = [
             rgb(20, 20, 24),
             rgb(230, 200, 20),
             rgb(240, 80, 40),
             rgb(40, 40, 60),
-        ]);
+        ];
+        let apart = |c: &Rgb| {
+            teams
+                .iter()
+                .all(|t| rgb_distance(c, &t.shirt) >= MIN_REFEREE_SHIRT_DISTANCE)
+        };
+        let drawn = *r.pick(&referee_choices);
+        let referee_shirt = if !params.referee_apart_from_teams || apart(&drawn) {
+            drawn
+        } else {
+            referee_choices.iter().copied().find(apart).unwrap_or(drawn)
+        };
         Kits {
             teams,
             goalkeepers: [gk(g0), gk(g1)],
@@ -957,6 +989,43 @@ impl Scene {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_referees_never_wear_a_teams_shirt() {
+        let black = rgb(20, 20, 24);
+        let mut teams_in_black = 0;
+        for preset in [Preset::Easy, Preset::Broadcast, Preset::Hard] {
+            let p = SceneParams {
+                referee_apart_from_teams: true,
+                ..SceneParams::preset(preset)
+            };
+            for seed in 0..300 {
+                let k = Kits::draw(&mut Rng::new(seed), &p);
+                for t in &k.teams {
+                    assert!(
+                        rgb_distance(&k.referee.shirt, &t.shirt) >= MIN_REFEREE_SHIRT_DISTANCE,
+                        "{preset:?} seed {seed}: referee {:?} beside team {:?}",
+                        k.referee.shirt,
+                        t.shirt
+                    );
+                    teams_in_black += usize::from(rgb_distance(&t.shirt, &black) < 0.01);
+                }
+            }
+        }
+        // Teams in the most frequent referees' colour occur, so the rule is exercised; without
+        // it (broadcast as it was) some referees wear a team's shirt.
+        assert!(teams_in_black > 20, "{teams_in_black}");
+        let off = SceneParams::preset(Preset::Broadcast);
+        let clashes = (0..300)
+            .filter(|&seed| {
+                let k = Kits::draw(&mut Rng::new(seed), &off);
+                k.teams
+                    .iter()
+                    .any(|t| rgb_distance(&k.referee.shirt, &t.shirt) < MIN_REFEREE_SHIRT_DISTANCE)
+            })
+            .count();
+        assert!(clashes > 0);
+    }
 
     #[test]
     fn at_the_hard_set_piece_defenders_stand_goal_side_of_the_attackers() {

@@ -4,9 +4,10 @@
 //! [`jersey::read_number`] tries to read the back number. Per tracklet, the kit is the median
 //! colour over its detections after the shadow gain ([`colour`]); [`team::cluster_teams`] splits
 //! the kits into two teams and outliers; [`role::assign_outlier_roles`] names the outliers
-//! (goalkeeper, referee, other) from where they spend the clip; [`team::left_team_goal_side`] gives the
-//! team sides from who stands goal-side of whom; [`jersey::vote_number`] turns the reads of a player
-//! tracklet into a number or null. Goalkeepers take the side of the goal they stand in.
+//! (goalkeeper, referee, other) from where they spend the clip;
+//! [`team::left_team_goal_side`] gives the team sides from who stands goal-side of whom;
+//! [`jersey::vote_number`] turns the reads of a player tracklet into a number or null.
+//! Goalkeepers take the side of the goal they stand in.
 
 pub mod colour;
 pub mod jersey;

@@ -121,7 +121,8 @@ pub fn kit_descriptor(samples: &[KitSample], reference: Option<f32>) -> Option<K
 /// and the image x of one detection, frame numbers ignored): the teams are split from the
 /// frame's kits as for a clip ([`team::cluster_teams`]), the odd kits named by
 /// [`role::assign_still_roles`], every player joins the nearer team kit, and the sides come from
-/// the teams' pitch x (image x without a camera). Numbers are left to the caller (one read
+/// who stands goal-side of whom (as in a clip: [`team::left_team_goal_side`]; image x without a
+/// camera). Numbers are left to the caller (one read
 /// each, no vote).
 pub fn identify_still(athletes: &[TrackletEvidence], p: &IdentifyParams) -> Vec<Attributes> {
     let kits = kit_descriptors(athletes);
@@ -227,7 +228,8 @@ pub fn identify_tracklets(
     // teams: the few are the officials (or staff) seen long, the many a team seen briefly
     // (a team shown only at a set piece late in the clip weighs less than a referee seen in
     // every frame). Split again without the few, and keep that split when its new team holds
-    // none of the other team's tracklets and more tracklets than the few.
+    // none of the other team's tracklets, more than the officials could be, in a kit at least
+    // `StillRoleParams::team_start_separation_delta_e` (20) from the other team's.
     if let Some(c) = &clusters {
         let members = |c: &team::TeamClusters, t: usize| -> Vec<usize> {
             (0..kits.len()).filter(|&i| c.team[i] == Some(t)).collect()
@@ -244,7 +246,13 @@ pub fn identify_tracklets(
                 let held = |t: usize| kept.iter().filter(|&&i| n.team[i] == Some(t)).count();
                 let fresh_team = usize::from(held(1) < held(0));
                 let fresh = members(&n, fresh_team).len();
-                if held(fresh_team) == 0 && fresh > MAX_OFFICIALS && fresh > sizes[few] {
+                // ... and a kit of its own: not shaded members of the kept team.
+                let apart = team::kit_distance(
+                    &n.centres[fresh_team],
+                    &n.centres[1 - fresh_team],
+                    p.team.shorts_weight,
+                ) >= p.role.still.team_start_separation_delta_e;
+                if held(fresh_team) == 0 && fresh > MAX_OFFICIALS && apart {
                     clusters = Some(n);
                 }
             }
@@ -311,7 +319,8 @@ fn kit_descriptors(tracklets: &[TrackletEvidence]) -> Vec<Option<KitDescriptor>>
 
 /// Role and team side of each tracklet (no number): a player of team index k is on the side
 /// of that team, the team defending the left goal found by who stands goal-side of whom
-/// ([`team::left_team_goal_side`]; the teams' mean pitch x when no frame shows both teams;
+/// ([`team::left_team_goal_side`]; the teams' mean pitch x when no frame shows both teams or
+/// the votes cancel out;
 /// their image x in a clip without any camera); a goalkeeper on the side of the goal he stands
 /// in (`keeper_x[i]`, pitch x; x > 0 is the right side, as in role.rs).
 fn with_sides(

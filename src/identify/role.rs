@@ -281,9 +281,12 @@ fn colour_groups(kits: &[KitDescriptor], p: &RoleParams) -> Vec<usize> {
 /// referees': one holding both an assistant walking a touchline and a referee in open play
 /// first (two team members whose sleeves gave their colour can each look like a main referee,
 /// and a winger can walk a touchline, but a full set of officials in one odd colour is rare
-/// among players), then the largest (most tracklets, then most samples); the others get None:
-/// not an odd kit after all, but team members whose colour came out wrong (they rejoin the
-/// nearer team).
+/// among players), then the largest (most tracklets, then, with `odd_delta_e`, the median
+/// distance from the teams, then most samples); the others get None: not an odd kit after all,
+/// but team members whose colour came out wrong (they rejoin the nearer team), except a kit at
+/// least [`StillRoleParams::referee_delta_e`] from the teams that lies nearer a referee of the
+/// chosen group than either team's kit: a referee seen in other light (a shadow), who stays a
+/// referee.
 ///
 /// `odd_delta_e[i]`, when given, is how far kit i lies from the nearer team kit: referees wear
 /// a colour apart from both teams, so after a full referee team, a group whose median kit is
@@ -338,9 +341,10 @@ pub fn assign_outlier_roles(
         .collect();
     let nearer_the_referees = |i: usize| {
         odd_delta_e.and_then(|d| d.get(i)).is_some_and(|d| {
-            main_referees
-                .iter()
-                .any(|&j| kit_distance(&kits[i], &kits[j], p.shorts_weight) < *d)
+            *d >= p.still.referee_delta_e
+                && main_referees
+                    .iter()
+                    .any(|&j| kit_distance(&kits[i], &kits[j], p.shorts_weight) < *d)
         })
     };
     roles

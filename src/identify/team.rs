@@ -14,7 +14,7 @@
 
 use super::colour::delta_e;
 
-/// Settings of [`cluster_teams`].
+/// Settings of [`cluster_teams`] and of the side vote [`left_team_goal_side`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct TeamParams {
     /// Weight of the shorts colour difference against the shirt's; default 0.5.
@@ -303,15 +303,27 @@ pub fn left_team_goal_side(points: &[(u32, usize, [f64; 2])], pair_radius_m: f64
         by_frame.entry(f).or_default()[t].push(q);
     }
     let two_r2 = 2.0 * pair_radius_m * pair_radius_m;
-    let mut vote = 0.0;
+    // The votes for and against, each summed from the smallest: the same sums whatever the
+    // team labels or the pitch's orientation, so that the answer flips exactly with them.
+    let (mut pro, mut con) = (Vec::new(), Vec::new());
     for [a, b] in by_frame.values() {
         for p in a {
             for q in b {
                 let d2 = (p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2);
-                vote += (-d2 / two_r2).exp() * ((q[0] - p[0]) / 2.0).clamp(-1.0, 1.0);
+                let v = (-d2 / two_r2).exp() * ((q[0] - p[0]) / 2.0).clamp(-1.0, 1.0);
+                if v > 0.0 {
+                    pro.push(v);
+                } else if v < 0.0 {
+                    con.push(-v);
+                }
             }
         }
     }
+    let sum = |mut v: Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v.into_iter().sum::<f64>()
+    };
+    let vote = sum(pro) - sum(con);
     if vote > 0.0 {
         Some(0)
     } else if vote < 0.0 {
@@ -424,7 +436,7 @@ mod tests {
     fn a_team_seen_through_one_midfielder_beside_a_crowded_box_keeps_its_side() {
         let pts = crowded_box();
         let x: Vec<(u32, usize, f64)> = pts.iter().map(|(f, t, q)| (*f, *t, q[0])).collect();
-        // The mean x says team 1 (most frames show the midfielder right of the attackers).
+        // The mean x says team 1 (in every frame team 0's mean x is right of the attackers').
         assert_eq!(left_team(&x), Some(1));
         assert_eq!(left_team_goal_side(&pts, 7.0), Some(0));
         assert_eq!(left_team_goal_side(&pts[..1], 7.0), None);

@@ -224,8 +224,9 @@ fn rgb_distance(a: &Rgb, b: &Rgb) -> f32 {
 }
 
 /// The referees' shirt is at least this far from both teams' shirts in sRGB (0..1): close
-/// kits stay (black beside dark grey, 0.40), the same kit does not (black beside black, or
-/// dark navy beside black, 0.18).
+/// kits stay (dark navy beside dark grey, 0.25; orange beside orange-red, 0.21; black beside
+/// dark grey, 0.42), the same kit does not (black beside black, or dark navy beside black,
+/// 0.18).
 const MIN_REFEREE_SHIRT_DISTANCE: f32 = 0.2;
 
 /// Hard pairs: indices into PALETTE with close colours.
@@ -1025,6 +1026,22 @@ mod tests {
             })
             .count();
         assert!(clashes > 0);
+        // The rule draws nothing: with it on, the random stream goes on as with it off, and
+        // a draw that does not clash is kept.
+        let on = SceneParams {
+            referee_apart_from_teams: true,
+            ..off.clone()
+        };
+        for seed in 0..300 {
+            let (mut r_off, mut r_on) = (Rng::new(seed), Rng::new(seed));
+            let (k_off, k_on) = (Kits::draw(&mut r_off, &off), Kits::draw(&mut r_on, &on));
+            assert_eq!(r_off.below(1 << 30), r_on.below(1 << 30), "seed {seed}");
+            let clash = k_off
+                .teams
+                .iter()
+                .any(|t| rgb_distance(&k_off.referee.shirt, &t.shirt) < MIN_REFEREE_SHIRT_DISTANCE);
+            assert_eq!(clash, k_off != k_on, "seed {seed}");
+        }
     }
 
     #[test]

@@ -200,6 +200,9 @@ pub fn identify_tracklets(
             c
         })
     };
+    let members = |c: &team::TeamClusters, t: usize| -> Vec<usize> {
+        (0..kits.len()).filter(|&i| c.team[i] == Some(t)).collect()
+    };
     let mut left_out = off_pitch.clone();
     let mut clusters = split(&left_out);
     // A "team" of at most four tracklets (a referee, two assistants, a fourth official), at
@@ -208,7 +211,7 @@ pub fn identify_tracklets(
     // graphics): split again without them.
     if let Some(c) = &clusters {
         for t in 0..2 {
-            let members: Vec<usize> = (0..kits.len()).filter(|&i| c.team[i] == Some(t)).collect();
+            let members = members(c, t);
             let walkers = members
                 .iter()
                 .filter(|&&i| {
@@ -231,9 +234,6 @@ pub fn identify_tracklets(
     // none of the other team's tracklets, more than the officials could be, in a kit at least
     // `StillRoleParams::team_start_separation_delta_e` (20) from the other team's.
     if let Some(c) = &clusters {
-        let members = |c: &team::TeamClusters, t: usize| -> Vec<usize> {
-            (0..kits.len()).filter(|&i| c.team[i] == Some(t)).collect()
-        };
         let sizes = [members(c, 0).len(), members(c, 1).len()];
         let few = usize::from(sizes[1] < sizes[0]);
         if sizes[few] <= MAX_OFFICIALS {
@@ -320,9 +320,8 @@ fn kit_descriptors(tracklets: &[TrackletEvidence]) -> Vec<Option<KitDescriptor>>
 /// Role and team side of each tracklet (no number): a player of team index k is on the side
 /// of that team, the team defending the left goal found by who stands goal-side of whom
 /// ([`team::left_team_goal_side`]; the teams' mean pitch x when no frame shows both teams or
-/// the votes cancel out;
-/// their image x in a clip without any camera); a goalkeeper on the side of the goal he stands
-/// in (`keeper_x[i]`, pitch x; x > 0 is the right side, as in role.rs).
+/// the votes cancel out; their image x in a clip without any camera); a goalkeeper on the side
+/// of the goal he stands in (`keeper_x[i]`, pitch x; x > 0 is the right side, as in role.rs).
 fn with_sides(
     tracklets: &[TrackletEvidence],
     roles: &[Role],

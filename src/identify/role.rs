@@ -333,9 +333,9 @@ pub fn assign_outlier_roles(
         })
         .max_by_key(|(key, _)| *key)
         .map(|(_, g)| g);
-    // A referee-like kit of another group that lies nearer a referee of the main group than
-    // either team's kit is a referee seen in other light (a shadow, a far camera): the
-    // referees' kit, not a team member's.
+    // A referee-like kit of another group, at least `referee_delta_e` from the teams, that
+    // lies nearer a referee of the main group than either team's kit is a referee seen in
+    // other light (a shadow, a far camera): the referees' kit, not a team member's.
     let main_referees: Vec<usize> = (0..kits.len())
         .filter(|&j| Some(groups[j]) == main && roles[j] == Some(Role::Referee))
         .collect();

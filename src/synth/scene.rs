@@ -304,15 +304,8 @@ impl Kits {
             loop {
                 let a = r.below(PALETTE.len());
                 let b = r.below(PALETTE.len());
-                let d: f32 = (0..3)
-                    .map(|k| {
-                        let ca = [PALETTE[a].0, PALETTE[a].1, PALETTE[a].2][k] as f32 / 255.0;
-                        let cb = [PALETTE[b].0, PALETTE[b].1, PALETTE[b].2][k] as f32 / 255.0;
-                        (ca - cb).powi(2)
-                    })
-                    .sum::<f32>()
-                    .sqrt();
-                if d > 0.35 {
+                let shirt = |i: usize| rgb(PALETTE[i].0, PALETTE[i].1, PALETTE[i].2);
+                if rgb_distance(&shirt(a), &shirt(b)) > 0.35 {
                     break (a, b);
                 }
             }

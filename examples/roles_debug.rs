@@ -37,7 +37,7 @@ fn main() {
     let idp = IdentifyParams::default();
     let dp = DetectParams::default();
     let detected = detect_and_observe_files(&files, &clip, &dp, &idp, &|_| {}).expect("detection");
-    println!("image\ttrue\tpred\tteam\tL\ta\tb\tsL\tsa\tsb\td0\td1\tx\ty\th");
+    println!("image\ttrue\tpred\tteam\tL\ta\tb\tsL\tsa\tsb\td0\td1\tx\ty\th\tpix\tgrass\tw");
     for (f, d) in files.iter().zip(&detected) {
         let stem = f.file_stem().unwrap().to_string_lossy().to_string();
         let gt = read_yolo_labels(&labels.join(format!("{stem}.txt")), d.width, d.height)
@@ -98,12 +98,17 @@ fn main() {
                 .unwrap_or([f32::NAN; 2]);
             let det = &d.detections[kept[pred_index]];
             let (x, y) = det.pitch.map_or((f64::NAN, f64::NAN), |p| (p.x_m, p.y_m));
+            let sample = d.evidence.get(kept[pred_index]).and_then(|e| e.kit);
+            let pix = sample.map_or(0, |s| s.shirt_pixels);
+            let grass = sample.and_then(|s| s.grass_luminance).unwrap_or(f32::NAN)
+                / reference.unwrap_or(f32::NAN);
             println!(
-                "{stem}\t{truth}\t{}\t{}\t{:.1}\t{:.1}\t{:.1}\t{:.1}\t{:.1}\t{:.1}\t{:.1}\t{:.1}\t{x:.1}\t{y:.1}\t{:.0}",
+                "{stem}\t{truth}\t{}\t{}\t{:.1}\t{:.1}\t{:.1}\t{:.1}\t{:.1}\t{:.1}\t{:.1}\t{:.1}\t{x:.1}\t{y:.1}\t{:.0}\t{pix}\t{grass:.2}\t{:.0}",
                 a.role.as_str(),
                 a.team.map_or("-", |t| t.as_str()),
                 s[0], s[1], s[2], sh[0], sh[1], sh[2], dd[0], dd[1],
-                det.image_box.h_px
+                det.image_box.h_px,
+                det.image_box.w_px
             );
         }
     }

@@ -16,6 +16,7 @@ use gsr::synth::scene::Preset;
 
 struct Rendered {
     _dir: tempfile::TempDir,
+    preset: Preset,
     root: PathBuf,
     labels: Labels,
 }
@@ -39,6 +40,7 @@ fn render(preset: Preset, seed: u64) -> Rendered {
     let labels = read_labels(&root.join("valid/SNGS-007").join(LABELS_FILE)).unwrap();
     Rendered {
         _dir: dir,
+        preset,
         root,
         labels,
     }
@@ -51,6 +53,7 @@ fn clips() -> &'static [Rendered] {
             render(Preset::Easy, 3),
             render(Preset::Broadcast, 5),
             render(Preset::Hard, 8),
+            render(Preset::Real, 6),
         ]
     })
 }
@@ -254,7 +257,9 @@ fn labels_leave_a_margin_above_the_head_and_keep_the_feet() {
     use gsr::state::Role;
     let mut gaps = Vec::new();
     let mut feet = 0usize;
-    for c in clips() {
+    // The real preset's soft focus spreads every figure's edge over its label's margin, so the
+    // margin is checked on the sharper presets (the labels are drawn the same way in all).
+    for c in clips().iter().filter(|c| c.preset != Preset::Real) {
         for info in &c.labels.images {
             let img = image::open(c.root.join("valid/SNGS-007/img1").join(&info.file_name))
                 .unwrap()

@@ -26,7 +26,7 @@ pub struct DemoArgs {
     /// Seed of the clip.
     #[arg(long, default_value_t = 1)]
     seed: u64,
-    /// Difficulty: easy, broadcast or hard.
+    /// Difficulty: easy, broadcast, hard or real (built to measure like real broadcast).
     #[arg(long, default_value = "broadcast")]
     preset: String,
     /// No progress bars.

@@ -7,7 +7,7 @@ use serde_json::json;
 
 use super::Failure;
 use gsr::dataset::{read_labels, write_atomic, LABELS_FILE};
-use gsr::eval::realism::{image_stats, ImageStats, Spread};
+use gsr::eval::realism::{blockiness, crowded_share, image_stats, ImageStats, Spread};
 use gsr::pitch::PitchClass;
 use gsr::state::Role;
 
@@ -32,6 +32,10 @@ struct Sample {
     images: Vec<ImageStats>,
     athlete_height_px: Vec<f64>,
     classes_per_frame: Vec<f64>,
+    /// JPEG blockiness of each stored image.
+    blockiness: Vec<f64>,
+    /// Athlete boxes (x, y, w, h px) of each annotated frame.
+    boxes_per_frame: Vec<Vec<[f64; 4]>>,
     sources: Vec<String>,
 }
 
@@ -65,7 +69,13 @@ fn synth_sample(dirs: &[PathBuf], per_seq: usize) -> Result<Sample, Failure> {
             if let Some(st) = image_stats(&im) {
                 s.images.push(st);
             }
+            s.blockiness.extend(blockiness(&im));
         }
+        let mut boxes: std::collections::BTreeMap<&str, Vec<[f64; 4]>> = labels
+            .images
+            .iter()
+            .map(|i| (i.image_id.as_str(), Vec::new()))
+            .collect();
         let height_of: std::collections::HashMap<&str, u32> = labels
             .images
             .iter()
@@ -78,9 +88,13 @@ fn synth_sample(dirs: &[PathBuf], per_seq: usize) -> Result<Sample, Failure> {
             ) {
                 if let (Some(b), Some(h)) = (p.bbox_image, height_of.get(p.image_id.as_str())) {
                     s.athlete_height_px.push(b.h * 1080.0 / *h as f64);
+                    if let Some(v) = boxes.get_mut(p.image_id.as_str()) {
+                        v.push([b.x, b.y, b.w, b.h]);
+                    }
                 }
             }
         }
+        s.boxes_per_frame.extend(boxes.into_values());
         for p in &labels.pitches {
             s.classes_per_frame.push(p.lines.len() as f64);
         }
@@ -102,6 +116,8 @@ fn real_sample(root: &Path) -> Result<Sample, Failure> {
     }
     for (p, unstretch) in &images {
         let mut im = load(p)?;
+        // Block artefacts are measured on the stored pixels, where the 8 x 8 grid lies.
+        s.blockiness.extend(blockiness(&im));
         if *unstretch {
             im = image::imageops::resize(&im, 1920, 1080, image::imageops::FilterType::Triangle);
         }
@@ -117,6 +133,8 @@ fn real_sample(root: &Path) -> Result<Sample, Failure> {
     for p in files_with(&root.join("dfl/boxes/labels"), &["txt"]) {
         let text = std::fs::read_to_string(&p)
             .map_err(|e| Failure::Input(anyhow::anyhow!("{}: {e}", p.display())))?;
+        // Normalised boxes: overlap is the same in any pixel scale.
+        let mut frame = Vec::new();
         for line in text.lines() {
             let f: Vec<f64> = line
                 .split_whitespace()
@@ -124,8 +142,10 @@ fn real_sample(root: &Path) -> Result<Sample, Failure> {
                 .collect();
             if f.len() == 5 && (1.0..=3.0).contains(&f[0]) {
                 s.athlete_height_px.push(f[4] * 1080.0);
+                frame.push([(f[1] - f[3] / 2.0), (f[2] - f[4] / 2.0), f[3], f[4]]);
             }
         }
+        s.boxes_per_frame.push(frame);
     }
     s.sources
         .push("athlete heights: dfl/boxes/labels (players, goalkeepers, referees)".into());
@@ -188,6 +208,34 @@ fn rows(s: &Sample) -> Vec<(&'static str, Option<Spread>)> {
             Spread::of(&s.classes_per_frame),
         ),
         ("share of frames with <= 3 classes", few),
+        (
+            "line edge 10-90% rise (px, 1080 rows; blur)",
+            Spread::of(
+                &s.images
+                    .iter()
+                    .filter_map(|i| i.edge_spread_px_1080)
+                    .collect::<Vec<_>>(),
+            ),
+        ),
+        (
+            "line contrast (peak minus grass, HSV value)",
+            Spread::of(
+                &s.images
+                    .iter()
+                    .filter_map(|i| i.line_contrast)
+                    .collect::<Vec<_>>(),
+            ),
+        ),
+        ("JPEG blockiness (1 = none)", Spread::of(&s.blockiness)),
+        (
+            "athletes whose box overlaps another's",
+            crowded_share(&s.boxes_per_frame).map(|c| Spread {
+                n: s.boxes_per_frame.iter().map(Vec::len).sum(),
+                median: c,
+                q1: c,
+                q3: c,
+            }),
+        ),
     ]
 }
 

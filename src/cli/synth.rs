@@ -33,7 +33,7 @@ pub struct SynthArgs {
     /// Seed: the same arguments give the same bytes.
     #[arg(long, default_value_t = 1)]
     seed: u64,
-    /// Difficulty: easy, broadcast or hard.
+    /// Difficulty: easy, broadcast, hard or real (built to measure like real broadcast).
     #[arg(long, default_value = "broadcast")]
     preset: String,
     /// What happens: open (open play) or corner (a corner kick: a crowd of 16-18 athletes in

@@ -178,6 +178,8 @@ struct Look {
     noise_sigma: f64,
     cast: [f32; 3],
     blur: f32,
+    /// [`SceneParams::soft_focus_passes`].
+    soft_focus_passes: u32,
 }
 
 /// Renders one frame; returns the 8-bit RGB image and what is in it.
@@ -327,8 +329,11 @@ fn render_frame(
         },
     );
     canvas.composite(&overlay);
+    let mut img = canvas.px;
+    for _ in 0..look.soft_focus_passes {
+        soft_focus(&mut img, w, h);
+    }
     // Camera, in one pass per row: slight blur, colour cast, sensor noise, 8-bit output.
-    let img = canvas.px;
     let sigma = look.noise_sigma / 255.0;
     let mut bytes = vec![0u8; w * h * 3];
     bytes
@@ -362,6 +367,30 @@ fn render_frame(
         });
     let ball = ball_box.map(|b| (b.0 as f64, b.1 as f64, b.2 as f64, b.3 as f64));
     (bytes, FrameOut { seen, ball })
+}
+
+/// One separable [1 2 1] / 4 blur pass over an image of `w` x `h` pixels (edges clamped).
+fn soft_focus(px: &mut [[f32; 3]], w: usize, h: usize) {
+    let mut tmp = vec![[0f32; 3]; px.len()];
+    tmp.par_chunks_mut(w).enumerate().for_each(|(y, row)| {
+        let src = &px[y * w..(y + 1) * w];
+        for x in 0..w {
+            let (l, r) = (src[x.saturating_sub(1)], src[(x + 1).min(w - 1)]);
+            for c in 0..3 {
+                row[x][c] = 0.25 * l[c] + 0.5 * src[x][c] + 0.25 * r[c];
+            }
+        }
+    });
+    px.par_chunks_mut(w).enumerate().for_each(|(y, row)| {
+        let (up, down) = (y.saturating_sub(1), (y + 1).min(h - 1));
+        for x in 0..w {
+            for c in 0..3 {
+                row[x][c] = 0.25 * tmp[up * w + x][c]
+                    + 0.5 * tmp[y * w + x][c]
+                    + 0.25 * tmp[down * w + x][c];
+            }
+        }
+    });
 }
 
 fn encode_jpeg(file: &Path, rgb: &[u8], w: u32, h: u32, quality: u8) -> Result<(), SynthError> {
@@ -418,7 +447,8 @@ pub fn synth_clip(
             1.0,
             (1.0 + r.range(-params.colour_cast, params.colour_cast)) as f32,
         ],
-        blur: r.range(0.1, 0.35) as f32,
+        blur: r.range(params.optics_blur.0, params.optics_blur.1) as f32,
+        soft_focus_passes: params.soft_focus_passes,
     };
     let frame_seed = r.next_u64();
     let fonts = Fonts::new();

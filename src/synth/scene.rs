@@ -16,6 +16,10 @@ pub enum Preset {
     Easy,
     Broadcast,
     Hard,
+    /// Built to measure like the real broadcast frames of `../shared/realdata` (`gsr realism`,
+    /// `scripts/realism_gap.sh`): wider views (smaller athletes, thinner lines), softer
+    /// optics, stronger JPEG compression, more grass contrast, referees apart from the teams.
+    Real,
 }
 
 impl std::str::FromStr for Preset {
@@ -25,8 +29,9 @@ impl std::str::FromStr for Preset {
             "easy" => Ok(Preset::Easy),
             "broadcast" => Ok(Preset::Broadcast),
             "hard" => Ok(Preset::Hard),
+            "real" => Ok(Preset::Real),
             _ => Err(format!(
-                "unknown preset {s:?} (expected easy, broadcast or hard)"
+                "unknown preset {s:?} (expected easy, broadcast, hard or real)"
             )),
         }
     }
@@ -71,6 +76,17 @@ pub struct SceneParams {
     pub max_k1: f64,
     /// Mowing-stripe contrast range (relative brightness).
     pub stripe_contrast: (f64, f64),
+    /// Range of the grass hue, degrees, drawn per clip; (72, 92) but for `real` (84, 100).
+    pub grass_hue_deg: (f64, f64),
+    /// Range of the grass value (HSV, 0-1), drawn per clip; (0.40, 0.58) but for `real`
+    /// (0.46, 0.62).
+    pub grass_value: (f64, f64),
+    /// Range of the markings' opacity over the grass, drawn per clip; (0.70, 0.90) but for
+    /// `real` (0.85, 1.0).
+    pub line_alpha: (f64, f64),
+    /// Range of the markings' white (0-1), drawn per clip; (0.80, 0.93) but for `real`
+    /// (0.88, 0.98).
+    pub line_white: (f64, f64),
     /// Probability that a stadium shadow crosses the pitch, and its darkening range.
     pub shadow_p: f64,
     pub shadow_strength: (f64, f64),
@@ -94,6 +110,12 @@ pub struct SceneParams {
     pub colour_cast: f64,
     /// Motion blur on (exposure 1/50 s).
     pub motion_blur: bool,
+    /// Range of the weight of the 4-neighbour mean in the camera pass (optics blur), drawn
+    /// per clip; (0.1, 0.35) for every preset.
+    pub optics_blur: (f64, f64),
+    /// Extra passes of a separable [1 2 1] / 4 blur before the camera pass (soft lenses,
+    /// upscaled or re-encoded broadcast); 0 but for `real` (1).
+    pub soft_focus_passes: u32,
     /// Fastest athlete speed, m/s.
     pub max_speed_mps: f64,
     /// Largest acceleration, m/s^2.
@@ -116,6 +138,10 @@ impl SceneParams {
                 fast_pan_per_s: 0.0,
                 max_k1: 0.0,
                 stripe_contrast: (0.02, 0.05),
+                grass_hue_deg: (72.0, 92.0),
+                grass_value: (0.40, 0.58),
+                line_alpha: (0.70, 0.90),
+                line_white: (0.80, 0.93),
                 shadow_p: 0.0,
                 shadow_strength: (0.0, 0.0),
                 hard_kits_p: 0.0,
@@ -126,6 +152,8 @@ impl SceneParams {
                 noise_sigma: (0.5, 1.0),
                 colour_cast: 0.0,
                 motion_blur: false,
+                optics_blur: (0.1, 0.35),
+                soft_focus_passes: 0,
                 max_speed_mps: 7.0,
                 max_accel_mps2: 3.0,
                 number_font: fonts::default_number_font(),
@@ -138,6 +166,10 @@ impl SceneParams {
                 fast_pan_per_s: 0.04,
                 max_k1: 0.03,
                 stripe_contrast: (0.06, 0.16),
+                grass_hue_deg: (72.0, 92.0),
+                grass_value: (0.40, 0.58),
+                line_alpha: (0.70, 0.90),
+                line_white: (0.80, 0.93),
                 shadow_p: 0.4,
                 shadow_strength: (0.15, 0.35),
                 hard_kits_p: 0.25,
@@ -148,6 +180,8 @@ impl SceneParams {
                 noise_sigma: (1.0, 3.0),
                 colour_cast: 0.04,
                 motion_blur: true,
+                optics_blur: (0.1, 0.35),
+                soft_focus_passes: 0,
                 max_speed_mps: 9.5,
                 max_accel_mps2: 4.0,
                 number_font: fonts::default_number_font(),
@@ -160,6 +194,10 @@ impl SceneParams {
                 fast_pan_per_s: 0.12,
                 max_k1: 0.05,
                 stripe_contrast: (0.08, 0.18),
+                grass_hue_deg: (72.0, 92.0),
+                grass_value: (0.40, 0.58),
+                line_alpha: (0.70, 0.90),
+                line_white: (0.80, 0.93),
                 shadow_p: 0.9,
                 shadow_strength: (0.3, 0.5),
                 hard_kits_p: 0.8,
@@ -170,6 +208,41 @@ impl SceneParams {
                 noise_sigma: (2.0, 4.0),
                 colour_cast: 0.08,
                 motion_blur: true,
+                optics_blur: (0.1, 0.35),
+                soft_focus_passes: 0,
+                max_speed_mps: 9.5,
+                max_accel_mps2: 4.5,
+                number_font: fonts::default_number_font(),
+                outlined_numbers: false,
+            },
+            // Set against `gsr realism` on ../shared/realdata (see the README's realism
+            // table): wide main-camera views where athletes are about 55 px tall at 1080
+            // rows, few tight shots, lines 4-6 px, edges rising over 2-2.5 px, JPEG blocks as
+            // visible as in real frames, stronger stripes and stadium shadows; kits and
+            // crowding between broadcast and hard.
+            Preset::Real => SceneParams {
+                fov_wide_deg: (38.0, 70.0),
+                fov_tight_deg: (16.0, 38.0),
+                tight_shot_p: 0.05,
+                fast_pan_per_s: 0.06,
+                max_k1: 0.03,
+                stripe_contrast: (0.1, 0.22),
+                grass_hue_deg: (84.0, 100.0),
+                grass_value: (0.46, 0.62),
+                line_alpha: (0.85, 1.0),
+                line_white: (0.88, 0.98),
+                shadow_p: 0.6,
+                shadow_strength: (0.2, 0.45),
+                hard_kits_p: 0.35,
+                referee_apart_from_teams: true,
+                staff_p: 0.8,
+                crowding: 0.4,
+                jpeg_quality: (82, 95),
+                noise_sigma: (1.5, 3.5),
+                colour_cast: 0.06,
+                motion_blur: true,
+                optics_blur: (0.3, 0.6),
+                soft_focus_passes: 1,
                 max_speed_mps: 9.5,
                 max_accel_mps2: 4.5,
                 number_font: fonts::default_number_font(),
@@ -985,10 +1058,40 @@ mod tests {
     use super::*;
 
     #[test]
+    fn presets_parse_and_real_keeps_the_referees_apart_in_a_softer_image() {
+        for (name, p) in [
+            ("easy", Preset::Easy),
+            ("broadcast", Preset::Broadcast),
+            ("hard", Preset::Hard),
+            ("real", Preset::Real),
+        ] {
+            assert_eq!(name.parse::<Preset>(), Ok(p));
+        }
+        assert!("reel".parse::<Preset>().unwrap_err().contains("real"));
+        let real = SceneParams::preset(Preset::Real);
+        let broadcast = SceneParams::preset(Preset::Broadcast);
+        assert!(real.referee_apart_from_teams);
+        assert!(real.soft_focus_passes > broadcast.soft_focus_passes);
+        // Wider views than broadcast: the athletes stand smaller in the frame.
+        assert!(real.fov_wide_deg.0 > broadcast.fov_wide_deg.0);
+        assert!(real.tight_shot_p < broadcast.tight_shot_p);
+        // Every other preset keeps the draws it had (its clips stay byte-identical).
+        for p in [Preset::Easy, Preset::Broadcast, Preset::Hard] {
+            let q = SceneParams::preset(p);
+            assert_eq!(q.optics_blur, (0.1, 0.35));
+            assert_eq!(q.soft_focus_passes, 0);
+            assert_eq!(q.grass_hue_deg, (72.0, 92.0));
+            assert_eq!(q.grass_value, (0.40, 0.58));
+            assert_eq!(q.line_alpha, (0.70, 0.90));
+            assert_eq!(q.line_white, (0.80, 0.93));
+        }
+    }
+
+    #[test]
     fn the_referees_never_wear_a_teams_shirt() {
         let black = rgb(20, 20, 24);
         let mut teams_in_black = 0;
-        for preset in [Preset::Easy, Preset::Broadcast, Preset::Hard] {
+        for preset in [Preset::Easy, Preset::Broadcast, Preset::Hard, Preset::Real] {
             let p = SceneParams {
                 referee_apart_from_teams: true,
                 ..SceneParams::preset(preset)

@@ -276,9 +276,9 @@ fn hsv(h_deg: f64, s: f64, v: f64) -> Rgb {
 impl Stadium {
     pub fn draw(r: &mut Rng, p: &SceneParams) -> Stadium {
         let grass = hsv(
-            r.range(72.0, 92.0),
+            r.range(p.grass_hue_deg.0, p.grass_hue_deg.1),
             r.range(0.45, 0.62),
-            r.range(0.40, 0.58),
+            r.range(p.grass_value.0, p.grass_value.1),
         );
         let shadow = if r.chance(p.shadow_p) {
             // An edge roughly along the pitch, from the far stand's roof.
@@ -326,10 +326,10 @@ impl Stadium {
             shadow,
             wear: r.range(0.2, 0.6),
             line_colour: {
-                let w = r.range(0.80, 0.93) as f32;
+                let w = r.range(p.line_white.0, p.line_white.1) as f32;
                 [w, w, w * 0.98]
             },
-            line_alpha: r.range(0.70, 0.90) as f32,
+            line_alpha: r.range(p.line_alpha.0, p.line_alpha.1) as f32,
             boards,
             board_len_m: r.range(6.0, 12.0),
             seed,

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The realism gap: the same pipeline figures on the synthetic `real` preset and on real frames,
-# side by side, with the realism figures of `gsr realism` (not run by CI: about 5 minutes on 2 cores).
+# side by side, with the realism figures of `gsr realism` (not run by CI: about 6 minutes on 2 cores).
 #
 #   scripts/realism_gap.sh                  # preset real, seeds 1-5, 40 frames each
 #   PRESET=broadcast scripts/realism_gap.sh # the same for another preset
@@ -10,7 +10,9 @@
 # its ground truth; the real side is the 224 `dfl/boxes` frames under the same command as
 # `scripts/real_report.sh` (`--display-aspect 16:9`, people beyond the lines left out). Figures:
 # detection F1 at IoU 0.5, the share of frames with a camera (a frame counts when one of its
-# detections has a pitch position), and the role accuracy of matched boxes. The issue's
+# detections has a pitch position), and the role accuracy of matched boxes (the synthetic ground
+# truth labels the staff beyond the lines as role other and is scored with them; the DFL labels
+# have no staff, so `--skip-other` leaves them out there). The issue's
 # tolerance is 0.05 on each. Then one clip (seed $CLIP_SEED, $CLIP_FRAMES frames) through `gsr run`
 # scored in image space (`gsr eval --space image`) against snmot060 under `gsr real-report
 # --only tracking`: HOTA, IDF1, MOTA and detection F1. The realism table follows (`gsr
@@ -38,7 +40,7 @@ if [ -n "$(git status --porcelain --untracked-files=no 2> /dev/null)" ]; then
     commit="$commit (with uncommitted changes)"
 fi
 clips="$OUT/clips/$PRESET"
-mkdir -p "$clips" "$OUT/pred"
+mkdir -p "$clips"
 seqs=()
 for s in $SEEDS; do
     seq=$(printf '%s/valid/SNGS-%03d' "$clips" "$s")
@@ -72,7 +74,7 @@ fi
 "$GSR" run "$clip_seq" --out "$OUT/pred/clip" --force --quiet > /dev/null
 "$GSR" eval --gt "$clip_root" --pred "$OUT/pred/clip" --space image --no-roles --no-teams --no-jerseys --json "$OUT/clip.json" > /dev/null
 "$GSR" real-report --data "$data" --only tracking --json "$OUT/snmot060.json" > /dev/null
-echo "realism gap, commit $commit, $(date -u +%Y-%m-%d): synthetic preset $PRESET (seeds $SEEDS, $FRAMES frames each, every frame a still) against dfl/boxes (224 real frames); a $CLIP_FRAMES-frame clip (seed $CLIP_SEED) against sequences/snmot060"
+echo "realism gap, commit $commit, $(date -u +%Y-%m-%d): synthetic preset $PRESET (seeds $SEEDS, $FRAMES frames each, every frame a still) against dfl/boxes; a $CLIP_FRAMES-frame clip (seed $CLIP_SEED) against sequences/snmot060"
 python3 - "$OUT" <<'PY'
 import glob, json, os, sys
 out = sys.argv[1]
@@ -107,16 +109,21 @@ for name, s, r in rows:
     print(f"{name:34} {s:10.3f} {r:8.3f} {gap:+8.3f}  {mark}")
 print(f"({ns} synthetic frames, {nr} real frames)")
 clip = json.load(open(os.path.join(out, "clip.json")))["combined"]
+def pct(x):
+    return None if x is None else x / 100
 figures = json.load(open(os.path.join(out, "snmot060.json")))["figures"]
 snmot = {k.split(".")[-1]: v for k, v in figures.items() if k.startswith("tracking.snmot060.")}
 print()
 print(f"{'clip, image space':34} {'synthetic':>10} {'snmot060':>8} {'gap':>8}")
 for name, s, r in (
-    ("HOTA", clip["GS-HOTA"] / 100, snmot["hota"]),
-    ("IDF1", clip["IDF1"] / 100, snmot["idf1"]),
-    ("MOTA", clip["MOTA"] / 100, snmot["mota"]),
-    ("detection F1 (CLEAR, IoU 0.5)", clip["CLEAR"]["CLR_F1"], snmot["det_f1"]),
+    ("HOTA", pct(clip.get("GS-HOTA")), snmot.get("hota")),
+    ("IDF1", pct(clip.get("IDF1")), snmot.get("idf1")),
+    ("MOTA", pct(clip.get("MOTA")), snmot.get("mota")),
+    ("detection F1 (CLEAR, IoU 0.5)", clip.get("CLEAR", {}).get("CLR_F1"), snmot.get("det_f1")),
 ):
+    if s is None or r is None:
+        print(f"{name:34} {'n/a':>10} {'n/a':>8}")
+        continue
     print(f"{name:34} {s:10.3f} {r:8.3f} {s - r:+8.3f}")
 PY
 echo

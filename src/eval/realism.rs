@@ -222,11 +222,18 @@ fn run_edge_spreads(profile: &[f64], grass: &[bool], start: usize, end: usize) -
         } else {
             walk.extend((mid..end).rev().map(|i| profile[i]));
         }
+        // Walking back from this side's peak: the last point below each level, interpolated to
+        // the next one (grass texture far out that happens to reach the low level does not
+        // count).
+        let top = walk
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1.total_cmp(b.1).then(b.0.cmp(&a.0)))
+            .map_or(0, |m| m.0);
         let crossing = |level: f64| -> Option<f64> {
             let t = g + level * (peak - g);
-            // The first point at t or above, interpolated from the one before.
-            let k = walk.iter().position(|&v| v >= t)?.checked_sub(1)?;
-            let next = *walk.get(k + 1)?;
+            let k = walk[..=top].iter().rposition(|&v| v < t)?;
+            let next = walk[k + 1];
             Some(k as f64 + (t - walk[k]) / (next - walk[k]).max(1e-9))
         };
         if let (Some(a), Some(b)) = (crossing(0.1), crossing(0.9)) {
@@ -275,8 +282,8 @@ pub fn blockiness(img: &RgbImage) -> Option<f64> {
         .then(|| (border.0 / border.1 as f64) / (inner.0 / inner.1 as f64))
 }
 
-/// Share of the boxes (x, y, w, h in pixels) that overlap another box of the same frame by at
-/// least one pixel of area; `None` for no boxes.
+/// Share of the boxes (x, y, w, h, in pixels or normalised) that overlap another box of the
+/// same frame with a positive area (boxes that only touch do not); `None` for no boxes.
 pub fn crowded_share(frames: &[Vec<[f64; 4]>]) -> Option<f64> {
     let mut n = 0usize;
     let mut crowded = 0usize;
@@ -378,9 +385,8 @@ mod tests {
         }
         let s = image_stats(&img).unwrap();
         let spread = s.edge_spread_px_1080.unwrap();
-        // Levels 0.1 and 0.9 of a 5-step ramp: about 3.2 px apart (the white test cuts the
-        // ramp's top, so allow 2-4.5).
-        assert!((2.0..=4.5).contains(&spread), "{spread}");
+        // Levels 0.1 and 0.9 of a linear ramp over 5 steps lie 4 px apart (0.8 of 5).
+        assert!((3.5..=4.5).contains(&spread), "{spread}");
     }
 
     #[test]

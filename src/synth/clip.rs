@@ -328,11 +328,12 @@ fn render_frame(
             outline: None,
         },
     );
-    canvas.composite(&overlay);
-    let mut img = canvas.px;
+    // The lens softens the scene, not the broadcast graphics drawn over it.
     for _ in 0..look.soft_focus_passes {
-        soft_focus(&mut img, w, h);
+        soft_focus(&mut canvas.px, w, h);
     }
+    canvas.composite(&overlay);
+    let img = canvas.px;
     // Camera, in one pass per row: slight blur, colour cast, sensor noise, 8-bit output.
     let sigma = look.noise_sigma / 255.0;
     let mut bytes = vec![0u8; w * h * 3];

@@ -18,7 +18,8 @@ pub enum Preset {
     Hard,
     /// Built to measure like the real broadcast frames of `../shared/realdata` (`gsr realism`,
     /// `scripts/realism_gap.sh`): wider views (smaller athletes, thinner lines), softer
-    /// optics, stronger JPEG compression, more grass contrast, referees apart from the teams.
+    /// optics (which make JPEG blocks stand out as in real frames), more grass contrast,
+    /// referees apart from the teams, keepers now and then in a shade of a team's shirt.
     Real,
 }
 
@@ -99,6 +100,9 @@ pub struct SceneParams {
     pub referee_apart_from_teams: bool,
     /// Probability of staff ("other") near the touchline.
     pub staff_p: f64,
+    /// Probability, per goalkeeper, of a kit in a shade of a team's shirt; 0 but for `real`
+    /// (0.3).
+    pub keeper_near_team_p: f64,
     /// Fraction of the players pulled into the penalty box at a set piece moment (both teams
     /// mixed there, the defending one goal-side).
     pub crowding: f64,
@@ -111,7 +115,7 @@ pub struct SceneParams {
     /// Motion blur on (exposure 1/50 s).
     pub motion_blur: bool,
     /// Range of the weight of the 4-neighbour mean in the camera pass (optics blur), drawn
-    /// per clip; (0.1, 0.35) for every preset.
+    /// per clip; (0.1, 0.35) but for `real` (0.3, 0.6).
     pub optics_blur: (f64, f64),
     /// Extra passes of a separable [1 2 1] / 4 blur before the camera pass (soft lenses,
     /// upscaled or re-encoded broadcast); 0 but for `real` (1).
@@ -147,6 +151,7 @@ impl SceneParams {
                 hard_kits_p: 0.0,
                 referee_apart_from_teams: false,
                 staff_p: 0.0,
+                keeper_near_team_p: 0.0,
                 crowding: 0.0,
                 jpeg_quality: (90, 95),
                 noise_sigma: (0.5, 1.0),
@@ -175,6 +180,7 @@ impl SceneParams {
                 hard_kits_p: 0.25,
                 referee_apart_from_teams: false,
                 staff_p: 0.5,
+                keeper_near_team_p: 0.0,
                 crowding: 0.0,
                 jpeg_quality: (70, 95),
                 noise_sigma: (1.0, 3.0),
@@ -203,6 +209,7 @@ impl SceneParams {
                 hard_kits_p: 0.8,
                 referee_apart_from_teams: true,
                 staff_p: 0.8,
+                keeper_near_team_p: 0.0,
                 crowding: 0.6,
                 jpeg_quality: (70, 85),
                 noise_sigma: (2.0, 4.0),
@@ -219,7 +226,7 @@ impl SceneParams {
             // table): wide main-camera views where athletes are about 55 px tall at 1080
             // rows, few tight shots, lines 4-6 px, edges rising over 2-2.5 px, JPEG blocks as
             // visible as in real frames, stronger stripes and stadium shadows; kits and
-            // crowding between broadcast and hard.
+            // crowding between broadcast and hard, keepers now and then near a team's shirt.
             Preset::Real => SceneParams {
                 fov_wide_deg: (38.0, 70.0),
                 fov_tight_deg: (16.0, 38.0),
@@ -236,6 +243,7 @@ impl SceneParams {
                 hard_kits_p: 0.35,
                 referee_apart_from_teams: true,
                 staff_p: 0.8,
+                keeper_near_team_p: 0.3,
                 crowding: 0.4,
                 jpeg_quality: (82, 95),
                 noise_sigma: (1.5, 3.5),
@@ -311,6 +319,17 @@ fn contrast_number(shirt: Rgb) -> Rgb {
         rgb(25, 25, 30)
     } else {
         rgb(245, 245, 245)
+    }
+}
+
+/// A shade of `shirt` 0.1-0.35 away in sRGB: a fifth darker for a light shirt, a fifth of
+/// the way to white for a dark one (a keeper's kit beside a team's).
+fn shade_of(shirt: Rgb) -> Rgb {
+    let luma = 0.3 * shirt[0] + 0.59 * shirt[1] + 0.11 * shirt[2];
+    if luma > 0.4 {
+        shirt.map(|c| c * 0.8)
+    } else {
+        shirt.map(|c| c + (1.0 - c) * 0.2)
     }
 }
 
@@ -392,10 +411,20 @@ impl Kits {
             rgb(30, 200, 220),
             rgb(240, 60, 200),
         ];
-        let g0 = *r.pick(&gk_choices);
+        let mut g0 = *r.pick(&gk_choices);
         let mut g1 = *r.pick(&gk_choices);
         while g1 == g0 {
             g1 = *r.pick(&gk_choices);
+        }
+        // Now and then a keeper in a shade of a team's shirt (a dark green keeper beside a
+        // green team): drawn only where the preset asks for it, so other clips keep their draws.
+        if params.keeper_near_team_p > 0.0 {
+            for g in [&mut g0, &mut g1] {
+                if r.chance(params.keeper_near_team_p) {
+                    let t = teams[r.below(2)].shirt;
+                    *g = shade_of(t);
+                }
+            }
         }
         let gk = |shirt: Rgb| {
             let number = contrast_number(shirt);
@@ -1084,7 +1113,21 @@ mod tests {
             assert_eq!(q.grass_value, (0.40, 0.58));
             assert_eq!(q.line_alpha, (0.70, 0.90));
             assert_eq!(q.line_white, (0.80, 0.93));
+            assert_eq!(q.keeper_near_team_p, 0.0);
         }
+        // Some real-preset keepers wear a shade of a team's shirt, close to it but not it.
+        let near = (0..200)
+            .map(|seed| Kits::draw(&mut Rng::new(seed), &real))
+            .flat_map(|k| {
+                k.goalkeepers
+                    .map(|g| k.teams.map(|t| rgb_distance(&g.shirt, &t.shirt)))
+            })
+            .filter(|d| d.iter().any(|d| (0.05..0.4).contains(d)))
+            .count();
+        assert!(
+            (40..=200).contains(&near),
+            "{near} of 400 keepers near a team"
+        );
     }
 
     #[test]

@@ -2,7 +2,7 @@
 # The realism gap: the same pipeline figures on the synthetic `real` preset and on real frames,
 # side by side, with the realism figures of `gsr realism` (not run by CI: about 6 minutes on 2 cores).
 #
-#   scripts/realism_gap.sh                  # preset real, seeds 1-5, 40 frames each
+#   scripts/realism_gap.sh                  # preset real, seeds 1-10, 20 frames each
 #   PRESET=broadcast scripts/realism_gap.sh # the same for another preset
 #
 # Stills: every frame of the rendered clips (`gsr synth --preset $PRESET --seed S`, 1920x1080)
@@ -24,9 +24,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 data="${GSR_REALDATA:-../shared/realdata}"
 PRESET=${PRESET:-real}
-SEEDS=${SEEDS:-"1 2 3 4 5"}
-FRAMES=${FRAMES:-40}
-CLIP_SEED=${CLIP_SEED:-6}
+SEEDS=${SEEDS:-"1 2 3 4 5 6 7 8 9 10"}
+FRAMES=${FRAMES:-20}
+CLIP_SEED=${CLIP_SEED:-11}
 CLIP_FRAMES=${CLIP_FRAMES:-150}
 OUT=${OUT:-target/realism-gap}
 if [ ! -f "$data/README.md" ]; then

@@ -232,7 +232,11 @@ fn run_edge_spreads(profile: &[f64], grass: &[bool], start: usize, end: usize) -
             .map_or(0, |m| m.0);
         let crossing = |level: f64| -> Option<f64> {
             let t = g + level * (peak - g);
-            let k = walk[..=top].iter().rposition(|&v| v < t)?;
+            // (None when this side never reaches the level before the run's middle.)
+            let k = walk[..top].iter().rposition(|&v| v < t)?;
+            if walk[top] < t {
+                return None;
+            }
             let next = walk[k + 1];
             Some(k as f64 + (t - walk[k]) / (next - walk[k]).max(1e-9))
         };
@@ -387,6 +391,22 @@ mod tests {
         let spread = s.edge_spread_px_1080.unwrap();
         // Levels 0.1 and 0.9 of a linear ramp over 5 steps lie 4 px apart (0.8 of 5).
         assert!((3.5..=4.5).contains(&spread), "{spread}");
+    }
+
+    #[test]
+    fn a_line_whose_peak_is_on_one_side_is_measured_on_that_side_only() {
+        // Grass, a run at 0.6 with its peak 0.95 at the right end, grass: the left side never
+        // reaches 90% of the rise before the run's middle (it once indexed past the walk).
+        let mut profile = vec![0.3; 8];
+        profile.extend([0.6, 0.6, 0.6, 0.95]);
+        profile.extend(vec![0.3; 8]);
+        let grass: Vec<bool> = profile.iter().map(|&v| v < 0.5).collect();
+        let edges = run_edge_spreads(&profile, &grass, 8, 12);
+        assert_eq!(edges.len(), 1, "{edges:?}");
+        assert!(
+            edges[0].0 <= 1.0 && (edges[0].1 - 0.65).abs() < 1e-9,
+            "{edges:?}"
+        );
     }
 
     #[test]

@@ -39,17 +39,23 @@ commit="$(git rev-parse --short HEAD 2> /dev/null || echo unknown)"
 if [ -n "$(git status --porcelain --untracked-files=no 2> /dev/null)" ]; then
     commit="$commit (with uncommitted changes)"
 fi
+# render_clip ROOT SEED FRAMES: renders the clip of SEED under ROOT unless it is there with
+# FRAMES frames, and prints its sequence folder.
+render_clip() {
+    local root=$1 seed=$2 frames=$3 seq n=0
+    seq=$(printf '%s/valid/SNGS-%03d' "$root" "$seed")
+    if [ -d "$seq/img1" ]; then n=$(find "$seq/img1" -name '*.jpg' | wc -l); fi
+    if [ "$n" -ne "$frames" ]; then
+        rm -rf "$seq"
+        "$GSR" synth --out "$root" --frames "$frames" --preset "$PRESET" --seed "$seed" \
+            --seq "$seed" --quiet > /dev/null || return 1
+    fi
+    echo "$seq"
+}
 clips="$OUT/clips/$PRESET"
-mkdir -p "$clips"
 seqs=()
 for s in $SEEDS; do
-    seq=$(printf '%s/valid/SNGS-%03d' "$clips" "$s")
-    n=0
-    if [ -d "$seq/img1" ]; then n=$(find "$seq/img1" -name '*.jpg' | wc -l); fi
-    if [ "$n" -ne "$FRAMES" ]; then
-        rm -rf "$seq"
-        "$GSR" synth --out "$clips" --frames "$FRAMES" --preset "$PRESET" --seed "$s" --seq "$s" --quiet > /dev/null
-    fi
+    seq=$(render_clip "$clips" "$s" "$FRAMES")
     seqs+=("$seq")
 done
 rm -rf "$OUT/pred"
@@ -64,13 +70,7 @@ done
 # A clip: `gsr run` defaults, scored in image space, against snmot060 under the real report's
 # own command.
 clip_root="$OUT/clip/$PRESET"
-clip_seq=$(printf '%s/valid/SNGS-%03d' "$clip_root" "$CLIP_SEED")
-n=0
-if [ -d "$clip_seq/img1" ]; then n=$(find "$clip_seq/img1" -name '*.jpg' | wc -l); fi
-if [ "$n" -ne "$CLIP_FRAMES" ]; then
-    rm -rf "$clip_root"
-    "$GSR" synth --out "$clip_root" --frames "$CLIP_FRAMES" --preset "$PRESET" --seed "$CLIP_SEED" --seq "$CLIP_SEED" --quiet > /dev/null
-fi
+clip_seq=$(render_clip "$clip_root" "$CLIP_SEED" "$CLIP_FRAMES")
 "$GSR" run "$clip_seq" --out "$OUT/pred/clip" --force --quiet > /dev/null
 "$GSR" eval --gt "$clip_root" --pred "$OUT/pred/clip" --space image --no-roles --no-teams --no-jerseys --json "$OUT/clip.json" > /dev/null
 "$GSR" real-report --data "$data" --only tracking --json "$OUT/snmot060.json" > /dev/null

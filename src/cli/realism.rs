@@ -172,18 +172,23 @@ fn real_sample(root: &Path) -> Result<Sample, Failure> {
 
 fn rows(s: &Sample) -> Vec<(&'static str, Option<Spread>)> {
     let of = |f: fn(&ImageStats) -> f64| Spread::of(&s.images.iter().map(f).collect::<Vec<_>>());
-    let few = if s.classes_per_frame.is_empty() {
-        None
-    } else {
-        let share = s.classes_per_frame.iter().filter(|c| **c <= 3.0).count() as f64
-            / s.classes_per_frame.len() as f64;
-        Some(Spread {
-            n: s.classes_per_frame.len(),
-            median: share,
-            q1: share,
-            q3: share,
-        })
+    // Figures that are optional per image, and single shares (no spread) of n items.
+    let of_some = |f: fn(&ImageStats) -> Option<f64>| {
+        Spread::of(&s.images.iter().filter_map(f).collect::<Vec<_>>())
     };
+    let share = |n: usize, v: f64| Spread {
+        n,
+        median: v,
+        q1: v,
+        q3: v,
+    };
+    let few = (!s.classes_per_frame.is_empty()).then(|| {
+        let n = s.classes_per_frame.len();
+        share(
+            n,
+            s.classes_per_frame.iter().filter(|c| **c <= 3.0).count() as f64 / n as f64,
+        )
+    });
     vec![
         ("grass hue (deg)", of(|i| i.grass_hue_deg)),
         ("grass saturation", of(|i| i.grass_saturation)),
@@ -192,12 +197,7 @@ fn rows(s: &Sample) -> Vec<(&'static str, Option<Spread>)> {
         ("grass share of the frame", of(|i| i.grass_fraction)),
         (
             "line width (px, 1080 rows)",
-            Spread::of(
-                &s.images
-                    .iter()
-                    .filter_map(|i| i.line_width_px_1080)
-                    .collect::<Vec<_>>(),
-            ),
+            of_some(|i| i.line_width_px_1080),
         ),
         (
             "athlete height (px, 1080 rows)",
@@ -210,31 +210,17 @@ fn rows(s: &Sample) -> Vec<(&'static str, Option<Spread>)> {
         ("share of frames with <= 3 classes", few),
         (
             "line edge 10-90% rise (px, 1080 rows; blur)",
-            Spread::of(
-                &s.images
-                    .iter()
-                    .filter_map(|i| i.edge_spread_px_1080)
-                    .collect::<Vec<_>>(),
-            ),
+            of_some(|i| i.edge_spread_px_1080),
         ),
         (
             "line contrast (peak minus grass, HSV value)",
-            Spread::of(
-                &s.images
-                    .iter()
-                    .filter_map(|i| i.line_contrast)
-                    .collect::<Vec<_>>(),
-            ),
+            of_some(|i| i.line_contrast),
         ),
         ("JPEG blockiness (1 = none)", Spread::of(&s.blockiness)),
         (
             "athletes whose box overlaps another's",
-            crowded_share(&s.boxes_per_frame).map(|c| Spread {
-                n: s.boxes_per_frame.iter().map(Vec::len).sum(),
-                median: c,
-                q1: c,
-                q3: c,
-            }),
+            crowded_share(&s.boxes_per_frame)
+                .map(|c| share(s.boxes_per_frame.iter().map(Vec::len).sum(), c)),
         ),
     ]
 }

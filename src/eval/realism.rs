@@ -59,6 +59,11 @@ fn hsv(p: [u8; 3]) -> (f64, f64, f64) {
     (h, s, max)
 }
 
+/// Grass in HSV (degrees, 0-1, 0-1): hue 60-170, saturation > 0.2, value > 0.12.
+fn is_grass((h, s, v): (f64, f64, f64)) -> bool {
+    (60.0..=170.0).contains(&h) && s > 0.2 && v > 0.12
+}
+
 fn quantile(sorted: &[f64], q: f64) -> f64 {
     if sorted.is_empty() {
         return f64::NAN;
@@ -73,10 +78,7 @@ pub fn image_stats(img: &RgbImage) -> Option<ImageStats> {
     for p in img.pixels() {
         hsvs.push(hsv(p.0));
     }
-    let grass: Vec<bool> = hsvs
-        .iter()
-        .map(|&(hh, s, v)| (60.0..=170.0).contains(&hh) && s > 0.2 && v > 0.12)
-        .collect();
+    let grass: Vec<bool> = hsvs.iter().map(|&hsv| is_grass(hsv)).collect();
     let mut gh = Vec::new();
     let mut gs = Vec::new();
     let mut gv = Vec::new();
@@ -257,8 +259,7 @@ pub fn blockiness(img: &RgbImage) -> Option<f64> {
     let mut luma = Vec::with_capacity(w * h);
     let mut grass = Vec::with_capacity(w * h);
     for p in img.pixels() {
-        let (hh, s, v) = hsv(p.0);
-        grass.push((60.0..=170.0).contains(&hh) && s > 0.2 && v > 0.12);
+        grass.push(is_grass(hsv(p.0)));
         let [r, g, b] = p.0.map(f64::from);
         luma.push(0.299 * r + 0.587 * g + 0.114 * b);
     }

@@ -313,8 +313,13 @@ const MIN_REFEREE_SHIRT_DISTANCE: f32 = 0.2;
 /// Hard pairs: indices into PALETTE with close colours.
 const HARD_PAIRS: [(usize, usize); 5] = [(0, 1), (2, 3), (4, 5), (5, 6), (9, 13)];
 
+/// Luma of a colour (0.3 R + 0.59 G + 0.11 B).
+fn luma(c: Rgb) -> f32 {
+    0.3 * c[0] + 0.59 * c[1] + 0.11 * c[2]
+}
+
 fn contrast_number(shirt: Rgb) -> Rgb {
-    let luma = 0.3 * shirt[0] + 0.59 * shirt[1] + 0.11 * shirt[2];
+    let luma = luma(shirt);
     if luma > 0.55 {
         rgb(25, 25, 30)
     } else {
@@ -325,7 +330,7 @@ fn contrast_number(shirt: Rgb) -> Rgb {
 /// A shade of `shirt` 0.1-0.35 away in sRGB: a fifth darker for a light shirt, a fifth of
 /// the way to white for a dark one (a keeper's kit beside a team's).
 fn shade_of(shirt: Rgb) -> Rgb {
-    let luma = 0.3 * shirt[0] + 0.59 * shirt[1] + 0.11 * shirt[2];
+    let luma = luma(shirt);
     if luma > 0.4 {
         shirt.map(|c| c * 0.8)
     } else {
